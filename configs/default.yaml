@@ -1,0 +1,43 @@
+# MIRA deployment configuration. Every value here is validated by mira_common/config.py (pydantic);
+# the defaults are the paper's. Override per field with MIRA_<SECTION>__<FIELD>, e.g.
+#   MIRA_INTERRUPTION__THRESHOLD_MS=300   MIRA_SERVICES__CORTEX__PORT=9000
+# or add YAML files with MIRA_CONFIG=/path/a.yaml:/path/b.yaml (deep-merged over this file).
+
+audio:
+  sample_rate_hz: 16000        # paper 5.1: ROSCO and ASR consume 16 kHz mono
+  client_frame_ms: 20          # client PCM frames, 20-32 ms
+  vad_chunk_samples: 512       # silero-vad chunk at 16 kHz (32 ms)
+
+motion:
+  source_rate_hz: 30           # paper 3.4: generated/retrieved frames at 30 Hz
+  control_rate_hz: 250         # paper 3.4: joint-position control loop at 250 Hz
+
+rhpc:                          # paper 4.4: Receding-Horizon Prefix Commitment
+  window_frames: 50            # predicted horizon per step
+  commit_frames: 15            # frames committed to the robot per step (0.5 s)
+  prefix_frames: 10            # latest committed frames reused as the next prefix
+
+interruption:
+  threshold_ms: 450            # paper 3.2: sustained speech during playback that triggers early abort
+
+services:                      # all loopback by default; binding beyond it requires a real udp.key
+  cortex:            {host: 127.0.0.1, port: 8700}   # client WebSocket, web client
+  behavior:          {host: 127.0.0.1, port: 8710}
+  rosco:             {host: 127.0.0.1, port: 8720}
+  bridge:            {host: 127.0.0.1, port: 8730}   # control WebSocket + /healthz + /metrics
+  bridge_motion_udp: {host: 127.0.0.1, port: 8731}   # motion datagrams from rosco and behavior
+  bridge_state_udp:  {host: 127.0.0.1, port: 8732}   # controller state from sim
+  sim:               {host: 127.0.0.1, port: 8740}   # state WebSocket for the viewer
+  sim_command_udp:   {host: 127.0.0.1, port: 8741}   # commands from the bridge
+
+udp:
+  key: mira-dev-key-change-me  # HMAC key for motion/control datagrams; set MIRA_UDP__KEY in deployments
+  max_datagram_bytes: 1400
+
+tracing:
+  enabled: true
+  runs_dir: runs               # traces go to runs/traces/<session>/<service>.jsonl
+
+launcher:
+  health_timeout_s: 60
+  stop_grace_s: 4

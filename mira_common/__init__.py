@@ -1,0 +1,9 @@
+"""MIRA shared building blocks: protocol, UDP codec, config, tracing, robot description, service shell."""
+
+import os as _os
+
+# One BLAS/OpenMP thread per process unless the environment says otherwise: on this 2-core class of
+# machine a second thread stalls whenever the other core is busy. Set here, before numpy or torch load.
+for _name in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMEXPR_NUM_THREADS"):
+    _os.environ.setdefault(_name, "1")
+_os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")

@@ -1,0 +1,110 @@
+"""The `mira` command: `mira up`, `mira <service>`, `mira doctor`, `mira trace`, `mira protocol`."""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import json
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+from mira_common.launcher import SERVICE_ORDER, available_services, launch, service_module
+
+
+def cmd_up(args: argparse.Namespace) -> int:
+    from mira_common.config import get_config
+
+    config = get_config()
+    built = available_services()
+    names = args.services.split(",") if args.services else built
+    missing = [name for name in names if name not in built]
+    if missing:
+        print(f"mira up: not built yet: {', '.join(missing)} (built: {', '.join(built) or 'none'})")
+        return 2
+    from mira_common.launcher import service_processes
+
+    processes = service_processes(config, names)
+    return launch(processes, config.launcher.health_timeout_s, config.launcher.stop_grace_s)
+
+
+def cmd_service(args: argparse.Namespace) -> int:
+    if args.command not in available_services():
+        print(f"mira {args.command}: this service is not built yet", file=sys.stderr)
+        return 2
+    from mira_common.config import get_config
+
+    module = importlib.import_module(service_module(args.command))
+    module.main(get_config())
+    return 0
+
+
+def cmd_doctor(args: argparse.Namespace) -> int:
+    from mira_common.doctor import format_results, results_json, run_checks
+
+    results = run_checks()
+    summary = results_json(results)
+    print(format_results(results))
+    if args.json:
+        print(json.dumps(summary))
+    return 0 if summary["ok"] else 1
+
+
+def cmd_trace_summarize(args: argparse.Namespace) -> int:
+    from mira_common.config import get_config
+    from mira_common.tracing import format_table, read_events, summarize, summary_json
+
+    config = get_config()
+    t_motion_ms = 1000.0 * config.rhpc.commit_frames / config.motion.source_rate_hz
+    rows = summarize(read_events(Path(args.path)), t_motion_ms)
+    print(format_table(rows))
+    if args.json:
+        print(summary_json(rows))
+    return 0
+
+
+def cmd_protocol_schema(args: argparse.Namespace) -> int:
+    from mira_common.protocol import export_schemas
+
+    for path in export_schemas(Path(args.out)):
+        print(path)
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="mira", description=__doc__)
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    up = sub.add_parser("up", help="start every built service, each in its own process")
+    up.add_argument("--services", help="comma-separated subset, in start order (default: all built)")
+    up.set_defaults(func=cmd_up)
+
+    for name in SERVICE_ORDER:
+        sub.add_parser(name, help=f"run the {name} service alone").set_defaults(func=cmd_service)
+
+    doctor = sub.add_parser("doctor", help="check models, tools, ports and config; say how to fix")
+    doctor.add_argument("--json", action="store_true", help="print one JSON object as the last line")
+    doctor.set_defaults(func=cmd_doctor)
+
+    trace = sub.add_parser("trace", help="trace files").add_subparsers(dest="trace_command", required=True)
+    summarize = trace.add_parser("summarize", help="P50/P90 of the paper's runtime windows (Table 3)")
+    summarize.add_argument("path", help="a trace .jsonl file or a directory of them (e.g. runs/traces)")
+    summarize.add_argument("--json", action="store_true", help="print one JSON object as the last line")
+    summarize.set_defaults(func=cmd_trace_summarize)
+
+    protocol = sub.add_parser("protocol", help="protocol tools").add_subparsers(
+        dest="protocol_command", required=True
+    )
+    schema = protocol.add_parser("schema", help="export the JSON Schema of every message")
+    schema.add_argument("--out", default="docs/schema", help="output directory")
+    schema.set_defaults(func=cmd_protocol_schema)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    return int(args.func(args) or 0)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,274 @@
+"""Typed configuration for every MIRA service.
+
+Values come from, lowest to highest precedence: the defaults below (the paper's values), the YAML files
+in `configs/` (`default.yaml`, then `cues.yaml`), extra YAML files named in `MIRA_CONFIG`
+(os.pathsep-separated), `MIRA_<SECTION>__<FIELD>` environment variables, and keyword overrides.
+"""
+
+from __future__ import annotations
+
+import ipaddress
+import os
+from collections.abc import Iterable, Mapping
+from enum import StrEnum
+from functools import lru_cache
+from pathlib import Path
+from typing import Any, Self
+
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, SecretStr, field_validator, model_validator
+from pydantic_settings import BaseSettings, PydanticBaseSettingsSource, SettingsConfigDict
+
+from mira_common.paths import configs_dir
+
+BASE_CONFIG_FILES = ("default.yaml", "cues.yaml")
+DEV_UDP_KEY = "mira-dev-key-change-me"
+
+
+class Section(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class AudioConfig(Section):
+    """Audio formats on the wire (paper section 5.1: ROSCO consumes 16 kHz mono)."""
+
+    sample_rate_hz: int = Field(16_000, gt=0)
+    client_frame_ms: int = Field(20, ge=10, le=100, description="Client PCM frame length (20-32 ms)")
+    vad_chunk_samples: int = Field(512, gt=0, description="Silero VAD chunk at 16 kHz (32 ms)")
+
+
+class MotionConfig(Section):
+    """Motion rates (paper section 3.4): 30 Hz source frames, 250 Hz joint-position control."""
+
+    source_rate_hz: float = Field(30.0, gt=0)
+    control_rate_hz: float = Field(250.0, gt=0)
+
+    @model_validator(mode="after")
+    def _control_faster_than_source(self) -> Self:
+        if self.control_rate_hz < self.source_rate_hz:
+            raise ValueError("control_rate_hz must be >= source_rate_hz")
+        return self
+
+
+class RhpcConfig(Section):
+    """Receding-Horizon Prefix Commitment (paper section 4.4): predict 50, commit 15, keep 10 as prefix."""
+
+    window_frames: int = Field(50, gt=0)
+    commit_frames: int = Field(15, gt=0)
+    prefix_frames: int = Field(10, ge=0)
+
+    @model_validator(mode="after")
+    def _fits_window(self) -> Self:
+        if self.commit_frames > self.window_frames:
+            raise ValueError("commit_frames must not exceed window_frames")
+        if self.prefix_frames > self.window_frames:
+            raise ValueError("prefix_frames must not exceed window_frames")
+        return self
+
+
+class InterruptionConfig(Section):
+    """Fast Interruption Gate (paper section 3.2): sustained speech this long during playback aborts."""
+
+    threshold_ms: float = Field(450.0, gt=0)
+
+
+class CueRoute(StrEnum):
+    ROSCO = "rosco"
+    BEHAVIOR = "behavior"
+
+
+class Cue(Section):
+    name: str = Field(pattern=r"^[a-z][a-z0-9_]*$")
+    route: CueRoute
+    role: str = ""
+
+
+class CuesConfig(Section):
+    """The embodiment-cue vocabulary (paper Table 1) and the parser's deterministic fallbacks."""
+
+    vocabulary: tuple[Cue, ...] = (
+        Cue(name="speak", route=CueRoute.ROSCO, role="General verbal response"),
+        Cue(name="greeting", route=CueRoute.BEHAVIOR, role="Greeting or positive social opening"),
+        Cue(name="wave", route=CueRoute.BEHAVIOR, role="Greeting or positive social opening"),
+        Cue(name="listen", route=CueRoute.BEHAVIOR, role="Turn yielding or invitation to elaborate"),
+        Cue(name="confused", route=CueRoute.BEHAVIOR, role="Uncertainty or failed understanding"),
+        Cue(name="apologize", route=CueRoute.BEHAVIOR, role="Conversational repair or explicit apology"),
+        Cue(name="idle", route=CueRoute.BEHAVIOR, role="Neutral hold or fallback"),
+    )
+    fallback_nonempty: str = "speak"
+    fallback_empty: str = "idle"
+
+    @model_validator(mode="after")
+    def _consistent(self) -> Self:
+        names = [cue.name for cue in self.vocabulary]
+        if len(set(names)) != len(names):
+            raise ValueError(f"duplicate cue names in vocabulary: {names}")
+        for fallback in (self.fallback_nonempty, self.fallback_empty):
+            if fallback not in names:
+                raise ValueError(f"fallback cue {fallback!r} is not in the vocabulary")
+        return self
+
+    def names(self) -> tuple[str, ...]:
+        return tuple(cue.name for cue in self.vocabulary)
+
+    def route(self, name: str) -> CueRoute:
+        for cue in self.vocabulary:
+            if cue.name == name:
+                return cue.route
+        raise KeyError(name)
+
+
+class Endpoint(Section):
+    host: str = "127.0.0.1"
+    port: int = Field(ge=1, le=65535)
+
+    @property
+    def is_loopback(self) -> bool:
+        try:
+            return ipaddress.ip_address(self.host).is_loopback
+        except ValueError:
+            return self.host == "localhost"
+
+    @property
+    def http_url(self) -> str:
+        return f"http://{self.host}:{self.port}"
+
+    @property
+    def ws_url(self) -> str:
+        return f"ws://{self.host}:{self.port}"
+
+
+class ServicesConfig(Section):
+    """Where each process listens. Everything binds loopback unless configured otherwise."""
+
+    cortex: Endpoint = Endpoint(port=8700)
+    behavior: Endpoint = Endpoint(port=8710)
+    rosco: Endpoint = Endpoint(port=8720)
+    bridge: Endpoint = Endpoint(port=8730)
+    bridge_motion_udp: Endpoint = Endpoint(port=8731)
+    bridge_state_udp: Endpoint = Endpoint(port=8732)
+    sim: Endpoint = Endpoint(port=8740)
+    sim_command_udp: Endpoint = Endpoint(port=8741)
+
+    def endpoints(self) -> dict[str, Endpoint]:
+        return {name: getattr(self, name) for name in type(self).model_fields}
+
+
+class UdpConfig(Section):
+    """Motion/control datagrams: authenticated with a truncated HMAC-SHA256 over a deployment key."""
+
+    key: SecretStr = SecretStr(DEV_UDP_KEY)
+    max_datagram_bytes: int = Field(1400, ge=256, description="Stay under a typical path MTU")
+
+    @field_validator("key")
+    @classmethod
+    def _key_not_empty(cls, value: SecretStr) -> SecretStr:
+        if len(value.get_secret_value()) < 8:
+            raise ValueError("the UDP key must be at least 8 characters")
+        return value
+
+    @property
+    def key_bytes(self) -> bytes:
+        return self.key.get_secret_value().encode()
+
+
+class TracingConfig(Section):
+    enabled: bool = True
+    runs_dir: Path = Path("runs")
+
+
+class LauncherConfig(Section):
+    health_timeout_s: float = Field(60.0, gt=0, description="How long `mira up` waits for each /healthz")
+    stop_grace_s: float = Field(4.0, gt=0, description="SIGTERM-to-SIGKILL grace (total stop stays < 5 s)")
+
+
+class YamlFilesSource(PydanticBaseSettingsSource):
+    """Settings from a list of YAML files, deep-merged in order (later files win)."""
+
+    def __init__(self, settings_cls: type[BaseSettings], files: Iterable[Path]) -> None:
+        super().__init__(settings_cls)
+        self._data: dict[str, Any] = {}
+        for path in files:
+            loaded = yaml.safe_load(path.read_text()) or {}
+            if not isinstance(loaded, dict):
+                raise ValueError(f"{path}: top level must be a mapping, got {type(loaded).__name__}")
+            self._data = deep_merge(self._data, loaded)
+
+    def get_field_value(self, field: Any, field_name: str) -> tuple[Any, str, bool]:
+        return self._data.get(field_name), field_name, False
+
+    def __call__(self) -> dict[str, Any]:
+        return dict(self._data)
+
+
+class MiraConfig(BaseSettings):
+    """The whole deployment's configuration; every service reads its own section."""
+
+    model_config = SettingsConfigDict(
+        env_prefix="MIRA_", env_nested_delimiter="__", extra="forbid", frozen=True
+    )
+
+    audio: AudioConfig = AudioConfig()
+    motion: MotionConfig = MotionConfig()
+    rhpc: RhpcConfig = RhpcConfig()
+    interruption: InterruptionConfig = InterruptionConfig()
+    cues: CuesConfig = CuesConfig()
+    services: ServicesConfig = ServicesConfig()
+    udp: UdpConfig = UdpConfig()
+    tracing: TracingConfig = TracingConfig()
+    launcher: LauncherConfig = LauncherConfig()
+
+    @model_validator(mode="after")
+    def _no_dev_key_off_loopback(self) -> Self:
+        exposed = [name for name, ep in self.services.endpoints().items() if not ep.is_loopback]
+        if exposed and self.udp.key.get_secret_value() == DEV_UDP_KEY:
+            raise ValueError(
+                f"services {exposed} bind beyond loopback but udp.key is the development key; "
+                "set MIRA_UDP__KEY to a deployment secret"
+            )
+        return self
+
+    @classmethod
+    def settings_customise_sources(
+        cls,
+        settings_cls: type[BaseSettings],
+        init_settings: PydanticBaseSettingsSource,
+        env_settings: PydanticBaseSettingsSource,
+        dotenv_settings: PydanticBaseSettingsSource,
+        file_secret_settings: PydanticBaseSettingsSource,
+    ) -> tuple[PydanticBaseSettingsSource, ...]:
+        return init_settings, env_settings, YamlFilesSource(settings_cls, config_files())
+
+
+def deep_merge(base: Mapping[str, Any], overlay: Mapping[str, Any]) -> dict[str, Any]:
+    merged = dict(base)
+    for key, value in overlay.items():
+        if isinstance(value, Mapping) and isinstance(merged.get(key), Mapping):
+            merged[key] = deep_merge(merged[key], value)
+        else:
+            merged[key] = value
+    return merged
+
+
+def config_files() -> list[Path]:
+    """The YAML files that make up the configuration, in precedence order."""
+    files = [configs_dir() / name for name in BASE_CONFIG_FILES]
+    files = [path for path in files if path.exists()]
+    extra = os.environ.get("MIRA_CONFIG", "")
+    for entry in filter(None, extra.split(os.pathsep)):
+        path = Path(entry)
+        if not path.exists():
+            raise FileNotFoundError(f"MIRA_CONFIG names {path}, which does not exist")
+        files.append(path)
+    return files
+
+
+def load_config(**overrides: Any) -> MiraConfig:
+    """Load the configuration afresh (YAML files + environment + `overrides`)."""
+    return MiraConfig(**overrides)
+
+
+@lru_cache(maxsize=1)
+def get_config() -> MiraConfig:
+    """The process-wide configuration, loaded once."""
+    return load_config()

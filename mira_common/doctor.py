@@ -1,0 +1,192 @@
+"""`mira doctor`: what this machine has, what is missing, and the exact command that fixes it."""
+
+from __future__ import annotations
+
+import ctypes.util
+import importlib.metadata
+import shutil
+import socket
+import sys
+from collections.abc import Callable
+from dataclasses import asdict, dataclass
+from enum import StrEnum
+
+from mira_common.config import DEV_UDP_KEY, MiraConfig, load_config
+
+APT_PACKAGES = "espeak-ng sox libosmesa6"
+
+
+class Status(StrEnum):
+    OK = "ok"
+    WARN = "warn"
+    FAIL = "fail"
+
+
+@dataclass(frozen=True)
+class CheckResult:
+    name: str
+    status: Status
+    detail: str
+    fix: str = ""
+
+
+Check = Callable[[MiraConfig], list[CheckResult]]
+
+REQUIRED_PACKAGES = {
+    "torch": "2.13.0",
+    "numpy": None,
+    "mujoco": None,
+    "mink": None,
+    "pydantic": None,
+    "fastapi": None,
+    "uvicorn": None,
+    "websockets": None,
+    "prometheus_client": None,
+}
+
+
+def check_python(_: MiraConfig) -> list[CheckResult]:
+    version = ".".join(map(str, sys.version_info[:3]))
+    ok = sys.version_info >= (3, 11)
+    return [
+        CheckResult("python", Status.OK if ok else Status.FAIL, version, "" if ok else "use Python >= 3.11")
+    ]
+
+
+def check_packages(_: MiraConfig) -> list[CheckResult]:
+    results = []
+    for package, pinned in REQUIRED_PACKAGES.items():
+        try:
+            version = importlib.metadata.version(package.replace("_", "-"))
+        except importlib.metadata.PackageNotFoundError:
+            results.append(CheckResult(f"package {package}", Status.FAIL, "not installed", "make setup"))
+            continue
+        if pinned and not version.startswith(pinned):
+            results.append(
+                CheckResult(
+                    f"package {package}",
+                    Status.WARN,
+                    f"{version}, expected {pinned}",
+                    f"pip install {package}=={pinned}",
+                )
+            )
+        else:
+            results.append(CheckResult(f"package {package}", Status.OK, version))
+    return results
+
+
+def check_debian_tools(_: MiraConfig) -> list[CheckResult]:
+    fix = f"apt-get install -y --no-install-recommends {APT_PACKAGES}"
+    results = []
+    for tool, purpose in (("espeak-ng", "default TTS"), ("sox", "audio conversion")):
+        path = shutil.which(tool)
+        status = Status.OK if path else Status.FAIL
+        results.append(
+            CheckResult(f"tool {tool}", status, path or f"missing ({purpose})", "" if path else fix)
+        )
+    osmesa = ctypes.util.find_library("OSMesa")
+    results.append(
+        CheckResult(
+            "lib OSMesa",
+            Status.OK if osmesa else Status.WARN,
+            osmesa or "missing (offscreen MuJoCo rendering: contact sheets, previews)",
+            "" if osmesa else fix,
+        )
+    )
+    compose = shutil.which("docker-compose") or shutil.which("docker")
+    results.append(
+        CheckResult(
+            "tool docker-compose",
+            Status.OK if compose else Status.WARN,
+            compose or "missing (only to validate or run docker-compose.yml)",
+            "" if compose else "apt-get install -y --no-install-recommends docker-compose",
+        )
+    )
+    return results
+
+
+def check_robot(_: MiraConfig) -> list[CheckResult]:
+    try:
+        from mira_common.robot import load_robot
+
+        robot = load_robot()
+        model = robot.load_model()
+    except Exception as exc:
+        return [
+            CheckResult("robot model", Status.FAIL, f"{type(exc).__name__}: {exc}", "see robots/astribot_s1")
+        ]
+    return [CheckResult("robot model", Status.OK, f"{robot.name}: nq={model.nq}, {robot.mjcf_path.name}")]
+
+
+def check_ports(config: MiraConfig) -> list[CheckResult]:
+    results = []
+    for name, endpoint in config.services.endpoints().items():
+        kind = socket.SOCK_DGRAM if name.endswith("_udp") else socket.SOCK_STREAM
+        with socket.socket(socket.AF_INET, kind) as sock:
+            try:
+                sock.bind((endpoint.host, endpoint.port))
+            except OSError as exc:
+                results.append(
+                    CheckResult(
+                        f"port {name}",
+                        Status.WARN,
+                        f"{endpoint.host}:{endpoint.port} busy ({exc.strerror}); is the stack already up?",
+                        f"stop the other process or set MIRA_SERVICES__{name.upper()}__PORT",
+                    )
+                )
+                continue
+        results.append(CheckResult(f"port {name}", Status.OK, f"{endpoint.host}:{endpoint.port} free"))
+    return results
+
+
+def check_security(config: MiraConfig) -> list[CheckResult]:
+    if config.udp.key.get_secret_value() == DEV_UDP_KEY:
+        return [
+            CheckResult(
+                "udp key",
+                Status.WARN,
+                "development key (fine on loopback; refused when a service binds beyond it)",
+                "export MIRA_UDP__KEY=<secret> for deployments",
+            )
+        ]
+    return [CheckResult("udp key", Status.OK, "deployment key set")]
+
+
+CHECKS: list[Check] = [
+    check_python,
+    check_packages,
+    check_debian_tools,
+    check_robot,
+    check_ports,
+    check_security,
+]
+
+
+def run_checks() -> list[CheckResult]:
+    try:
+        config = load_config()
+    except Exception as exc:
+        return [CheckResult("config", Status.FAIL, str(exc), "fix configs/*.yaml or the MIRA_* variables")]
+    results = [CheckResult("config", Status.OK, "configs/*.yaml and MIRA_* variables are valid")]
+    for check in CHECKS:
+        results.extend(check(config))
+    return results
+
+
+def format_results(results: list[CheckResult]) -> str:
+    marks = {Status.OK: "ok  ", Status.WARN: "WARN", Status.FAIL: "FAIL"}
+    width = max(len(r.name) for r in results)
+    lines = []
+    for result in results:
+        line = f"{marks[result.status]}  {result.name.ljust(width)}  {result.detail}"
+        if result.fix:
+            line += f"\n      {' ' * width}  fix: {result.fix}"
+        lines.append(line)
+    return "\n".join(lines)
+
+
+def results_json(results: list[CheckResult]) -> dict[str, object]:
+    return {
+        "ok": all(r.status != Status.FAIL for r in results),
+        "checks": [asdict(r) for r in results],
+    }

@@ -1,0 +1,164 @@
+"""Client ↔ CORTEX (`ws://…/v1/session`): microphone audio up, events and TTS audio down.
+
+Binary frames in both directions are `audio_frame.AudioFrame`s: 16 kHz s16le mono from the client
+(response_id 0), TTS audio at the voice's native rate from the server (tagged with σ).
+"""
+
+from __future__ import annotations
+
+from enum import StrEnum
+from typing import Annotated, Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, TypeAdapter
+
+from mira_common.protocol.base import ErrorMessage, Message, ResponseScoped, SessionScoped
+
+
+class AudioSpec(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    sample_rate_hz: int = Field(16_000, gt=0)
+    format: Literal["s16le"] = "s16le"
+    channels: Literal[1] = 1
+
+
+# --- client → CORTEX -------------------------------------------------------------------------
+
+
+class Hello(Message):
+    """First message of a connection. `token` is required when CORTEX binds beyond loopback."""
+
+    type: Literal["hello"] = "hello"
+    token: str | None = None
+    client: str = Field("unknown", max_length=100, description="Client name/version, for logs")
+    capabilities: tuple[str, ...] = Field(
+        (), description="e.g. 'playback_progress', 'echo_cancellation', 'text_input'"
+    )
+    input_audio: AudioSpec = AudioSpec()
+
+
+class PlaybackProgress(ResponseScoped):
+    """The client's playhead in σ's audio; establishes the audio clock for co-speech motion."""
+
+    type: Literal["playback_progress"] = "playback_progress"
+    played_ms: float = Field(ge=0, description="Audio of σ played so far, in ms of audio time")
+
+
+class PlaybackDone(ResponseScoped):
+    type: Literal["playback_done"] = "playback_done"
+    played_ms: float = Field(ge=0)
+    interrupted: bool = False
+
+
+class TextInput(Message):
+    """A typed user turn (testing and accessibility); enters the pipeline as a final transcript."""
+
+    type: Literal["text_input"] = "text_input"
+    text: str = Field(max_length=4000)
+
+
+class Bye(Message):
+    type: Literal["bye"] = "bye"
+
+
+ClientMessage = Annotated[
+    Hello | PlaybackProgress | PlaybackDone | TextInput | Bye | ErrorMessage, Field(discriminator="type")
+]
+
+# --- CORTEX → client -------------------------------------------------------------------------
+
+
+class SessionStarted(SessionScoped):
+    type: Literal["session"] = "session"
+    protocol: int = 1
+    output_audio: AudioSpec = AudioSpec()
+
+
+class VadState(StrEnum):
+    SPEECH_STARTED = "speech_started"
+    SPEECH_ENDED = "speech_ended"
+
+
+class VadEvent(SessionScoped):
+    type: Literal["vad"] = "vad"
+    state: VadState
+    at_ms: float = Field(description="Position in the session's input audio, ms")
+
+
+class TranscriptEvent(SessionScoped):
+    type: Literal["transcript"] = "transcript"
+    utterance_id: int = Field(ge=0)
+    text: str
+    final: bool
+
+
+class Decision(StrEnum):
+    IGNORE = "IGNORE"
+    REPLY = "REPLY"
+    INTERRUPT_AND_REPLY = "INTERRUPT_AND_REPLY"
+
+
+class DecisionEvent(SessionScoped):
+    """The turn arbiter's verdict on a final transcript, with what it was based on."""
+
+    type: Literal["decision"] = "decision"
+    utterance_id: int = Field(ge=0)
+    decision: Decision
+    basis: Literal["rule", "model", "fallback"]
+    rule: str | None = Field(None, description="The deterministic rule that fired, when basis is 'rule'")
+    reason: str = ""
+
+
+class ResponseStart(ResponseScoped):
+    type: Literal["response_start"] = "response_start"
+    continuation: bool = Field(False, description="Continues an early-aborted response")
+
+
+class CueEvent(ResponseScoped):
+    type: Literal["cue"] = "cue"
+    cue: str
+    route: Literal["rosco", "behavior"]
+    fallback: bool = Field(False, description="The cue was missing or malformed; a fallback was applied")
+
+
+class TextDelta(ResponseScoped):
+    type: Literal["text_delta"] = "text_delta"
+    text: str
+
+
+class ToolCall(ResponseScoped):
+    type: Literal["tool_call"] = "tool_call"
+    name: str
+    arguments: dict[str, Any] = Field(default_factory=dict)
+    result: dict[str, Any] | None = None
+
+
+class TtsStop(ResponseScoped):
+    """Stop playing σ's audio now and drop what is buffered."""
+
+    type: Literal["tts_stop"] = "tts_stop"
+
+
+class ResponseEnd(ResponseScoped):
+    type: Literal["response_end"] = "response_end"
+    status: Literal["completed", "aborted", "failed"]
+    reason: str = ""
+
+
+ServerMessage = Annotated[
+    SessionStarted
+    | VadEvent
+    | TranscriptEvent
+    | DecisionEvent
+    | ResponseStart
+    | CueEvent
+    | TextDelta
+    | ToolCall
+    | TtsStop
+    | ResponseEnd
+    | ErrorMessage,
+    Field(discriminator="type"),
+]
+
+CLIENT_MESSAGE = TypeAdapter(ClientMessage)
+SERVER_MESSAGE = TypeAdapter(ServerMessage)

@@ -1,0 +1,48 @@
+"""What every service shell shares: process set-up, `/healthz`, Prometheus `/metrics`, and serving."""
+
+from __future__ import annotations
+
+import logging
+import time
+from collections.abc import Callable
+from typing import Any
+
+import uvicorn
+from fastapi import FastAPI, Response
+from fastapi.responses import JSONResponse
+from prometheus_client import CONTENT_TYPE_LATEST, CollectorRegistry, generate_latest
+
+from mira_common.config import Endpoint
+
+LOG_FORMAT = "%(asctime)s %(levelname)s %(name)s: %(message)s"
+
+HealthCheck = Callable[[], dict[str, Any]]
+
+
+def configure_logging(level: str = "INFO") -> None:
+    logging.basicConfig(level=level, format=LOG_FORMAT)
+
+
+def create_app(service: str, registry: CollectorRegistry, health: HealthCheck | None = None) -> FastAPI:
+    """A FastAPI app with `/healthz` (JSON, 200 when healthy, 503 otherwise) and `/metrics`."""
+    app = FastAPI(title=f"mira-{service}", docs_url=None, redoc_url=None)
+    started = time.monotonic()
+
+    @app.get("/healthz")
+    def healthz() -> Response:
+        details = health() if health is not None else {}
+        healthy = bool(details.pop("healthy", True))
+        body = {"service": service, "healthy": healthy, "uptime_s": round(time.monotonic() - started, 3)}
+        body.update(details)
+        return JSONResponse(body, status_code=200 if healthy else 503)
+
+    @app.get("/metrics")
+    def metrics() -> Response:
+        return Response(generate_latest(registry), media_type=CONTENT_TYPE_LATEST)
+
+    return app
+
+
+def serve(app: FastAPI, endpoint: Endpoint, log_level: str = "warning") -> None:
+    """Run the app until SIGINT/SIGTERM (uvicorn handles both and shuts down gracefully)."""
+    uvicorn.run(app, host=endpoint.host, port=endpoint.port, log_level=log_level, lifespan="on")
