@@ -41,3 +41,13 @@ tracing:
 launcher:
   health_timeout_s: 60
   stop_grace_s: 4
+
+sim:                           # services/sim: simulated 250 Hz S1 joint-position controller
+  physics: dynamic             # dynamic (MuJoCo position actuators) or kinematic (qpos = command)
+  hold_decel_s: 0.1            # hold/abort: decelerate to rest within this time
+  min_move_s: 0.05
+  step_limit_scale: 1.0        # per-tick joint step <= scale * velocity_limit / control_rate_hz
+  max_queued_frames: 256
+  state_udp_rate_hz: 100
+  state_ws_rate_hz: 50
+  telemetry_window: 15000

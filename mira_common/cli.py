@@ -39,6 +39,26 @@ def cmd_service(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_sim_stats(args: argparse.Namespace) -> int:
+    import httpx
+
+    from mira_common.config import get_config
+
+    url = f"{get_config().services.sim.http_url}/stats"
+    try:
+        stats = httpx.get(url, timeout=2.0).json()
+    except httpx.HTTPError as exc:
+        print(f"mira sim stats: no simulator at {url} ({exc})", file=sys.stderr)
+        return 1
+    rows = [*stats["telemetry"].items(), ("mode", stats["mode"]), *sorted(stats["counters"].items())]
+    width = max(len(name) for name, _ in rows)
+    for name, value in rows:
+        print(f"{name.ljust(width)}  {value:.3f}" if isinstance(value, float) else f"{name.ljust(width)}  {value}")
+    if args.json:
+        print(json.dumps(stats))
+    return 0
+
+
 def cmd_doctor(args: argparse.Namespace) -> int:
     from mira_common.doctor import format_results, results_json, run_checks
 
@@ -80,7 +100,13 @@ def build_parser() -> argparse.ArgumentParser:
     up.set_defaults(func=cmd_up)
 
     for name in SERVICE_ORDER:
-        sub.add_parser(name, help=f"run the {name} service alone").set_defaults(func=cmd_service)
+        service = sub.add_parser(name, help=f"run the {name} service alone")
+        service.set_defaults(func=cmd_service)
+        if name == "sim":
+            actions = service.add_subparsers(dest="action", metavar="ACTION")
+            stats = actions.add_parser("stats", help="telemetry of the running simulator")
+            stats.add_argument("--json", action="store_true", help="print one JSON object as the last line")
+            stats.set_defaults(func=cmd_sim_stats)
 
     doctor = sub.add_parser("doctor", help="check models, tools, ports and config; say how to fix")
     doctor.add_argument("--json", action="store_true", help="print one JSON object as the last line")
@@ -92,9 +118,7 @@ def build_parser() -> argparse.ArgumentParser:
     summarize.add_argument("--json", action="store_true", help="print one JSON object as the last line")
     summarize.set_defaults(func=cmd_trace_summarize)
 
-    protocol = sub.add_parser("protocol", help="protocol tools").add_subparsers(
-        dest="protocol_command", required=True
-    )
+    protocol = sub.add_parser("protocol", help="protocol tools").add_subparsers(dest="protocol_command", required=True)
     schema = protocol.add_parser("schema", help="export the JSON Schema of every message")
     schema.add_argument("--out", default="docs/schema", help="output directory")
     schema.set_defaults(func=cmd_protocol_schema)

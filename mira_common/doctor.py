@@ -48,9 +48,7 @@ REQUIRED_PACKAGES = {
 def check_python(_: MiraConfig) -> list[CheckResult]:
     version = ".".join(map(str, sys.version_info[:3]))
     ok = sys.version_info >= (3, 11)
-    return [
-        CheckResult("python", Status.OK if ok else Status.FAIL, version, "" if ok else "use Python >= 3.11")
-    ]
+    return [CheckResult("python", Status.OK if ok else Status.FAIL, version, "" if ok else "use Python >= 3.11")]
 
 
 def check_packages(_: MiraConfig) -> list[CheckResult]:
@@ -81,9 +79,7 @@ def check_debian_tools(_: MiraConfig) -> list[CheckResult]:
     for tool, purpose in (("espeak-ng", "default TTS"), ("sox", "audio conversion")):
         path = shutil.which(tool)
         status = Status.OK if path else Status.FAIL
-        results.append(
-            CheckResult(f"tool {tool}", status, path or f"missing ({purpose})", "" if path else fix)
-        )
+        results.append(CheckResult(f"tool {tool}", status, path or f"missing ({purpose})", "" if path else fix))
     osmesa = ctypes.util.find_library("OSMesa")
     results.append(
         CheckResult(
@@ -112,9 +108,7 @@ def check_robot(_: MiraConfig) -> list[CheckResult]:
         robot = load_robot()
         model = robot.load_model()
     except Exception as exc:
-        return [
-            CheckResult("robot model", Status.FAIL, f"{type(exc).__name__}: {exc}", "see robots/astribot_s1")
-        ]
+        return [CheckResult("robot model", Status.FAIL, f"{type(exc).__name__}: {exc}", "see robots/astribot_s1")]
     return [CheckResult("robot model", Status.OK, f"{robot.name}: nq={model.nq}, {robot.mjcf_path.name}")]
 
 

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import logging
 import time
-from collections.abc import Callable
+from collections.abc import AsyncIterator, Awaitable, Callable
+from contextlib import asynccontextmanager
 from typing import Any
 
 import uvicorn
@@ -23,9 +24,32 @@ def configure_logging(level: str = "INFO") -> None:
     logging.basicConfig(level=level, format=LOG_FORMAT)
 
 
-def create_app(service: str, registry: CollectorRegistry, health: HealthCheck | None = None) -> FastAPI:
-    """A FastAPI app with `/healthz` (JSON, 200 when healthy, 503 otherwise) and `/metrics`."""
-    app = FastAPI(title=f"mira-{service}", docs_url=None, redoc_url=None)
+Hook = Callable[[], Awaitable[None]]
+
+
+def create_app(
+    service: str,
+    registry: CollectorRegistry,
+    health: HealthCheck | None = None,
+    on_start: Hook | None = None,
+    on_stop: Hook | None = None,
+) -> FastAPI:
+    """A FastAPI app with `/healthz` (JSON, 200 when healthy, 503 otherwise) and `/metrics`.
+
+    `on_start`/`on_stop` run inside the server's event loop, before it serves and after it stops.
+    """
+
+    @asynccontextmanager
+    async def lifespan(_: FastAPI) -> AsyncIterator[None]:
+        if on_start is not None:
+            await on_start()
+        try:
+            yield
+        finally:
+            if on_stop is not None:
+                await on_stop()
+
+    app = FastAPI(title=f"mira-{service}", docs_url=None, redoc_url=None, lifespan=lifespan)
     started = time.monotonic()
 
     @app.get("/healthz")

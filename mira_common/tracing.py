@@ -89,9 +89,7 @@ class TraceWriter:
             handle = self._files[key] = path.open("a", buffering=1)  # line-buffered: readable while live
         handle.write(event.model_dump_json() + "\n")
 
-    def emit(
-        self, name: str, session_id: str | None = None, response_id: int | None = None, **attrs: Any
-    ) -> None:
+    def emit(self, name: str, session_id: str | None = None, response_id: int | None = None, **attrs: Any) -> None:
         self.write(make_event(name, time.monotonic_ns, self.service, session_id, response_id, **attrs))
 
     def close_session(self, session_id: str) -> None:
@@ -142,19 +140,11 @@ class Window:
 RUNTIME_WINDOWS: tuple[Window, ...] = (
     Window("Streaming ASR endpointing", EventName.SPEECH_END, EventName.USER_TURN, "turn", "Upstream"),
     Window("LLM first-token latency", EventName.USER_TURN, EventName.LLM_FIRST_TOKEN, "turn", "Upstream"),
-    Window(
-        "Streaming audio ingress", EventName.LLM_FIRST_TOKEN, EventName.PCM_RECEIVED, "response", "Upstream"
-    ),
+    Window("Streaming audio ingress", EventName.LLM_FIRST_TOKEN, EventName.PCM_RECEIVED, "response", "Upstream"),
     Window("ROSCO chunk inference (T_gen)", EventName.PCM_RECEIVED, EventName.MOTION_READY, "step", "Motion"),
-    Window(
-        "First synthesized speech", EventName.USER_TURN, EventName.TTS_FIRST_AUDIO, "turn", "Responsiveness"
-    ),
-    Window(
-        "Co-speech motion sync", EventName.USER_TURN, EventName.FIRST_MOTION_UDP, "turn", "Responsiveness"
-    ),
-    Window(
-        "Interruption preemption", EventName.SPEECH_STARTED, EventName.ABORT_CMD_SENT, "turn", "Preemption"
-    ),
+    Window("First synthesized speech", EventName.USER_TURN, EventName.TTS_FIRST_AUDIO, "turn", "Responsiveness"),
+    Window("Co-speech motion sync", EventName.USER_TURN, EventName.FIRST_MOTION_UDP, "turn", "Responsiveness"),
+    Window("Interruption preemption", EventName.SPEECH_STARTED, EventName.ABORT_CMD_SENT, "turn", "Preemption"),
 )
 T_GEN_LABEL = "ROSCO chunk inference (T_gen)"
 
@@ -221,9 +211,7 @@ def format_table(rows: list[WindowSummary]) -> str:
     header = ("Stage", "Window", "n", "P50", "P90")
     body = [(r.label, r.window, str(r.count), fmt(r.p50, r.unit), fmt(r.p90, r.unit)) for r in rows]
     widths = [max(len(line[i]) for line in [header, *body]) for i in range(len(header))]
-    lines = [
-        "  ".join(cell.ljust(w) for cell, w in zip(line, widths, strict=True)) for line in [header, *body]
-    ]
+    lines = ["  ".join(cell.ljust(w) for cell, w in zip(line, widths, strict=True)) for line in [header, *body]]
     lines.insert(1, "  ".join("-" * w for w in widths))
     return "\n".join(lines)
 

@@ -60,9 +60,10 @@ class PacketKind(IntEnum):
     END = 4  # σ finished normally
     HEARTBEAT = 5  # liveness, no payload
     STATE = 6  # controller state (measured joint positions)
+    MOVE_TO = 7  # minimum-jerk move to the joints, arriving at play_ns
 
 
-CARRIES_JOINTS = frozenset({PacketKind.FRAME, PacketKind.STATE})
+CARRIES_JOINTS = frozenset({PacketKind.FRAME, PacketKind.STATE, PacketKind.MOVE_TO})
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -129,9 +130,7 @@ class UdpCodec:
     def decode(self, data: bytes) -> Packet | Rejection:
         if len(data) < HEADER.size + TAG_BYTES:
             return Rejection("too_short", f"{len(data)} bytes")
-        magic, version, kind, flags, session, response, seq, emit_ns, play_ns, count = HEADER.unpack_from(
-            data
-        )
+        magic, version, kind, flags, session, response, seq, emit_ns, play_ns, count = HEADER.unpack_from(data)
         if magic != MAGIC:
             return Rejection("bad_magic", repr(magic))
         if version != PROTOCOL_VERSION:

@@ -56,9 +56,7 @@ class AudioFrame:
         return np.frombuffer(self.pcm, dtype="<i2").astype(np.float32) / 32768.0
 
     def encode(self) -> bytes:
-        return (
-            HEADER.pack(MAGIC, VERSION, self.format, self.sample_rate, self.response_id, self.seq) + self.pcm
-        )
+        return HEADER.pack(MAGIC, VERSION, self.format, self.sample_rate, self.response_id, self.seq) + self.pcm
 
     @classmethod
     def from_samples(cls, samples: np.ndarray, sample_rate: int, response_id: int, seq: int) -> AudioFrame:

@@ -31,9 +31,7 @@ class Hello(Message):
     type: Literal["hello"] = "hello"
     token: str | None = None
     client: str = Field("unknown", max_length=100, description="Client name/version, for logs")
-    capabilities: tuple[str, ...] = Field(
-        (), description="e.g. 'playback_progress', 'echo_cancellation', 'text_input'"
-    )
+    capabilities: tuple[str, ...] = Field((), description="e.g. 'playback_progress', 'echo_cancellation', 'text_input'")
     input_audio: AudioSpec = AudioSpec()
 
 

@@ -71,9 +71,7 @@ class CoSpeechClosed(ResponseScoped):
     reason: str = ""
 
 
-FromRosco = Annotated[
-    CoSpeechOpened | MotionCommitted | CoSpeechClosed | ErrorMessage, Field(discriminator="type")
-]
+FromRosco = Annotated[CoSpeechOpened | MotionCommitted | CoSpeechClosed | ErrorMessage, Field(discriminator="type")]
 
 TO_ROSCO = TypeAdapter(ToRosco)
 FROM_ROSCO = TypeAdapter(FromRosco)

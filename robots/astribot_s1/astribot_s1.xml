@@ -101,15 +101,15 @@
     <light name="key" pos="-1.5 -1 3" dir="0.45 0.3 -1" directional="true" diffuse="0.6 0.6 0.6"/>
     <geom name="floor" type="plane" size="0 0 0.05" material="groundplane"/>
     <!-- Offscreen-render cameras: "front" faces the robot (which looks along world -x), "side" sees its left. -->
-    <camera name="front" pos="-2.5 0 1.05" xyaxes="0 -1 0 0.12 0 1" fovy="45"/>
-    <camera name="side" pos="0 -2.5 1.05" xyaxes="1 0 0 0 0.12 1" fovy="45"/>
+    <camera name="front" pos="-2.7 0 1.0" xyaxes="0 -1 0 0.08 0 1" fovy="45"/>
+    <camera name="side" pos="0 -2.7 1.0" xyaxes="1 0 0 0 0.08 1" fovy="45"/>
 
     <body name="chassis_base" pos="0 0 0.097" euler="0 0 3.14159">
       <inertial pos="-0.0076187 -0.0020711 0.013725" quat="0.019455 0.708067 -0.0183173 0.70564" mass="6.7123"
                 diaginertia="0.148701 0.08243 0.079229"/>
       <site name="astribot_chassis_imu_site"/>
-      <geom class="shell" type="cylinder" size="0.31 0.075" pos="0 0 0.02"/>
-      <geom class="mech" type="cylinder" size="0.315 0.012" pos="0 0 -0.05"/>
+      <geom class="shell" type="cylinder" size="0.315 0.075" pos="0 0 0.02"/>
+      <geom class="mech" type="cylinder" size="0.32 0.012" pos="0 0 -0.05"/>
       <geom class="mech" type="cylinder" size="0.2 0.004" pos="0 0 0.096"/>
       <geom class="glow" type="box" size="0.01 0.12 0.008" pos="0.302 0 0.03"/>
       <!-- Encloses the shell and the four wheels. -->
@@ -119,22 +119,22 @@
       <body name="wheel_RF_Link" pos="0.216347 -0.216347 -0.015" quat="0.270599 0.65328 -0.2706 0.653282">
         <inertial pos="2.7624e-07 -1.7583e-07 0.014539" quat="0.270598 0.653281 -0.270598 0.653281"
                   mass="0.56418" diaginertia="0.0015639 0.000831884 0.000831876"/>
-        <geom class="mech" type="cylinder" size="0.08 0.022" pos="0 0 0.0145"/>
+        <geom class="mech" type="cylinder" size="0.07 0.02"/>
       </body>
       <body name="wheel_LF_Link" pos="0.216347 0.216347 -0.015" quat="0.270599 -0.65328 -0.2706 -0.653282">
         <inertial pos="2.7617e-07 -1.7589e-07 0.014539" quat="0.270598 0.653281 -0.270598 0.653281"
                   mass="0.56418" diaginertia="0.0015639 0.000831884 0.000831876"/>
-        <geom class="mech" type="cylinder" size="0.08 0.022" pos="0 0 0.0145"/>
+        <geom class="mech" type="cylinder" size="0.07 0.02"/>
       </body>
       <body name="wheel_RR_Link" pos="-0.216347 -0.211347 -0.015" quat="0.65328 0.270597 -0.653283 0.270598">
         <inertial pos="-2.7619e-07 1.7583e-07 0.014539" quat="0.270598 0.653281 -0.270598 0.653281"
                   mass="0.56418" diaginertia="0.0015639 0.000831884 0.000831876"/>
-        <geom class="mech" type="cylinder" size="0.08 0.022" pos="0 0 0.0145"/>
+        <geom class="mech" type="cylinder" size="0.07 0.02"/>
       </body>
       <body name="wheel_LR_Link" pos="-0.216347 0.211347 -0.015" quat="0.65328 -0.270597 -0.653283 -0.270598">
         <inertial pos="0.0019998 -0.0070713 0.014539" quat="0.653281 0.270598 -0.653281 0.270598"
                   mass="0.56418" diaginertia="0.0015639 0.000831884 0.000831876"/>
-        <geom class="mech" type="cylinder" size="0.08 0.022" pos="0 0 0.0145"/>
+        <geom class="mech" type="cylinder" size="0.07 0.02"/>
       </body>
 
       <!-- Torso column: ankle (joint 1), knee (joint 2), hip (joint 3) pitch; waist yaw (joint 4). -->
@@ -170,17 +170,17 @@
               <geom class="mech" type="capsule" size="0.08" fromto="0 0 0.03 0 0 0.17"/>
               <geom class="shell" type="ellipsoid" size="0.095 0.11 0.105" pos="0 0 0.27"/>
               <geom class="glow" type="box" size="0.004 0.05 0.006" pos="0.094 0 0.3"/>
-              <geom class="shell" type="capsule" size="0.045" fromto="0 -0.09 0.375 0 0.09 0.375"/>
+              <geom class="shell" type="capsule" size="0.045" fromto="0 -0.085 0.375 0 0.085 0.375"/>
               <geom name="col_abdomen" class="collision" size="0.09" fromto="0 0 0.04 0 0 0.17"/>
               <geom name="col_chest" class="collision" type="box" size="0.1 0.115 0.11" pos="0 0 0.27"/>
-              <geom name="col_shoulder_bar" class="collision" size="0.05" fromto="0 -0.09 0.375 0 0.09 0.375"/>
+              <geom name="col_shoulder_bar" class="collision" size="0.05" fromto="0 -0.085 0.375 0 0.085 0.375"/>
 
               <body name="astribot_head_link_1" pos="0 0 0.46765">
                 <inertial pos="3.191e-05 -0.00038566 -0.0257991" quat="0.710346 -0.0335656 0.0294335 0.702436"
                           mass="0.139106" diaginertia="4.79716e-05 4.56699e-05 3.77084e-05"/>
                 <joint name="astribot_head_joint_1" class="head" range="-1.57 1.57"/>
-                <geom class="mech" type="capsule" size="0.03" fromto="0 0 -0.06 0 0 0.02"/>
-                <geom name="col_neck" class="collision" size="0.04" fromto="0 0 -0.06 0 0 0.02"/>
+                <geom class="mech" type="capsule" size="0.03" fromto="0 0 -0.04 0 0 0.02"/>
+                <geom name="col_neck" class="collision" size="0.035" fromto="0 0 -0.04 0 0 0.02"/>
 
                 <!-- Head frame: x forward, y down, z robot-left; the head sits 0.15 m above the pivot. -->
                 <body name="astribot_head_link_2" quat="0.707105 -0.707108 0 0">
@@ -206,8 +206,8 @@
                           diaginertia="0.000323596 0.000323124 7.65561e-05"/>
                 <joint name="astribot_arm_left_joint_1" class="arm_shoulder" range="-3.1 3.1"/>
                 <!-- Shoulder motor between the chest-side mount and the joint. -->
-                <geom class="mech" type="cylinder" size="0.045 0.035" pos="0 0 -0.035"/>
-                <geom name="col_left_shoulder_motor" class="collision" size="0.05" fromto="0 0 -0.07 0 0 0"/>
+                <geom class="mech" type="cylinder" size="0.042 0.025" pos="0 0 -0.025"/>
+                <geom name="col_left_shoulder_motor" class="collision" size="0.045" fromto="0 0 -0.04 0 0 0"/>
                 <body name="astribot_arm_left_link_2" quat="0.707105 0.707108 0 0">
                   <inertial pos="-0.0121217 0.0368181 -0.01357" quat="0.791518 0.59161 0.1486 -0.0376264"
                             mass="0.457087" diaginertia="0.000807391 0.00073487 0.00052421"/>
@@ -225,7 +225,7 @@
                       <inertial pos="7.03915e-06 -0.0168079 -2.59557e-05" quat="0.499707 0.500293 -0.499963 0.500037"
                                 mass="0.0997012" diaginertia="0.000116272 9.25243e-05 6.45973e-05"/>
                       <joint name="astribot_arm_left_joint_4" class="arm_elbow" range="-0.06 2.61"/>
-                      <geom class="mech" type="cylinder" size="0.048 0.04"/>
+                      <geom class="mech" type="cylinder" size="0.045 0.032"/>
                       <geom name="col_left_elbow" class="collision" type="sphere" size="0.055"/>
                       <body name="astribot_arm_left_link_5" quat="0.707105 0.707108 0 0">
                         <inertial pos="-0.000298311 -6.59706e-05 0.195471" quat="0.999978 -0.00282806 0.00595135 0.000919051"
@@ -308,8 +308,8 @@
                 <inertial pos="-3.38727e-10 -8.2617e-10 -0.0532426" quat="0.707107 0 0 0.707107" mass="0.209778"
                           diaginertia="0.000323596 0.000323124 7.65561e-05"/>
                 <joint name="astribot_arm_right_joint_1" class="arm_shoulder" range="-3.1 3.1"/>
-                <geom class="mech" type="cylinder" size="0.045 0.035" pos="0 0 -0.035"/>
-                <geom name="col_right_shoulder_motor" class="collision" size="0.05" fromto="0 0 -0.07 0 0 0"/>
+                <geom class="mech" type="cylinder" size="0.042 0.025" pos="0 0 -0.025"/>
+                <geom name="col_right_shoulder_motor" class="collision" size="0.045" fromto="0 0 -0.04 0 0 0"/>
                 <body name="astribot_arm_right_link_2" quat="0.707105 0.707108 0 0">
                   <inertial pos="-0.0121217 0.0368181 -0.01357" quat="0.791518 0.59161 0.1486 -0.0376264"
                             mass="0.457087" diaginertia="0.000807391 0.00073487 0.00052421"/>
@@ -326,7 +326,7 @@
                       <inertial pos="7.03915e-06 -0.0168079 -2.59557e-05" quat="0.499707 0.500293 -0.499963 0.500037"
                                 mass="0.0997012" diaginertia="0.000116272 9.25243e-05 6.45973e-05"/>
                       <joint name="astribot_arm_right_joint_4" class="arm_elbow" range="-0.06 2.61"/>
-                      <geom class="mech" type="cylinder" size="0.048 0.04"/>
+                      <geom class="mech" type="cylinder" size="0.045 0.032"/>
                       <geom name="col_right_elbow" class="collision" type="sphere" size="0.055"/>
                       <body name="astribot_arm_right_link_5" quat="0.707105 0.707108 0 0">
                         <inertial pos="-0.000298311 -6.59706e-05 0.195471" quat="0.999978 -0.00282806 0.00595135 0.000919051"
@@ -462,6 +462,11 @@
     <exclude body1="astribot_gripper_right_Link_R1" body2="astribot_gripper_right_Link_R2"/>
     <exclude body1="astribot_gripper_right_Link_R1" body2="astribot_gripper_right_Link_R11"/>
     <exclude body1="astribot_gripper_right_Link_R2" body2="astribot_gripper_right_Link_R11"/>
+    <!-- Our hand capsule, unlike upstream's palm pad, reaches the finger roots. -->
+    <exclude body1="astribot_gripper_left_base" body2="astribot_gripper_left_Link_L11"/>
+    <exclude body1="astribot_gripper_left_base" body2="astribot_gripper_left_Link_R11"/>
+    <exclude body1="astribot_gripper_right_base" body2="astribot_gripper_right_Link_L11"/>
+    <exclude body1="astribot_gripper_right_base" body2="astribot_gripper_right_Link_R11"/>
 
     <!-- Neighbours MuJoCo's parent-child filter misses: the chassis is welded to the world (which
          disables that filter), and zero-length bodies (torso_link_3, head_link_1, arm link_2/4/6) put

@@ -35,9 +35,7 @@ def start_launcher(services: list[tuple[str, list[str]]], grace_s: float = 2.0) 
         sys.exit(launch([{", ".join(specs)}], health_timeout_s=20, stop_grace_s={grace_s}))
         """
     )
-    return subprocess.Popen(
-        [sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True
-    )
+    return subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
 
 
 def wait_for_line(proc: subprocess.Popen[str], needle: str, timeout: float = 30.0) -> list[str]:

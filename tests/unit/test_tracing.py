@@ -24,9 +24,7 @@ MS = 1_000_000
 
 
 def ev(name: str, t_ms: float, response_id: int | None = None, **attrs: object) -> TraceEvent:
-    return TraceEvent(
-        name=name, t_ns=int(t_ms * MS), service="t", session_id=SID, response_id=response_id, attrs=attrs
-    )
+    return TraceEvent(name=name, t_ns=int(t_ms * MS), service="t", session_id=SID, response_id=response_id, attrs=attrs)
 
 
 def window(label: str) -> Window:

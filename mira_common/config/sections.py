@@ -1,28 +1,15 @@
-"""Typed configuration for every MIRA service.
-
-Values come from, lowest to highest precedence: the defaults below (the paper's values), the YAML files
-in `configs/` (`default.yaml`, then `cues.yaml`), extra YAML files named in `MIRA_CONFIG`
-(os.pathsep-separated), `MIRA_<SECTION>__<FIELD>` environment variables, and keyword overrides.
-"""
+"""Configuration sections shared by several services (the paper's constants live here)."""
 
 from __future__ import annotations
 
 import ipaddress
-import os
-from collections.abc import Iterable, Mapping
 from enum import StrEnum
-from functools import lru_cache
 from pathlib import Path
-from typing import Any, Self
+from typing import Self
 
-import yaml
 from pydantic import BaseModel, ConfigDict, Field, SecretStr, field_validator, model_validator
-from pydantic_settings import BaseSettings, PydanticBaseSettingsSource, SettingsConfigDict
 
-from mira_common.paths import configs_dir
-
-BASE_CONFIG_FILES = ("default.yaml", "cues.yaml")
-DEV_UDP_KEY = "mira-dev-key-change-me"
+DEV_UDP_KEY = "mira-dev-key-change-me"  # documented, loopback-only development key
 
 
 class Section(BaseModel):
@@ -180,95 +167,3 @@ class TracingConfig(Section):
 class LauncherConfig(Section):
     health_timeout_s: float = Field(60.0, gt=0, description="How long `mira up` waits for each /healthz")
     stop_grace_s: float = Field(4.0, gt=0, description="SIGTERM-to-SIGKILL grace (total stop stays < 5 s)")
-
-
-class YamlFilesSource(PydanticBaseSettingsSource):
-    """Settings from a list of YAML files, deep-merged in order (later files win)."""
-
-    def __init__(self, settings_cls: type[BaseSettings], files: Iterable[Path]) -> None:
-        super().__init__(settings_cls)
-        self._data: dict[str, Any] = {}
-        for path in files:
-            loaded = yaml.safe_load(path.read_text()) or {}
-            if not isinstance(loaded, dict):
-                raise ValueError(f"{path}: top level must be a mapping, got {type(loaded).__name__}")
-            self._data = deep_merge(self._data, loaded)
-
-    def get_field_value(self, field: Any, field_name: str) -> tuple[Any, str, bool]:
-        return self._data.get(field_name), field_name, False
-
-    def __call__(self) -> dict[str, Any]:
-        return dict(self._data)
-
-
-class MiraConfig(BaseSettings):
-    """The whole deployment's configuration; every service reads its own section."""
-
-    model_config = SettingsConfigDict(
-        env_prefix="MIRA_", env_nested_delimiter="__", extra="forbid", frozen=True
-    )
-
-    audio: AudioConfig = AudioConfig()
-    motion: MotionConfig = MotionConfig()
-    rhpc: RhpcConfig = RhpcConfig()
-    interruption: InterruptionConfig = InterruptionConfig()
-    cues: CuesConfig = CuesConfig()
-    services: ServicesConfig = ServicesConfig()
-    udp: UdpConfig = UdpConfig()
-    tracing: TracingConfig = TracingConfig()
-    launcher: LauncherConfig = LauncherConfig()
-
-    @model_validator(mode="after")
-    def _no_dev_key_off_loopback(self) -> Self:
-        exposed = [name for name, ep in self.services.endpoints().items() if not ep.is_loopback]
-        if exposed and self.udp.key.get_secret_value() == DEV_UDP_KEY:
-            raise ValueError(
-                f"services {exposed} bind beyond loopback but udp.key is the development key; "
-                "set MIRA_UDP__KEY to a deployment secret"
-            )
-        return self
-
-    @classmethod
-    def settings_customise_sources(
-        cls,
-        settings_cls: type[BaseSettings],
-        init_settings: PydanticBaseSettingsSource,
-        env_settings: PydanticBaseSettingsSource,
-        dotenv_settings: PydanticBaseSettingsSource,
-        file_secret_settings: PydanticBaseSettingsSource,
-    ) -> tuple[PydanticBaseSettingsSource, ...]:
-        return init_settings, env_settings, YamlFilesSource(settings_cls, config_files())
-
-
-def deep_merge(base: Mapping[str, Any], overlay: Mapping[str, Any]) -> dict[str, Any]:
-    merged = dict(base)
-    for key, value in overlay.items():
-        if isinstance(value, Mapping) and isinstance(merged.get(key), Mapping):
-            merged[key] = deep_merge(merged[key], value)
-        else:
-            merged[key] = value
-    return merged
-
-
-def config_files() -> list[Path]:
-    """The YAML files that make up the configuration, in precedence order."""
-    files = [configs_dir() / name for name in BASE_CONFIG_FILES]
-    files = [path for path in files if path.exists()]
-    extra = os.environ.get("MIRA_CONFIG", "")
-    for entry in filter(None, extra.split(os.pathsep)):
-        path = Path(entry)
-        if not path.exists():
-            raise FileNotFoundError(f"MIRA_CONFIG names {path}, which does not exist")
-        files.append(path)
-    return files
-
-
-def load_config(**overrides: Any) -> MiraConfig:
-    """Load the configuration afresh (YAML files + environment + `overrides`)."""
-    return MiraConfig(**overrides)
-
-
-@lru_cache(maxsize=1)
-def get_config() -> MiraConfig:
-    """The process-wide configuration, loaded once."""
-    return load_config()

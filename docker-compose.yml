@@ -1,0 +1,22 @@
+# The simulated MIRA deployment: one image, one process per container, the same configs and ports
+# as `mira up`. Host networking keeps every service on 127.0.0.1 exactly as configs/default.yaml says.
+# A service is listed here once it is built (tests/integration/test_deployment.py checks this).
+x-mira: &mira
+  image: mira:latest
+  build: .
+  network_mode: host
+  restart: "no"
+  volumes:
+    - ./configs:/app/configs:ro
+    - ./runs:/app/runs
+  environment:
+    MIRA_UDP__KEY: ${MIRA_UDP__KEY:-mira-dev-key-change-me}
+
+services:
+  sim:
+    <<: *mira
+    command: ["sim"]
+    healthcheck:
+      test: ["CMD", "python", "-c", "import urllib.request as u; u.urlopen('http://127.0.0.1:8740/healthz')"]
+      interval: 2s
+      retries: 30

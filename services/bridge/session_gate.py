@@ -1,0 +1,134 @@
+"""Which motion datagrams may reach the robot: only those of the one open (session, σ), in order.
+
+σ increases within a session, so each session keeps a floor: the highest σ that was ended or
+aborted. Anything at or below the floor is stale forever, whatever order control messages and
+datagrams arrive in (an abort that overtakes its open still wins). Memory stays bounded: floors are
+kept for the most recent `max_sessions` sessions.
+"""
+
+from __future__ import annotations
+
+from collections import Counter, OrderedDict
+from dataclasses import dataclass
+
+from mira_common.protocol.bridge import MotionKind
+from mira_common.rejection import Rejection
+from mira_common.udp import Packet, PacketKind
+
+SessionKey = bytes  # 16-byte session id
+
+# Kinds a motion producer (ROSCO, behavior) may send; control kinds come from CORTEX over the WebSocket.
+PRODUCER_KINDS = frozenset({PacketKind.FRAME, PacketKind.END, PacketKind.HEARTBEAT})
+
+
+@dataclass
+class ActiveResponse:
+    session_id: SessionKey
+    response_id: int
+    kind: MotionKind
+    paused: bool = False
+    last_seq: int = -1
+    stream_ended: bool = False
+
+
+@dataclass(frozen=True)
+class ControlResult:
+    ok: bool
+    reason: str = ""
+    closed: ActiveResponse | None = None  # the response this command ended, if any
+
+
+class SessionGate:
+    def __init__(self, max_sessions: int = 1024) -> None:
+        self.active: ActiveResponse | None = None
+        self._floors: OrderedDict[SessionKey, int] = OrderedDict()
+        self.max_sessions = max_sessions
+        self.rejected: Counter[str] = Counter()
+        self.accepted = 0
+
+    # --- control (from CORTEX) ---------------------------------------------------------------
+
+    def open(self, session_id: SessionKey, response_id: int, kind: MotionKind) -> ControlResult:
+        if response_id <= self.floor(session_id):
+            return ControlResult(False, f"response {response_id} is already closed (stale open)")
+        closed = self._close_active() if self.active is not None else None
+        self.active = ActiveResponse(session_id, response_id, kind)
+        return ControlResult(True, closed=closed)
+
+    def end(self, session_id: SessionKey, response_id: int) -> ControlResult:
+        return self._close(session_id, response_id)
+
+    def abort(self, session_id: SessionKey, response_id: int) -> ControlResult:
+        """Invalidate σ now; also works before its open arrives, so a late open is refused."""
+        return self._close(session_id, response_id, allow_unknown=True)
+
+    def pause(self, session_id: SessionKey, response_id: int, paused: bool) -> ControlResult:
+        if not self.is_active(session_id, response_id):
+            return ControlResult(False, "not the active response")
+        assert self.active is not None
+        self.active.paused = paused
+        return ControlResult(True)
+
+    def _close(self, session_id: SessionKey, response_id: int, allow_unknown: bool = False) -> ControlResult:
+        if self.is_active(session_id, response_id):
+            return ControlResult(True, closed=self._close_active())
+        if response_id <= self.floor(session_id):
+            return ControlResult(True, "already closed")
+        if allow_unknown:
+            self._raise_floor(session_id, response_id)
+            return ControlResult(True, "not open yet; invalidated in advance")
+        return ControlResult(False, "not the active response")
+
+    def _close_active(self) -> ActiveResponse:
+        assert self.active is not None
+        closed, self.active = self.active, None
+        self._raise_floor(closed.session_id, closed.response_id)
+        return closed
+
+    def _raise_floor(self, session_id: SessionKey, response_id: int) -> None:
+        self._floors[session_id] = max(response_id, self._floors.get(session_id, -1))
+        self._floors.move_to_end(session_id)
+        while len(self._floors) > self.max_sessions:
+            self._floors.popitem(last=False)
+
+    # --- datagrams (from motion producers) ---------------------------------------------------
+
+    def floor(self, session_id: SessionKey) -> int:
+        return self._floors.get(session_id, -1)
+
+    def is_active(self, session_id: SessionKey, response_id: int) -> bool:
+        return (
+            self.active is not None
+            and self.active.session_id == session_id
+            and self.active.response_id == response_id
+        )
+
+    def admit(self, packet: Packet) -> Packet | Rejection:
+        verdict = self._verdict(packet)
+        if isinstance(verdict, Rejection):
+            self.rejected[verdict.reason] += 1
+        else:
+            self.accepted += 1
+        return verdict
+
+    def _verdict(self, packet: Packet) -> Packet | Rejection:
+        if packet.kind not in PRODUCER_KINDS:
+            return Rejection("unexpected_kind", f"{packet.kind.name} is not a producer datagram")
+        if packet.response_id <= self.floor(packet.session_id):
+            return Rejection("stale_response", f"response {packet.response_id} is closed")
+        if not self.is_active(packet.session_id, packet.response_id):
+            return Rejection("not_active", f"response {packet.response_id} is not open")
+        active = self.active
+        assert active is not None
+        if packet.seq == active.last_seq:
+            return Rejection("duplicate", f"seq {packet.seq}")
+        if packet.seq < active.last_seq:
+            return Rejection("out_of_order", f"seq {packet.seq} after {active.last_seq}")
+        if active.stream_ended and packet.kind is PacketKind.FRAME:
+            return Rejection("after_end", "the producer ended this stream")
+        if active.paused and packet.kind is PacketKind.FRAME:
+            return Rejection("paused", "response is paused")
+        active.last_seq = packet.seq
+        if packet.kind is PacketKind.END:
+            active.stream_ended = True
+        return packet

@@ -1,0 +1,209 @@
+"""The simulated S1 joint-position controller's decisions: commands in, one joint target per tick out.
+
+Pure and synchronous; the caller passes the time (seconds on the host monotonic clock, or a virtual
+clock in tests). Policy:
+
+- Stream frames are knots with intended play times. Each tick follows a quintic segment planned from
+  the controller's actual state to the next knot, ending with a Catmull-Rom velocity when the knot
+  after it is known and at rest otherwise: it never extrapolates past the last known frame, and
+  replanning from the actual state keeps velocity continuous at frame boundaries.
+- `move_to(q, at)` is a minimum-jerk segment to rest at `q`; `hold`/`abort` decelerate to rest within
+  `hold_decel_s` and drop every queued frame.
+- Every tick's step is clamped to the joint velocity limits (times `step_limit_scale`) and the result
+  to the joint limits: the last line of defence whatever arrives.
+- Frames of an aborted or ended response, and non-increasing sequence numbers, are dropped and counted.
+"""
+
+from __future__ import annotations
+
+import bisect
+from collections import Counter
+from dataclasses import dataclass, field
+from enum import StrEnum
+
+import numpy as np
+
+from mira_common.config import SimConfig
+from mira_common.robot import RobotDescription
+from mira_common.udp import NO_PLAY_TIME, Packet, PacketKind
+from services.sim.trajectory import JointState, Quintic, stopping_segment
+
+REST_SPEED = 1e-6  # rad/s: below this the controller is at rest and needs no stopping segment
+
+
+class Mode(StrEnum):
+    HOLD = "hold"
+    STREAM = "stream"
+    MOVE_TO = "move_to"
+
+
+@dataclass(frozen=True, order=True)
+class Knot:
+    t: float
+    q: np.ndarray = field(compare=False)
+
+
+@dataclass
+class TickResult:
+    q: np.ndarray
+    step_limited: bool
+    max_step_ratio: float  # largest |Δq| / per-tick limit over joints (<= 1 by construction)
+
+
+class ControllerCore:
+    def __init__(
+        self,
+        robot: RobotDescription,
+        config: SimConfig,
+        control_rate_hz: float,
+        source_rate_hz: float,
+        now: float,
+        q0: np.ndarray | None = None,
+    ) -> None:
+        self.robot = robot
+        self.config = config
+        self.dt = 1.0 / control_rate_hz
+        self.source_dt = 1.0 / source_rate_hz
+        self.step_limit = robot.velocity_limit * self.dt * config.step_limit_scale
+        start = robot.home if q0 is None else robot.clip(np.asarray(q0, dtype=np.float64))
+        self.state = JointState.at_rest(start)
+        self.mode = Mode.HOLD
+        self.segment: Quintic | None = None
+        self.knots: list[Knot] = []
+        self.last_knot: Knot | None = None
+        self.active: tuple[bytes, int] | None = None
+        self.closed: set[tuple[bytes, int]] = set()
+        self.last_seq: dict[tuple[bytes, int], int] = {}
+        self.counters: Counter[str] = Counter()
+        self._replan = False
+        self._last_tick = now
+
+    # --- inputs --------------------------------------------------------------------------------
+
+    def on_packet(self, packet: Packet, now: float) -> None:
+        """Apply one authenticated command from the bridge."""
+        key = (packet.session_id, packet.response_id)
+        if packet.kind in (PacketKind.HEARTBEAT, PacketKind.STATE):
+            self.counters[f"{packet.kind.name.lower()}_received"] += 1
+            return
+        if key in self.closed and packet.kind in (PacketKind.FRAME, PacketKind.MOVE_TO):
+            self.counters["stale_dropped"] += 1
+            return
+        if packet.seq <= self.last_seq.get(key, -1):
+            self.counters["out_of_order_dropped"] += 1
+            return
+        self.last_seq[key] = packet.seq
+        if packet.kind is PacketKind.FRAME:
+            self._on_frame(key, packet, now)
+        elif packet.kind is PacketKind.MOVE_TO:
+            self._on_move_to(key, packet, now)
+        elif packet.kind is PacketKind.HOLD:
+            self.hold(now)
+        elif packet.kind is PacketKind.ABORT:
+            self.closed.add(key)
+            self.hold(now)
+        elif packet.kind is PacketKind.END:
+            self.closed.add(key)  # play out what is queued; nothing new of this response is accepted
+        self.counters[f"{packet.kind.name.lower()}_accepted"] += 1
+
+    def _take_over(self, key: tuple[bytes, int]) -> None:
+        if self.active != key:
+            self.knots.clear()
+            self.last_knot = None
+            self.active = key
+
+    def _on_frame(self, key: tuple[bytes, int], packet: Packet, now: float) -> None:
+        self._take_over(key)
+        t = packet.play_ns / 1e9 if packet.play_ns != NO_PLAY_TIME else now + self.source_dt
+        if t <= now:
+            self.counters["late_frames"] += 1
+        if len(self.knots) >= self.config.max_queued_frames:
+            self.counters["queue_full_dropped"] += 1
+            return
+        bisect.insort(self.knots, Knot(t, self.robot.clip(packet.joints.astype(np.float64))))
+        if self.mode is not Mode.MOVE_TO:
+            self._replan = True
+
+    def _on_move_to(self, key: tuple[bytes, int], packet: Packet, now: float) -> None:
+        self._take_over(key)
+        arrive = packet.play_ns / 1e9 if packet.play_ns != NO_PLAY_TIME else now
+        self.move_to(packet.joints.astype(np.float64), max(arrive - now, self.config.min_move_s), now)
+
+    def move_to(self, q: np.ndarray, duration: float, now: float) -> None:
+        target = JointState.at_rest(self.robot.clip(q))
+        self.segment = Quintic.between(self.state, target, now, now + max(duration, self.dt))
+        self.mode = Mode.MOVE_TO
+        self._replan = False
+
+    def hold(self, now: float) -> None:
+        self.knots.clear()
+        self.last_knot = None
+        self.mode = Mode.HOLD
+        self.segment = self._stop(now)
+        self._replan = False
+
+    # --- the tick ------------------------------------------------------------------------------
+
+    def tick(self, now: float) -> TickResult:
+        if self.segment is None or self.segment.done(now) or self._replan:
+            self._plan(now)
+        desired = self.segment.state(now) if self.segment is not None else self.state
+        previous = self.state.q
+        step = desired.q - previous
+        limited = bool(np.any(np.abs(step) > self.step_limit))
+        if limited:
+            step = np.clip(step, -self.step_limit, self.step_limit)
+            self.counters["step_limited_ticks"] += 1
+        q = self.robot.clip(previous + step)
+        if limited:
+            # The plan was not followed: continue from what was actually commanded.
+            self.state = JointState(q, (q - previous) / self.dt, np.zeros_like(q))
+            self._replan = True
+        else:
+            self.state = JointState(q, desired.v, desired.a)
+        self._last_tick = now
+        ratio = float(np.max(np.abs(q - previous) / self.step_limit))
+        return TickResult(q, limited, ratio)
+
+    def _plan(self, now: float) -> None:
+        self._replan = False
+        if self.mode is Mode.MOVE_TO and self.segment is not None and not self.segment.done(now):
+            return
+        self._drop_passed_knots(now)
+        if not self.knots:
+            self.mode = Mode.HOLD
+            self.segment = self._stop(now)
+            return
+        self.mode = Mode.STREAM
+        target = self.knots[0]
+        arrive = target.t if target.t > now + self.dt / 2 else now + self.source_dt
+        self.segment = Quintic.between(
+            self.state,
+            JointState(target.q, self._knot_velocity(0, now), np.zeros_like(target.q)),
+            now,
+            arrive,
+        )
+
+    def _drop_passed_knots(self, now: float) -> None:
+        while self.knots and self.knots[0].t <= now + self.dt / 2:
+            if len(self.knots) == 1 and self.knots[0] is not self.last_knot and self._not_reached(self.knots[0]):
+                return  # a late frame with nothing after it: still go there (over one source period)
+            self.last_knot = self.knots.pop(0)
+
+    def _not_reached(self, knot: Knot) -> bool:
+        return bool(np.max(np.abs(knot.q - self.state.q)) > 1e-9)
+
+    def _knot_velocity(self, index: int, now: float) -> np.ndarray:
+        """Catmull-Rom tangent at knots[index] when its successor is known; at rest otherwise."""
+        if index + 1 >= len(self.knots):
+            return np.zeros_like(self.state.q)
+        before = self.last_knot if self.last_knot is not None else Knot(now, self.state.q)
+        after = self.knots[index + 1]
+        span = after.t - before.t
+        return (after.q - before.q) / span if span > 0 else np.zeros_like(self.state.q)
+
+    def _stop(self, now: float) -> Quintic | None:
+        if float(np.max(np.abs(self.state.v))) < REST_SPEED:
+            self.state = JointState.at_rest(self.state.q)
+            return None
+        return stopping_segment(self.state, now, self.config.hold_decel_s, self.robot.lower, self.robot.upper)

@@ -1,0 +1,38 @@
+"""docker-compose.yml describes the same deployment as `mira up`: the built services, same ports."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+
+import pytest
+import yaml
+
+from mira_common.config import load_config
+from mira_common.launcher import available_services
+from mira_common.paths import repo_root
+
+
+def compose() -> dict:
+    return yaml.safe_load((repo_root() / "docker-compose.yml").read_text())
+
+
+def test_compose_lists_every_built_service_with_its_command_and_health_port() -> None:
+    services = compose()["services"]
+    assert list(services) == available_services()
+    endpoints = load_config().services.endpoints()
+    for name, service in services.items():
+        assert service["command"] == [name]
+        assert service["network_mode"] == "host"
+        assert f"127.0.0.1:{endpoints[name].port}/healthz" in " ".join(service["healthcheck"]["test"])
+
+
+@pytest.mark.skipif(shutil.which("docker-compose") is None, reason="docker-compose is not installed")
+def test_docker_compose_validates_the_file() -> None:
+    result = subprocess.run(
+        ["docker-compose", "-f", str(repo_root() / "docker-compose.yml"), "config", "-q"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert result.returncode == 0, result.stderr

@@ -1,0 +1,126 @@
+"""The bridge's session gate: only the open (session, σ) moves the robot; closed σ stay closed."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from mira_common.protocol.bridge import MotionKind
+from mira_common.rejection import Rejection
+from mira_common.udp import Packet, PacketKind
+from services.bridge.session_gate import SessionGate
+
+S1, S2 = bytes(16), bytes(range(16))
+Q = np.zeros(32, dtype=np.float32)
+
+
+def frame(response: int, seq: int, session: bytes = S1, kind: PacketKind = PacketKind.FRAME) -> Packet:
+    joints = Q if kind is PacketKind.FRAME else np.zeros(0)
+    return Packet(kind, session, response, seq, 0, -1, joints)
+
+
+def reason(result: Packet | Rejection) -> str:
+    return result.reason if isinstance(result, Rejection) else "accepted"
+
+
+def test_only_the_open_response_is_admitted_in_order() -> None:
+    gate = SessionGate()
+    assert reason(gate.admit(frame(1, 0))) == "not_active"
+    assert gate.open(S1, 1, MotionKind.SPEAK).ok
+    assert reason(gate.admit(frame(1, 0))) == "accepted"
+    assert reason(gate.admit(frame(1, 0))) == "duplicate"
+    assert reason(gate.admit(frame(1, 2))) == "accepted"
+    assert reason(gate.admit(frame(1, 1))) == "out_of_order"
+    assert reason(gate.admit(frame(2, 3))) == "not_active"
+    assert reason(gate.admit(frame(1, 4, session=S2))) == "not_active"
+    assert reason(gate.admit(frame(1, 5, kind=PacketKind.MOVE_TO))) == "unexpected_kind"
+    assert gate.accepted == 2
+    assert sum(gate.rejected.values()) == 6
+
+
+def test_abort_invalidates_at_once_and_forever() -> None:
+    gate = SessionGate()
+    gate.open(S1, 3, MotionKind.SPEAK)
+    result = gate.abort(S1, 3)
+    assert result.ok and result.closed is not None and result.closed.response_id == 3
+    for seq in range(100):
+        assert reason(gate.admit(frame(3, 10 + seq))) == "stale_response"
+    assert gate.rejected["stale_response"] == 100
+    assert not gate.open(S1, 3, MotionKind.SPEAK).ok  # a closed σ cannot be reopened
+    assert not gate.open(S1, 2, MotionKind.SPEAK).ok  # nor an older one
+
+
+def test_abort_that_overtakes_its_open_still_wins() -> None:
+    gate = SessionGate()
+    assert gate.abort(S1, 5).ok
+    assert not gate.open(S1, 5, MotionKind.BEHAVIOR).ok
+    assert reason(gate.admit(frame(5, 0))) == "stale_response"
+    assert gate.open(S1, 6, MotionKind.BEHAVIOR).ok
+
+
+def test_opening_a_new_response_ends_the_previous_one() -> None:
+    gate = SessionGate()
+    gate.open(S1, 1, MotionKind.SPEAK)
+    result = gate.open(S1, 2, MotionKind.BEHAVIOR)
+    assert result.closed is not None and result.closed.response_id == 1
+    assert reason(gate.admit(frame(1, 9))) == "stale_response"
+    assert reason(gate.admit(frame(2, 0))) == "accepted"
+
+
+def test_pause_resume_and_end_of_stream() -> None:
+    gate = SessionGate()
+    gate.open(S1, 1, MotionKind.SPEAK)
+    assert gate.pause(S1, 1, paused=True).ok
+    assert reason(gate.admit(frame(1, 0))) == "paused"
+    assert gate.pause(S1, 1, paused=False).ok
+    assert reason(gate.admit(frame(1, 1))) == "accepted"
+    assert reason(gate.admit(frame(1, 2, kind=PacketKind.END))) == "accepted"
+    assert reason(gate.admit(frame(1, 3))) == "after_end"
+    assert not gate.pause(S1, 9, paused=True).ok
+    assert gate.end(S1, 1).ok and gate.active is None
+
+
+def test_floors_are_bounded() -> None:
+    gate = SessionGate(max_sessions=4)
+    for i in range(10):
+        gate.abort(bytes([i]) * 16, 1)
+    assert len(gate._floors) == 4
+
+
+@given(
+    st.lists(
+        st.tuples(
+            st.sampled_from(["open", "end", "abort", "pause", "resume", "frame"]),
+            st.integers(1, 4),
+            st.integers(0, 6),
+        ),
+        max_size=60,
+    )
+)
+def test_no_frame_of_a_closed_response_is_ever_admitted(ops: list[tuple[str, int, int]]) -> None:
+    gate = SessionGate()
+    closed: set[int] = set()
+    for op, response, seq in ops:
+        if op == "open":
+            result = gate.open(S1, response, MotionKind.SPEAK)
+            if result.closed is not None:
+                closed.add(result.closed.response_id)
+        elif op in ("end", "abort") and getattr(gate, op)(S1, response).ok:
+            closed.add(response)
+        elif op in ("pause", "resume"):
+            gate.pause(S1, response, paused=op == "pause")
+        else:
+            verdict = gate.admit(frame(response, seq))
+            if not isinstance(verdict, Rejection):
+                assert response > max(closed, default=0), "admitted a frame of a closed (or older) response"
+                assert gate.active is not None and gate.active.response_id == response
+    assert gate.accepted + sum(gate.rejected.values()) == sum(op == "frame" for op, _, _ in ops)
+
+
+@pytest.mark.parametrize("kind", [MotionKind.SPEAK, MotionKind.BEHAVIOR])
+def test_active_response_records_its_kind(kind: MotionKind) -> None:
+    gate = SessionGate()
+    gate.open(S2, 1, kind)
+    assert gate.active is not None and gate.active.kind is kind

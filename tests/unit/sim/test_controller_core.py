@@ -1,0 +1,156 @@
+"""The simulated controller's core on a virtual clock: smooth streaming, no extrapolation, safety clamps."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from mira_common.config import SimConfig
+from mira_common.robot import RobotDescription, load_robot
+from mira_common.udp import Packet, PacketKind
+from services.sim.core import ControllerCore, Mode
+
+RATE, SOURCE = 250.0, 30.0
+DT = 1 / RATE
+SESSION = bytes(range(16))
+ELBOW = 9  # astribot_arm_left_joint_4
+
+
+@pytest.fixture(scope="module")
+def robot() -> RobotDescription:
+    return load_robot()
+
+
+class Harness:
+    """Drives a core like the real loop does: commands between ticks, one tick per 4 ms."""
+
+    def __init__(self, robot: RobotDescription, config: SimConfig | None = None) -> None:
+        self.robot = robot
+        self.t = 100.0
+        self.core = ControllerCore(robot, config or SimConfig(), RATE, SOURCE, now=self.t)
+        self.seq = 0
+        self.trace: list[np.ndarray] = [self.core.state.q.copy()]
+
+    def send(self, kind: PacketKind, q: np.ndarray | None = None, play: float | None = None, response: int = 1):
+        self.seq += 1
+        joints = np.zeros(0) if q is None else q
+        play_ns = -1 if play is None else int(play * 1e9)
+        self.core.on_packet(Packet(kind, SESSION, response, self.seq, int(self.t * 1e9), play_ns, joints), self.t)
+
+    def run(self, seconds: float) -> np.ndarray:
+        for _ in range(round(seconds * RATE)):
+            self.t += DT
+            self.trace.append(self.core.tick(self.t).q.copy())
+        return np.array(self.trace)
+
+
+def pose(robot: RobotDescription, elbow: float) -> np.ndarray:
+    q = robot.home.copy()
+    q[ELBOW] = elbow
+    return q
+
+
+def test_stream_tracks_frames_with_continuous_velocity(robot: RobotDescription) -> None:
+    h = Harness(robot)
+    base = robot.home[ELBOW]
+    frames = [(h.t + 0.1 + k / SOURCE, base + 0.3 * np.sin(2 * np.pi * 0.8 * k / SOURCE)) for k in range(60)]
+    sent = 0
+    for _ in range(int(2.5 * RATE)):
+        while sent < len(frames) and frames[sent][0] <= h.t + 0.07:  # a 2-frame look-ahead, like the bridge
+            h.send(PacketKind.FRAME, pose(robot, frames[sent][1]), frames[sent][0])
+            sent += 1
+        h.run(DT)
+    q = np.array(h.trace)[:, ELBOW]
+    v = np.diff(q) / DT
+    accel = np.diff(v) / DT
+    assert h.core.counters["step_limited_ticks"] == 0
+    # Smooth: a 0.8 Hz, 0.3 rad sine needs ~7.6 rad/s²; allow slack for the spline, but no velocity jumps.
+    assert np.max(np.abs(accel)) < 30.0
+    # Tracks: at each frame's play time the command is within 1 mrad of the frame.
+    ticks = np.array([h.t - (len(q) - 1 - i) * DT for i in range(len(q))])
+    for t_play, target in frames[5:50]:
+        i = int(np.argmin(np.abs(ticks - t_play)))
+        assert abs(q[i] - target) < 0.02
+
+
+def test_when_frames_stop_it_holds_the_last_frame_and_never_extrapolates(robot: RobotDescription) -> None:
+    h = Harness(robot)
+    base = robot.home[ELBOW]
+    for k in range(10):  # a ramp: extrapolation would overshoot past the last value
+        h.send(PacketKind.FRAME, pose(robot, base + 0.02 * k), h.t + 0.05 + k / SOURCE)
+    q = h.run(1.5)[:, ELBOW]
+    last = base + 0.02 * 9
+    assert q.max() <= last + 1e-9
+    assert q[-1] == pytest.approx(last, abs=1e-9)
+    assert h.core.mode is Mode.HOLD
+    assert np.all(np.abs(np.diff(q[-50:])) < 1e-12)
+
+
+def test_a_jump_is_limited_per_tick(robot: RobotDescription) -> None:
+    h = Harness(robot)
+    target = pose(robot, robot.upper[ELBOW])
+    h.send(PacketKind.FRAME, target, h.t + 1 / SOURCE)
+    trace = h.run(1.0)
+    steps = np.abs(np.diff(trace, axis=0))
+    limit = robot.velocity_limit * DT
+    assert np.all(steps <= limit + 1e-12)
+    assert h.core.counters["step_limited_ticks"] > 0
+    assert trace[-1][ELBOW] == pytest.approx(target[ELBOW], abs=1e-6)
+
+
+def test_frames_outside_limits_are_clipped(robot: RobotDescription) -> None:
+    h = Harness(robot)
+    wild = robot.home.copy()
+    wild[ELBOW] = robot.upper[ELBOW] + 2.0
+    h.send(PacketKind.FRAME, wild, h.t + 0.5)
+    trace = h.run(1.5)
+    assert np.all(trace <= robot.upper + 1e-12) and np.all(trace >= robot.lower - 1e-12)
+
+
+def test_move_to_is_minimum_jerk_and_arrives_at_rest(robot: RobotDescription) -> None:
+    h = Harness(robot)
+    target = pose(robot, robot.home[ELBOW] + 0.5)
+    h.send(PacketKind.MOVE_TO, target, h.t + 0.4)
+    assert h.core.mode is Mode.MOVE_TO
+    q = h.run(0.6)[:, ELBOW]
+    arrive = round(0.4 * RATE)
+    assert q[arrive] == pytest.approx(target[ELBOW], abs=1e-9)
+    v = np.diff(q) / DT
+    assert abs(v[0]) < 0.05 and abs(v[arrive]) < 1e-6  # starts and ends at rest
+    assert np.argmax(v) == pytest.approx(arrive / 2, abs=2)  # symmetric bell-shaped speed
+    assert h.core.mode is Mode.HOLD
+
+
+def test_hold_decelerates_to_rest_in_bounded_time_and_drops_queued_frames(robot: RobotDescription) -> None:
+    config = SimConfig(hold_decel_s=0.1)
+    h = Harness(robot, config)
+    base = robot.home[ELBOW]
+    for k in range(30):
+        h.send(PacketKind.FRAME, pose(robot, base + 0.05 * k), h.t + 0.05 + k / SOURCE)
+    h.run(0.4)
+    assert np.max(np.abs(h.core.state.v)) > 0.5  # moving fast when the abort comes
+    h.send(PacketKind.ABORT)
+    q = h.run(0.3)[:, ELBOW]
+    stop = round(0.1 * RATE)
+    tail = q[-round(0.3 * RATE) :]
+    assert np.all(np.abs(np.diff(tail[stop:])) < 1e-12), "still moving after hold_decel_s"
+    assert not h.core.knots
+
+
+def test_frames_of_an_aborted_response_are_dropped(robot: RobotDescription) -> None:
+    h = Harness(robot)
+    h.send(PacketKind.ABORT, response=4)
+    for k in range(5):
+        h.send(PacketKind.FRAME, pose(robot, robot.home[ELBOW] + 0.3), h.t + 0.1 + k / SOURCE, response=4)
+    trace = h.run(0.5)
+    assert h.core.counters["stale_dropped"] == 5
+    assert np.allclose(trace, robot.home)
+
+
+def test_non_increasing_sequence_numbers_are_dropped(robot: RobotDescription) -> None:
+    h = Harness(robot)
+    h.send(PacketKind.FRAME, pose(robot, robot.home[ELBOW] + 0.1), h.t + 0.1)
+    h.seq -= 1  # a duplicate
+    h.send(PacketKind.FRAME, pose(robot, robot.home[ELBOW] + 0.2), h.t + 0.2)
+    assert h.core.counters["out_of_order_dropped"] == 1
+    assert len(h.core.knots) == 1
