@@ -38,10 +38,14 @@
   </asset>
 
   <default>
+    <!-- Upstream declares armature/damping in its actuator classes but never applies them to joints;
+         applying them keeps the stiff position servos stable at the 4 ms step. -->
     <joint axis="0 0 1" armature="0.1" damping="10"/>
     <site size="0.005" rgba="0.4 0.9 0.4 1" group="4"/>
 
-    <!-- Joint/actuator classes: gains and force limits as upstream (torso_size1, size3/2/1). -->
+    <!-- Actuator classes: upstream gains and force limits (torso_size1, size3/2/1), except that the
+         shoulder is 10x stiffer (upstream's kp=100 lets an outstretched arm sag ~6 deg under gravity) and
+         the head is capped at 20 Nm (upstream reuses the torso's 465 Nm). -->
     <default class="torso">
       <position kp="10000" kv="1000" forcerange="-465 465" inheritrange="1"/>
     </default>
@@ -50,7 +54,7 @@
       <position kp="100" kv="10" forcerange="-20 20" inheritrange="1"/>
     </default>
     <default class="arm_shoulder">
-      <position kp="100" kv="10" forcerange="-265 265" inheritrange="1"/>
+      <position kp="1000" kv="50" forcerange="-265 265" inheritrange="1"/>
     </default>
     <default class="arm_elbow">
       <position kp="500" kv="50" forcerange="-142 142" inheritrange="1"/>
@@ -67,7 +71,7 @@
 
     <!-- Drawing only: never collides, shown in geom group 2. -->
     <default class="visual">
-      <geom contype="0" conaffinity="0" group="2" rgba="0.92 0.92 0.9 1"/>
+      <geom contype="0" conaffinity="0" group="2"/>
       <default class="shell">
         <geom rgba="0.93 0.93 0.91 1"/>
       </default>
@@ -113,7 +117,7 @@
       <geom class="mech" type="cylinder" size="0.2 0.004" pos="0 0 0.096"/>
       <geom class="glow" type="box" size="0.01 0.12 0.008" pos="0.302 0 0.03"/>
       <!-- Encloses the shell and the four wheels. -->
-      <geom name="col_chassis" class="collision" type="cylinder" size="0.33 0.095"/>
+      <geom name="col_chassis" class="collision" type="cylinder" size="0.335 0.095"/>
 
       <!-- Wheels are rigid here (chassis fixed); kept as bodies for their mass and for the tree. -->
       <body name="wheel_RF_Link" pos="0.216347 -0.216347 -0.015" quat="0.270599 0.65328 -0.2706 0.653282">

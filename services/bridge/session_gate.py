@@ -98,9 +98,7 @@ class SessionGate:
 
     def is_active(self, session_id: SessionKey, response_id: int) -> bool:
         return (
-            self.active is not None
-            and self.active.session_id == session_id
-            and self.active.response_id == response_id
+            self.active is not None and self.active.session_id == session_id and self.active.response_id == response_id
         )
 
     def admit(self, packet: Packet) -> Packet | Rejection:

@@ -67,6 +67,7 @@ class ControllerCore:
         self.step_limit = robot.velocity_limit * self.dt * config.step_limit_scale
         start = robot.home if q0 is None else robot.clip(np.asarray(q0, dtype=np.float64))
         self.state = JointState.at_rest(start)
+        self._hold_q = self.state.q  # the pose held while no segment is active
         self.mode = Mode.HOLD
         self.segment: Quintic | None = None
         self.knots: list[Knot] = []
@@ -76,7 +77,7 @@ class ControllerCore:
         self.last_seq: dict[tuple[bytes, int], int] = {}
         self.counters: Counter[str] = Counter()
         self._replan = False
-        self._last_tick = now
+        self._diverged = False
 
     # --- inputs --------------------------------------------------------------------------------
 
@@ -130,8 +131,9 @@ class ControllerCore:
         self.move_to(packet.joints.astype(np.float64), max(arrive - now, self.config.min_move_s), now)
 
     def move_to(self, q: np.ndarray, duration: float, now: float) -> None:
+        t0, start = self._plan_origin(now)
         target = JointState.at_rest(self.robot.clip(q))
-        self.segment = Quintic.between(self.state, target, now, now + max(duration, self.dt))
+        self.segment = Quintic.between(start, target, t0, now + max(duration, self.dt))
         self.mode = Mode.MOVE_TO
         self._replan = False
 
@@ -139,7 +141,7 @@ class ControllerCore:
         self.knots.clear()
         self.last_knot = None
         self.mode = Mode.HOLD
-        self.segment = self._stop(now)
+        self.segment = self._stop(*self._plan_origin(now))
         self._replan = False
 
     # --- the tick ------------------------------------------------------------------------------
@@ -147,7 +149,7 @@ class ControllerCore:
     def tick(self, now: float) -> TickResult:
         if self.segment is None or self.segment.done(now) or self._replan:
             self._plan(now)
-        desired = self.segment.state(now) if self.segment is not None else self.state
+        desired = self.segment.state(now) if self.segment is not None else JointState.at_rest(self._hold_q)
         previous = self.state.q
         step = desired.q - previous
         limited = bool(np.any(np.abs(step) > self.step_limit))
@@ -158,10 +160,11 @@ class ControllerCore:
         if limited:
             # The plan was not followed: continue from what was actually commanded.
             self.state = JointState(q, (q - previous) / self.dt, np.zeros_like(q))
-            self._replan = True
+            self._replan = self._diverged = True
+        elif self.segment is None:
+            self.state = JointState.at_rest(q)
         else:
             self.state = JointState(q, desired.v, desired.a)
-        self._last_tick = now
         ratio = float(np.max(np.abs(q - previous) / self.step_limit))
         return TickResult(q, limited, ratio)
 
@@ -169,41 +172,55 @@ class ControllerCore:
         self._replan = False
         if self.mode is Mode.MOVE_TO and self.segment is not None and not self.segment.done(now):
             return
-        self._drop_passed_knots(now)
+        t0, start = self._plan_origin(now)
+        self._drop_passed_knots(t0, start)
         if not self.knots:
             self.mode = Mode.HOLD
-            self.segment = self._stop(now)
+            self.segment = self._stop(t0, start)
             return
         self.mode = Mode.STREAM
         target = self.knots[0]
-        arrive = target.t if target.t > now + self.dt / 2 else now + self.source_dt
-        self.segment = Quintic.between(
-            self.state,
-            JointState(target.q, self._knot_velocity(0, now), np.zeros_like(target.q)),
-            now,
-            arrive,
-        )
+        arrive = target.t if target.t > t0 + self.dt / 2 else t0 + self.source_dt
+        self.segment = Quintic.between(start, self._knot_state(t0, start), t0, arrive)
 
-    def _drop_passed_knots(self, now: float) -> None:
-        while self.knots and self.knots[0].t <= now + self.dt / 2:
-            if len(self.knots) == 1 and self.knots[0] is not self.last_knot and self._not_reached(self.knots[0]):
+    def _plan_origin(self, now: float) -> tuple[float, JointState]:
+        """Where a new segment starts: on the current plan, so that position and velocity stay continuous.
+
+        A finished segment hands over at its own end time (not at this tick, which is up to one tick
+        later); after a step-limited tick the plan was not followed, so start from the commanded state.
+        """
+        if self.segment is None or self._diverged:
+            self._diverged = False
+            return now, self.state
+        t0 = min(now, self.segment.t1)
+        return t0, self.segment.state(t0)
+
+    def _drop_passed_knots(self, t0: float, start: JointState) -> None:
+        while self.knots and self.knots[0].t <= t0 + self.dt / 2:
+            if len(self.knots) == 1 and bool(np.max(np.abs(self.knots[0].q - start.q)) > 1e-9):
                 return  # a late frame with nothing after it: still go there (over one source period)
             self.last_knot = self.knots.pop(0)
 
-    def _not_reached(self, knot: Knot) -> bool:
-        return bool(np.max(np.abs(knot.q - self.state.q)) > 1e-9)
+    def _knot_state(self, t0: float, start: JointState) -> JointState:
+        """End state at the next knot: finite-difference velocity and acceleration through its neighbours
+        when its successor is known (so consecutive segments join in position, velocity and
+        acceleration), at rest otherwise (never extrapolate)."""
+        target = self.knots[0]
+        if len(self.knots) < 2:
+            return JointState.at_rest(target.q)
+        before = self.last_knot if self.last_knot is not None else Knot(t0, start.q)
+        after = self.knots[1]
+        h0, h1 = target.t - before.t, after.t - target.t
+        if h0 <= 0 or h1 <= 0:
+            return JointState.at_rest(target.q)
+        slope0, slope1 = (target.q - before.q) / h0, (after.q - target.q) / h1
+        velocity = (after.q - before.q) / (h0 + h1)
+        acceleration = 2 * (slope1 - slope0) / (h0 + h1)
+        return JointState(target.q, velocity, acceleration)
 
-    def _knot_velocity(self, index: int, now: float) -> np.ndarray:
-        """Catmull-Rom tangent at knots[index] when its successor is known; at rest otherwise."""
-        if index + 1 >= len(self.knots):
-            return np.zeros_like(self.state.q)
-        before = self.last_knot if self.last_knot is not None else Knot(now, self.state.q)
-        after = self.knots[index + 1]
-        span = after.t - before.t
-        return (after.q - before.q) / span if span > 0 else np.zeros_like(self.state.q)
-
-    def _stop(self, now: float) -> Quintic | None:
-        if float(np.max(np.abs(self.state.v))) < REST_SPEED:
-            self.state = JointState.at_rest(self.state.q)
+    def _stop(self, t0: float, start: JointState) -> Quintic | None:
+        """A segment to rest, or None (and rest exactly where the plan ends) when already still."""
+        if float(np.max(np.abs(start.v))) < REST_SPEED:
+            self._hold_q = start.q
             return None
-        return stopping_segment(self.state, now, self.config.hold_decel_s, self.robot.lower, self.robot.upper)
+        return stopping_segment(start, t0, self.config.hold_decel_s, self.robot.lower, self.robot.upper)

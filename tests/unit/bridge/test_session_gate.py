@@ -107,8 +107,9 @@ def test_no_frame_of_a_closed_response_is_ever_admitted(ops: list[tuple[str, int
             result = gate.open(S1, response, MotionKind.SPEAK)
             if result.closed is not None:
                 closed.add(result.closed.response_id)
-        elif op in ("end", "abort") and getattr(gate, op)(S1, response).ok:
-            closed.add(response)
+        elif op in ("end", "abort"):
+            if getattr(gate, op)(S1, response).ok:
+                closed.add(response)
         elif op in ("pause", "resume"):
             gate.pause(S1, response, paused=op == "pause")
         else:

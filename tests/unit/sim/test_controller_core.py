@@ -56,7 +56,7 @@ def test_stream_tracks_frames_with_continuous_velocity(robot: RobotDescription) 
     frames = [(h.t + 0.1 + k / SOURCE, base + 0.3 * np.sin(2 * np.pi * 0.8 * k / SOURCE)) for k in range(60)]
     sent = 0
     for _ in range(int(2.5 * RATE)):
-        while sent < len(frames) and frames[sent][0] <= h.t + 0.07:  # a 2-frame look-ahead, like the bridge
+        while sent < len(frames) and frames[sent][0] <= h.t + 0.1:  # a 3-frame jitter buffer, like the bridge
             h.send(PacketKind.FRAME, pose(robot, frames[sent][1]), frames[sent][0])
             sent += 1
         h.run(DT)
@@ -64,8 +64,10 @@ def test_stream_tracks_frames_with_continuous_velocity(robot: RobotDescription) 
     v = np.diff(q) / DT
     accel = np.diff(v) / DT
     assert h.core.counters["step_limited_ticks"] == 0
-    # Smooth: a 0.8 Hz, 0.3 rad sine needs ~7.6 rad/s²; allow slack for the spline, but no velocity jumps.
-    assert np.max(np.abs(accel)) < 30.0
+    # Smooth: the 0.8 Hz, 0.3 rad sine itself peaks at 7.6 rad/s²; once streaming, the spline stays close.
+    # (A velocity jump of only 0.05 rad/s at a frame boundary would show up here as 12.5 rad/s².)
+    steady = accel[round(0.25 * RATE) : round(1.9 * RATE)]
+    assert np.max(np.abs(steady)) < 0.3 * (2 * np.pi * 0.8) ** 2 * 1.2
     # Tracks: at each frame's play time the command is within 1 mrad of the frame.
     ticks = np.array([h.t - (len(q) - 1 - i) * DT for i in range(len(q))])
     for t_play, target in frames[5:50]:
@@ -81,7 +83,7 @@ def test_when_frames_stop_it_holds_the_last_frame_and_never_extrapolates(robot: 
     q = h.run(1.5)[:, ELBOW]
     last = base + 0.02 * 9
     assert q.max() <= last + 1e-9
-    assert q[-1] == pytest.approx(last, abs=1e-9)
+    assert q[-1] == pytest.approx(last, abs=1e-6)  # frames travel as float32
     assert h.core.mode is Mode.HOLD
     assert np.all(np.abs(np.diff(q[-50:])) < 1e-12)
 
@@ -114,7 +116,7 @@ def test_move_to_is_minimum_jerk_and_arrives_at_rest(robot: RobotDescription) ->
     assert h.core.mode is Mode.MOVE_TO
     q = h.run(0.6)[:, ELBOW]
     arrive = round(0.4 * RATE)
-    assert q[arrive] == pytest.approx(target[ELBOW], abs=1e-9)
+    assert q[arrive] == pytest.approx(target[ELBOW], abs=1e-6)  # frames travel as float32
     v = np.diff(q) / DT
     assert abs(v[0]) < 0.05 and abs(v[arrive]) < 1e-6  # starts and ends at rest
     assert np.argmax(v) == pytest.approx(arrive / 2, abs=2)  # symmetric bell-shaped speed
