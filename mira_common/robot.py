@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import functools
-import os
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal
@@ -13,9 +12,9 @@ import numpy as np
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
-# Same rule as mira_common.paths.repo_root(): MIRA_HOME (e.g. an installed image) or this source tree.
-REPO_ROOT: Path = Path(os.environ.get("MIRA_HOME") or Path(__file__).parents[1]).resolve()
-DEFAULT_ROBOT_YAML: Path = REPO_ROOT / "robots/astribot_s1/robot.yaml"
+from mira_common.paths import robots_dir
+
+DEFAULT_ROBOT_YAML: Path = robots_dir() / "astribot_s1" / "robot.yaml"
 
 NUM_JOINTS = 32
 

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import signal
-import socket
 import subprocess
 import sys
 import textwrap
@@ -12,13 +11,9 @@ from pathlib import Path
 
 import pytest
 
+from tests.integration.conftest import free_port
+
 FAKE = Path(__file__).with_name("fake_service.py")
-
-
-def free_port() -> int:
-    with socket.socket() as sock:
-        sock.bind(("127.0.0.1", 0))
-        return sock.getsockname()[1]
 
 
 def start_launcher(services: list[tuple[str, list[str]]], grace_s: float = 2.0) -> subprocess.Popen[str]:

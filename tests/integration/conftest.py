@@ -1,0 +1,92 @@
+"""Real service processes on loopback, each on free ports, for integration tests."""
+
+from __future__ import annotations
+
+import os
+import socket
+import subprocess
+import sys
+import time
+from collections.abc import Iterator
+from dataclasses import dataclass
+
+import httpx
+import pytest
+
+
+def free_port(kind: int = socket.SOCK_STREAM) -> int:
+    with socket.socket(socket.AF_INET, kind) as sock:
+        sock.bind(("127.0.0.1", 0))
+        return sock.getsockname()[1]
+
+
+@dataclass
+class Deployment:
+    """Environment overrides that put every endpoint of one test's stack on its own free port."""
+
+    env: dict[str, str]
+    ports: dict[str, int]
+
+    @classmethod
+    def fresh(cls) -> Deployment:
+        names = ["cortex", "behavior", "rosco", "bridge", "sim"]
+        udp = ["bridge_motion_udp", "bridge_state_udp", "sim_command_udp"]
+        ports = {name: free_port() for name in names} | {name: free_port(socket.SOCK_DGRAM) for name in udp}
+        env = {f"MIRA_SERVICES__{name.upper()}__PORT": str(port) for name, port in ports.items()}
+        return cls(env, ports)
+
+
+class ServiceProcess:
+    def __init__(self, name: str, deployment: Deployment, extra_env: dict[str, str] | None = None) -> None:
+        env = dict(os.environ, PYTHONUNBUFFERED="1", **deployment.env, **(extra_env or {}))
+        self.name = name
+        self.url = f"http://127.0.0.1:{deployment.ports[name]}"
+        self.proc = subprocess.Popen(
+            [sys.executable, "-m", "mira_common.cli", name],
+            env=env,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.STDOUT,
+            text=True,
+        )
+
+    def wait_healthy(self, timeout: float = 60.0) -> None:
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            if self.proc.poll() is not None:
+                pytest.fail(f"{self.name} exited with {self.proc.returncode}:\n{self.proc.stdout.read()}")
+            try:
+                if httpx.get(f"{self.url}/healthz", timeout=1.0).status_code == 200:
+                    return
+            except httpx.HTTPError:
+                pass
+            time.sleep(0.1)
+        pytest.fail(f"{self.name} not healthy after {timeout} s")
+
+    def stop(self) -> str:
+        self.proc.terminate()
+        try:
+            out, _ = self.proc.communicate(timeout=10)
+        except subprocess.TimeoutExpired:
+            self.proc.kill()
+            out, _ = self.proc.communicate()
+        return out
+
+
+@pytest.fixture
+def deployment() -> Deployment:
+    return Deployment.fresh()
+
+
+@pytest.fixture
+def start_service(deployment: Deployment) -> Iterator:
+    started: list[ServiceProcess] = []
+
+    def start(name: str, **extra_env: str) -> ServiceProcess:
+        service = ServiceProcess(name, deployment, extra_env)
+        started.append(service)
+        service.wait_healthy()
+        return service
+
+    yield start
+    for service in reversed(started):
+        service.stop()
