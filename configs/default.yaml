@@ -51,3 +51,19 @@ sim:                           # services/sim: simulated 250 Hz S1 joint-positio
   state_udp_rate_hz: 100
   state_ws_rate_hz: 50
   telemetry_window: 15000
+
+bridge:                        # services/bridge: robot-side execution bridge
+  move_to_s: 0.3               # minimum-jerk transition to the first frame of a speak session
+  jitter_buffer_s: 0.1         # play-time lead for frames that carry none
+  min_lead_s: 0.02             # frames due sooner are late: moved later and counted
+  halted_speed_rad_s: 0.05     # after abort, motion_halted when every joint is slower than this
+  max_control_message_bytes: 16384
+  safety:
+    joint_limit_margin_rad: 0.01
+    min_clearance_m: 0.01      # mink CollisionAvoidanceLimit minimum distance
+    collision_detection_m: 0.05
+    collision_gain_per_dt: 0.85  # gain = 0.85 * dt: mink's default gain let arms penetrate 3 cm at 30 Hz
+    velocity_scale: 1.0
+    ik_iterations: 4
+    solver: daqp
+    fallback: hold

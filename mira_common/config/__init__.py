@@ -32,6 +32,7 @@ from mira_common.config.sections import (
     TracingConfig,
     UdpConfig,
 )
+from mira_common.config.bridge import BridgeConfig, SafetyConfig
 from mira_common.config.sim import SimConfig
 from mira_common.paths import configs_dir
 
@@ -72,6 +73,7 @@ class MiraConfig(BaseSettings):
     tracing: TracingConfig = TracingConfig()
     launcher: LauncherConfig = LauncherConfig()
     sim: SimConfig = SimConfig()
+    bridge: BridgeConfig = BridgeConfig()
 
     @model_validator(mode="after")
     def _no_dev_key_off_loopback(self) -> Self:
@@ -132,6 +134,7 @@ def get_config() -> MiraConfig:
 __all__ = [
     "DEV_UDP_KEY",
     "AudioConfig",
+    "BridgeConfig",
     "Cue",
     "CueRoute",
     "CuesConfig",
@@ -141,6 +144,7 @@ __all__ = [
     "MiraConfig",
     "MotionConfig",
     "RhpcConfig",
+    "SafetyConfig",
     "ServicesConfig",
     "SimConfig",
     "TracingConfig",
