@@ -20,3 +20,14 @@ services:
       test: ["CMD", "python", "-c", "import urllib.request as u; u.urlopen('http://127.0.0.1:8740/healthz')"]
       interval: 2s
       retries: 30
+
+  bridge:
+    <<: *mira
+    command: ["bridge"]
+    depends_on:
+      sim:
+        condition: service_healthy
+    healthcheck:
+      test: ["CMD", "python", "-c", "import urllib.request as u; u.urlopen('http://127.0.0.1:8730/healthz')"]
+      interval: 2s
+      retries: 30

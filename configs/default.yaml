@@ -65,5 +65,6 @@ bridge:                        # services/bridge: robot-side execution bridge
     collision_gain_per_dt: 0.85  # gain = 0.85 * dt: mink's default gain let arms penetrate 3 cm at 30 Hz
     velocity_scale: 1.0
     ik_iterations: 4
+    ik_step_clearance_loss_m: 0.002  # IK steps ending closer than min_clearance_m - this are halved
     solver: daqp
     fallback: hold

@@ -59,6 +59,18 @@ def cmd_sim_stats(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_demo(args: argparse.Namespace) -> int:
+    import asyncio
+    import time
+
+    from mira_common.config import get_config
+    from mira_common.demo import run_demo
+
+    config = get_config()
+    out_dir = config.tracing.runs_dir / time.strftime("demo-%Y%m%d-%H%M%S")
+    return asyncio.run(run_demo(config, out_dir))
+
+
 def cmd_doctor(args: argparse.Namespace) -> int:
     from mira_common.doctor import format_results, results_json, run_checks
 
@@ -107,6 +119,8 @@ def build_parser() -> argparse.ArgumentParser:
             stats = actions.add_parser("stats", help="telemetry of the running simulator")
             stats.add_argument("--json", action="store_true", help="print one JSON object as the last line")
             stats.set_defaults(func=cmd_sim_stats)
+
+    sub.add_parser("demo", help="start the stack and run the scripted scenario").set_defaults(func=cmd_demo)
 
     doctor = sub.add_parser("doctor", help="check models, tools, ports and config; say how to fix")
     doctor.add_argument("--json", action="store_true", help="print one JSON object as the last line")

@@ -74,6 +74,7 @@ class Launcher:
         self.children: dict[str, asyncio.subprocess.Process] = {}
         self._log_tasks: list[asyncio.Task[None]] = []
         self._stop = asyncio.Event()
+        self.ready = asyncio.Event()  # set once every service is healthy
         self._width = max((len(p.name) for p in self.processes), default=4)
 
     def say(self, message: str) -> None:
@@ -91,9 +92,13 @@ class Launcher:
                 for url in process.urls:
                     self.say(f"{process.name} ready at {url}")
             self.say("all services up; Ctrl-C stops them")
+            self.ready.set()
             return await self._supervise()
         finally:
             await self._stop_all()
+
+    def request_stop(self) -> None:
+        self._stop.set()
 
     async def _start(self, process: ServiceProcess, index: int) -> bool:
         env = dict(os.environ, PYTHONUNBUFFERED="1")

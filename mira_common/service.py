@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import asyncio
 import logging
+import socket
 import time
 from collections.abc import AsyncIterator, Awaitable, Callable
 from contextlib import asynccontextmanager
@@ -70,3 +72,27 @@ def create_app(
 def serve(app: FastAPI, endpoint: Endpoint, log_level: str = "warning") -> None:
     """Run the app until SIGINT/SIGTERM (uvicorn handles both and shuts down gracefully)."""
     uvicorn.run(app, host=endpoint.host, port=endpoint.port, log_level=log_level, lifespan="on")
+
+
+class _DatagramReceiver(asyncio.DatagramProtocol):
+    def __init__(self, on_datagram: Callable[[bytes], None]) -> None:
+        self.on_datagram = on_datagram
+
+    def datagram_received(self, data: bytes, addr: tuple[str, int]) -> None:
+        self.on_datagram(data)
+
+
+async def bind_udp(endpoint: Endpoint, on_datagram: Callable[[bytes], None]) -> asyncio.DatagramTransport:
+    """Receive datagrams on `endpoint`, each handed to `on_datagram` on the event loop."""
+    transport, _ = await asyncio.get_running_loop().create_datagram_endpoint(
+        lambda: _DatagramReceiver(on_datagram), local_addr=(endpoint.host, endpoint.port)
+    )
+    return transport
+
+
+async def udp_sender() -> asyncio.DatagramTransport:
+    """An unbound UDP socket for sending (`transport.sendto(data, (host, port))`)."""
+    transport, _ = await asyncio.get_running_loop().create_datagram_endpoint(
+        asyncio.DatagramProtocol, family=socket.AF_INET
+    )
+    return transport

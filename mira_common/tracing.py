@@ -35,6 +35,8 @@ class EventName(StrEnum):
     FIRST_MOTION_UDP = "first_motion_udp"
     EARLY_BARGE_IN_ABORT = "early_barge_in_abort"
     ABORT_CMD_SENT = "abort_cmd_sent"
+    ABORT_CMD_RECEIVED = "abort_cmd_received"
+    HOLD_STARTED = "hold_started"
     MOTION_HALTED = "motion_halted"
     DECISION = "decision"
     RESPONSE_START = "response_start"

@@ -17,6 +17,7 @@ import yaml
 from pydantic import model_validator
 from pydantic_settings import BaseSettings, PydanticBaseSettingsSource, SettingsConfigDict
 
+from mira_common.config.bridge import BridgeConfig, SafetyConfig
 from mira_common.config.sections import (
     DEV_UDP_KEY,
     AudioConfig,
@@ -32,7 +33,6 @@ from mira_common.config.sections import (
     TracingConfig,
     UdpConfig,
 )
-from mira_common.config.bridge import BridgeConfig, SafetyConfig
 from mira_common.config.sim import SimConfig
 from mira_common.paths import configs_dir
 

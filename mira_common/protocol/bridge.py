@@ -61,11 +61,14 @@ class BridgeAck(ResponseScoped):
     reason: str = ""
 
 
+BridgeEventName = Literal["motion_started", "motion_halted", "motion_finished", "fallback_hold"]
+
+
 class BridgeEvent(ResponseScoped):
     """Execution milestones of σ: first frame dispatched, halted after abort, finished, fallback hold."""
 
     type: Literal["bridge_event"] = "bridge_event"
-    event: Literal["motion_started", "motion_halted", "motion_finished", "fallback_hold"]
+    event: BridgeEventName
     at_ns: int = Field(description="Host-monotonic time of the event")
 
 

@@ -23,7 +23,7 @@ from mira_common.protocol import encode
 from mira_common.protocol.sim import SimHello, SimState
 from mira_common.rejection import Rejection
 from mira_common.robot import RobotDescription, load_robot
-from mira_common.service import configure_logging, create_app, serve
+from mira_common.service import bind_udp, configure_logging, create_app, serve
 from mira_common.udp import NO_PLAY_TIME, Packet, PacketKind, UdpCodec
 from services.sim.core import ControllerCore
 from services.sim.plant import Plant
@@ -67,7 +67,7 @@ class SimulatedController:
 
     # --- UDP ---------------------------------------------------------------------------------
 
-    def datagram_received(self, data: bytes, _addr: tuple[str, int]) -> None:
+    def datagram_received(self, data: bytes) -> None:
         result = self.codec.decode(data)
         if isinstance(result, Rejection):
             self.metrics.rejected.labels(reason=result.reason).inc()
@@ -160,11 +160,8 @@ class SimulatedController:
     # --- lifecycle ---------------------------------------------------------------------------
 
     async def start(self) -> None:
-        loop = asyncio.get_running_loop()
         endpoint = self.config.services.sim_command_udp
-        self._transport, _ = await loop.create_datagram_endpoint(
-            lambda: _Datagrams(self), local_addr=(endpoint.host, endpoint.port)
-        )
+        self._transport = await bind_udp(endpoint, self.datagram_received)
         self._tasks.append(asyncio.create_task(self.run_loop(), name="sim-loop"))
         log.info("controller at %.0f Hz, commands on udp %s:%d", self.rate, endpoint.host, endpoint.port)
 
@@ -175,14 +172,6 @@ class SimulatedController:
                 await task
         if self._transport is not None:
             self._transport.close()
-
-
-class _Datagrams(asyncio.DatagramProtocol):
-    def __init__(self, sim: SimulatedController) -> None:
-        self.sim = sim
-
-    def datagram_received(self, data: bytes, addr: tuple[str, int]) -> None:
-        self.sim.datagram_received(data, addr)
 
 
 def build_app(config: MiraConfig) -> FastAPI:

@@ -1,0 +1,159 @@
+"""`mira demo`: start the built stack and run a scripted scenario against it, then print what happened.
+
+What runs depends on what is built. With the robot side (sim + bridge) the scenario is a robot-side
+rehearsal of one barge-in: open a speak response at the bridge, stream 30 Hz co-speech-like frames
+(with a few adversarial ones: a crossed-arm pose, an out-of-limit joint), abort mid-stream, keep
+sending frames of the aborted response as a late producer would, and report what reached the
+controller. The end-to-end conversation replaces this once CORTEX, ROSCO and the behavior library exist.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import json
+import socket
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import httpx
+import numpy as np
+import websockets
+
+from mira_common.config import MiraConfig
+from mira_common.launcher import Launcher, available_services, service_processes
+from mira_common.protocol.base import new_session_id, session_id_bytes
+from mira_common.robot import RobotDescription, load_robot
+from mira_common.udp import Packet, PacketKind, UdpCodec
+
+RIGHT_SHOULDER, RIGHT_ELBOW, LEFT_ELBOW = 19, 22, 9
+
+
+@dataclass
+class DemoReport:
+    frames_sent: int
+    frames_after_abort: int
+    frames_reaching_controller_after_abort: int
+    abort_to_halted_ms: float | None
+    bridge: dict[str, int]
+    sim: dict[str, object]
+
+
+def gesture(robot: RobotDescription, k: int, dt: float) -> np.ndarray:
+    q = robot.home.copy()
+    q[RIGHT_SHOULDER] += 0.35 * np.sin(2 * np.pi * 0.5 * k * dt)
+    q[RIGHT_ELBOW] += 0.3 * np.sin(2 * np.pi * 1.1 * k * dt)
+    q[LEFT_ELBOW] += 0.2 * np.sin(2 * np.pi * 0.7 * k * dt + 1.0)
+    return q
+
+
+def adversarial(robot: RobotDescription, k: int, dt: float) -> np.ndarray:
+    """Every 20th frame is unsafe: elbows folded far across the body, or a joint beyond its limit."""
+    q = gesture(robot, k, dt)
+    if k % 40 == 20:
+        q[[6, 19]] = [1.2, -1.2]  # both shoulders swung inwards: the arms cross
+        q[[9, 22]] = [2.2, 2.2]
+    elif k % 40 == 0 and k:
+        q[RIGHT_ELBOW] = robot.upper[RIGHT_ELBOW] + 1.0
+    return q
+
+
+async def robot_side_rehearsal(config: MiraConfig) -> DemoReport:
+    robot = load_robot()
+    codec = UdpCodec(config.udp.key_bytes, robot.nq)
+    services = config.services
+    dt = 1.0 / config.motion.source_rate_hz
+    session = new_session_id()
+    packet_session = session_id_bytes(session)
+    motion = (services.bridge_motion_udp.host, services.bridge_motion_udp.port)
+    sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+
+    def send(k: int, start_ns: int) -> None:
+        q = adversarial(robot, k, dt)
+        play_ns = start_ns + int(k * dt * 1e9)
+        sock.sendto(
+            codec.encode(Packet(PacketKind.FRAME, packet_session, 1, k, time.monotonic_ns(), play_ns, q)), motion
+        )
+
+    async with (
+        websockets.connect(f"{services.bridge.ws_url}/v1/control") as ws,
+        httpx.AsyncClient(timeout=2.0) as http,
+    ):
+        await ws.send(json.dumps({"type": "bridge_open", "session_id": session, "response_id": 1, "kind": "speak"}))
+        start_ns = time.monotonic_ns() + 100_000_000
+        for k in range(120):  # 4 s of motion
+            send(k, start_ns)
+            await asyncio.sleep(dt)
+        before = (await http.get(f"{services.sim.http_url}/stats")).json()["counters"].get("frame_accepted", 0)
+        abort_ns = time.monotonic_ns()
+        await ws.send(json.dumps({"type": "bridge_abort", "session_id": session, "response_id": 1}))
+        halted_ms = None
+        deadline = time.monotonic() + 2.0
+        while time.monotonic() < deadline:
+            message = json.loads(await asyncio.wait_for(ws.recv(), timeout=2.0))
+            if message.get("event") == "motion_halted":
+                halted_ms = (message["at_ns"] - abort_ns) / 1e6
+                break
+        for k in range(120, 150):  # a late producer keeps streaming the aborted response
+            send(k, start_ns)
+            await asyncio.sleep(dt / 4)
+        await asyncio.sleep(0.3)
+        sim_stats = (await http.get(f"{services.sim.http_url}/stats")).json()
+        bridge_stats = (await http.get(f"{services.bridge.http_url}/stats")).json()["counters"]
+    sock.close()
+    return DemoReport(
+        frames_sent=150,
+        frames_after_abort=30,
+        frames_reaching_controller_after_abort=sim_stats["counters"].get("frame_accepted", 0) - before,
+        abort_to_halted_ms=halted_ms,
+        bridge=bridge_stats,
+        sim=sim_stats["telemetry"],
+    )
+
+
+def print_report(report: DemoReport) -> None:
+    halted = "not observed" if report.abort_to_halted_ms is None else f"{report.abort_to_halted_ms:.0f} ms"
+    rows = [
+        ("frames streamed (4 s at 30 Hz, every 20th unsafe)", report.frames_sent - report.frames_after_abort),
+        ("frames forwarded to the controller", report.bridge.get("frames_forwarded", 0)),
+        (
+            "  passed / clamped / projected / held",
+            "/".join(str(report.bridge.get(f"frames_{o}", 0)) for o in ("passed", "clamped", "projected", "held")),
+        ),
+        ("abort → motion_halted", halted),
+        ("frames of the aborted response sent afterwards", report.frames_after_abort),
+        ("  rejected as stale at the bridge", report.bridge.get("stale_rejected", 0)),
+        ("  reaching the controller", report.frames_reaching_controller_after_abort),
+        ("controller self-contacts", report.sim["self_contacts"]),
+        ("controller largest step / limit", f"{report.sim['max_step_ratio']:.2f}"),
+        ("controller tick period error p99", f"{report.sim['period_error_p99_ms']:.2f} ms"),
+    ]
+    width = max(len(label) for label, _ in rows)
+    print("\nrobot-side rehearsal")
+    for label, value in rows:
+        print(f"  {label.ljust(width)}  {value}")
+
+
+async def run_demo(config: MiraConfig, out_dir: Path) -> int:
+    built = available_services()
+    launcher = Launcher(
+        service_processes(config, built), config.launcher.health_timeout_s, config.launcher.stop_grace_s
+    )
+    stack = asyncio.create_task(launcher.run())
+    try:
+        while not launcher.ready.is_set():
+            if stack.done():
+                return stack.result() or 1
+            await asyncio.sleep(0.1)
+        if {"sim", "bridge"} <= set(built):
+            report = await robot_side_rehearsal(config)
+            print_report(report)
+            out_dir.mkdir(parents=True, exist_ok=True)
+            (out_dir / "robot_side.json").write_text(json.dumps(report.__dict__, indent=2))
+            print(f"\nreport written to {out_dir / 'robot_side.json'}")
+        else:
+            print(f"built so far: {', '.join(built) or 'nothing'}; the rehearsal needs sim and bridge")
+        return 0
+    finally:
+        launcher.request_stop()
+        await stack

@@ -1,0 +1,291 @@
+"""The execution bridge's decisions: control commands, motion datagrams and controller state in; commands out.
+
+Pure and synchronous with the time passed in (host-monotonic seconds). Policy:
+
+- Only datagrams of the open (session, σ) pass the session gate; everything else is rejected with a
+  counted reason, and a closed σ stays closed (see `session_gate.py`).
+- Every accepted frame goes through the safety projector (limits, velocity, self-collision) from the
+  last safe frame; what reaches the controller is always the projector's output. A frame the
+  projector holds is replaced by the last safe pose, so the controller never interpolates through it.
+- The first frame of a response (and the first after a resume) is reached by a minimum-jerk
+  `move_to` from the controller's measured pose, lasting `move_to_s`; later frames of that response
+  are delayed by the same amount, so the motion keeps its timing relative to itself. The transition
+  path is checked for self-collision before it is sent.
+- Frames carry their intended play time; a frame without one gets `jitter_buffer_s` of lead, a late
+  frame is moved to `min_lead_s` from now and counted. When frames run dry the controller holds.
+- `abort(σ)`: σ is invalidated at once, the controller is told to decelerate to a hold, and
+  `motion_halted` is reported once every joint is slower than `halted_speed_rad_s`.
+"""
+
+from __future__ import annotations
+
+from collections import Counter, deque
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from mira_common.config import BridgeConfig
+from mira_common.protocol.base import session_id_bytes
+from mira_common.protocol.bridge import (
+    BridgeAbort,
+    BridgeAck,
+    BridgeEnd,
+    BridgeEvent,
+    BridgeEventName,
+    BridgeOpen,
+    BridgePause,
+    BridgeResume,
+    ToBridge,
+)
+from mira_common.rejection import Rejection
+from mira_common.robot import RobotDescription
+from mira_common.tracing import EventName
+from mira_common.udp import NO_PLAY_TIME, Packet, PacketKind, UdpCodec
+from services.bridge.safety import Outcome, SafetyProjector
+from services.bridge.session_gate import SessionGate
+
+SERVICE = "bridge"
+
+
+@dataclass(frozen=True)
+class ToSim:
+    packet: Packet
+
+
+@dataclass(frozen=True)
+class ToCortex:
+    message: BridgeAck | BridgeEvent
+    broadcast: bool = False  # events go to every control connection; acks to the requester
+
+
+@dataclass(frozen=True)
+class Trace:
+    name: str
+    session_id: str
+    response_id: int
+    attrs: dict[str, object] = field(default_factory=dict)
+
+
+Command = ToSim | ToCortex | Trace
+
+
+@dataclass
+class ResponseTimeline:
+    """Per-response execution state the gate does not keep."""
+
+    session_hex: str
+    needs_transition: bool = True
+    delay_ns: int = 0
+    motion_started: bool = False
+    last_play_ns: int = 0
+    starved: bool = False
+    ended: bool = False
+
+
+class BridgeCore:
+    def __init__(self, robot: RobotDescription, config: BridgeConfig, codec: UdpCodec, source_rate_hz: float) -> None:
+        self.robot = robot
+        self.config = config
+        self.codec = codec
+        self.gate = SessionGate()
+        self.projector = SafetyProjector(robot, config.safety, 1.0 / source_rate_hz)
+        self.measured = robot.home.copy()
+        self.measured_speed = np.zeros(robot.nq)
+        self._last_state: Packet | None = None
+        self.timeline: ResponseTimeline | None = None
+        self.halting: tuple[int, str, int] | None = None  # (σ, session, abort time) awaiting motion_halted
+        self.finishing: tuple[int, str, int] | None = None  # (σ, session, last play time) awaiting its end
+        self.counters: Counter[str] = Counter()
+        self.projection_s: deque[float] = deque(maxlen=10_000)  # recent per-frame projection latencies
+        self._seq = 0
+
+    # --- control channel ---------------------------------------------------------------------
+
+    def on_control(self, message: ToBridge, now_ns: int) -> list[Command]:
+        if not isinstance(message, BridgeOpen | BridgeEnd | BridgeAbort | BridgePause | BridgeResume):
+            return []
+        session = session_id_bytes(message.session_id)
+        sigma = message.response_id
+        commands: list[Command] = []
+        if isinstance(message, BridgeOpen):
+            result = self.gate.open(session, sigma, message.kind)
+            if result.ok:
+                if result.closed is not None:  # superseded: its queued motion must not play on
+                    self.counters["superseded"] += 1
+                    closed = result.closed
+                    commands.append(self._to_sim(PacketKind.ABORT, closed.session_id, closed.response_id, now_ns))
+                self._start_response(message.session_id)
+        elif isinstance(message, BridgeEnd):
+            result = self.gate.end(session, sigma)
+            if result.closed is not None:
+                commands.append(self._to_sim(PacketKind.END, session, sigma, now_ns))
+                self._finish(sigma)
+        elif isinstance(message, BridgeAbort):
+            result = self.gate.abort(session, sigma)
+            commands.append(Trace(EventName.ABORT_CMD_RECEIVED, message.session_id, sigma))
+            if result.closed is not None:
+                commands += self._halt(session, sigma, message.session_id, now_ns)
+        else:
+            paused = isinstance(message, BridgePause)
+            result = self.gate.pause(session, sigma, paused)
+            if result.ok and paused:
+                commands.append(self._to_sim(PacketKind.HOLD, session, sigma, now_ns))
+            elif result.ok and self.timeline is not None:
+                self.timeline.needs_transition = True
+        ack = BridgeAck(
+            session_id=message.session_id,
+            response_id=sigma,
+            command=message.type,
+            ok=result.ok,
+            reason=result.reason,
+        )
+        return [ToCortex(ack), *commands]
+
+    def _start_response(self, session_hex: str) -> None:
+        self.timeline = ResponseTimeline(session_hex)
+        self.projector.reset(self.robot.clip(self.measured))
+
+    def _finish(self, sigma: int) -> None:
+        """The stream of σ is complete: report `motion_finished` once its last frame has played."""
+        if self.timeline is not None and not self.timeline.ended:
+            self.timeline.ended = True  # a finished stream running dry is not starvation
+            self.finishing = (sigma, self.timeline.session_hex, self.timeline.last_play_ns)
+
+    def _halt(self, session: bytes, sigma: int, session_hex: str, now_ns: int) -> list[Command]:
+        self.timeline = None
+        self.finishing = None
+        self.halting = (sigma, session_hex, now_ns)
+        return [
+            self._to_sim(PacketKind.ABORT, session, sigma, now_ns),
+            Trace(EventName.HOLD_STARTED, session_hex, sigma),
+        ]
+
+    # --- motion datagrams --------------------------------------------------------------------
+
+    def on_motion(self, data: bytes, now_ns: int) -> list[Command]:
+        decoded = self.codec.decode(data)
+        if isinstance(decoded, Rejection):
+            self.counters[f"rejected_{decoded.reason}"] += 1
+            return []
+        verdict = self.gate.admit(decoded)
+        if isinstance(verdict, Rejection):
+            self.counters[f"rejected_{verdict.reason}"] += 1
+            if verdict.reason == "stale_response":
+                self.counters["stale_rejected"] += 1
+            return []
+        if verdict.kind is PacketKind.HEARTBEAT:
+            return []
+        timeline = self.timeline
+        assert timeline is not None, "an admitted datagram belongs to the open response"
+        if verdict.kind is PacketKind.END:
+            self._finish(verdict.response_id)
+            return [self._to_sim(PacketKind.END, verdict.session_id, verdict.response_id, now_ns)]
+        return self._on_frame(verdict, timeline, now_ns)
+
+    def _on_frame(self, packet: Packet, timeline: ResponseTimeline, now_ns: int) -> list[Command]:
+        commands: list[Command] = []
+        session, sigma = packet.session_id, packet.response_id
+        if timeline.needs_transition:
+            start = self.robot.clip(self.measured)
+            self.projector.reset(start)
+            target = self.projector.validate_pose(packet.joints.astype(np.float64))
+            if target is None or not self.projector.transition_is_safe(start, target):
+                self.counters["transition_refused"] += 1
+                return [ToCortex(self._event("fallback_hold", timeline, sigma, now_ns), broadcast=True)]
+            self.projector.reset(target)
+            arrive_ns = now_ns + int(self.config.move_to_s * 1e9)
+            wanted_ns = packet.play_ns if packet.play_ns != NO_PLAY_TIME else arrive_ns
+            timeline.delay_ns = max(0, arrive_ns - wanted_ns)
+            timeline.needs_transition = False
+            timeline.last_play_ns = arrive_ns
+            commands.append(self._to_sim(PacketKind.MOVE_TO, session, sigma, now_ns, arrive_ns, target))
+        else:
+            result = self.projector.project(packet.joints.astype(np.float64))
+            self.counters[f"frames_{result.outcome.value}"] += 1
+            self.projection_s.append(result.elapsed_s)
+            if result.outcome is Outcome.HELD:
+                commands.append(ToCortex(self._event("fallback_hold", timeline, sigma, now_ns), broadcast=True))
+            play_ns = self._play_time(packet, timeline, now_ns)
+            timeline.starved = False
+            commands.append(self._to_sim(PacketKind.FRAME, session, sigma, now_ns, play_ns, result.q))
+        if not timeline.motion_started:
+            timeline.motion_started = True
+            commands.append(ToCortex(self._event("motion_started", timeline, sigma, now_ns), broadcast=True))
+        self.counters["frames_forwarded"] += 1
+        return commands
+
+    def _play_time(self, packet: Packet, timeline: ResponseTimeline, now_ns: int) -> int:
+        if packet.play_ns == NO_PLAY_TIME:
+            play_ns = max(now_ns + int(self.config.jitter_buffer_s * 1e9), timeline.last_play_ns + 1)
+        else:
+            play_ns = packet.play_ns + timeline.delay_ns
+        earliest = now_ns + int(self.config.min_lead_s * 1e9)
+        if play_ns < earliest:
+            self.counters["late_frames"] += 1
+            play_ns = earliest
+        timeline.last_play_ns = max(timeline.last_play_ns, play_ns)
+        return play_ns
+
+    # --- controller state ----------------------------------------------------------------------
+
+    def on_state(self, data: bytes, now_ns: int) -> list[Command]:
+        decoded = self.codec.decode(data)
+        if isinstance(decoded, Rejection) or decoded.kind is not PacketKind.STATE:
+            self.counters["state_rejected"] += 1
+            return []
+        previous, self._last_state = self._last_state, decoded
+        self.measured = decoded.joints.astype(np.float64)
+        if previous is not None and decoded.emit_ns > previous.emit_ns:
+            span = (decoded.emit_ns - previous.emit_ns) / 1e9
+            self.measured_speed = np.abs(decoded.joints - previous.joints).astype(np.float64) / span
+        return self._check_halted(now_ns)
+
+    def _check_halted(self, now_ns: int) -> list[Command]:
+        if self.halting is None or self._last_state is None:
+            return []
+        sigma, session_hex, abort_ns = self.halting
+        if self._last_state.emit_ns <= abort_ns or float(np.max(self.measured_speed)) >= self.config.halted_speed_rad_s:
+            return []  # only a state measured after the abort, and slow enough, counts
+        self.halting = None
+        event = BridgeEvent(session_id=session_hex, response_id=sigma, event="motion_halted", at_ns=now_ns)
+        return [ToCortex(event, broadcast=True), Trace(EventName.MOTION_HALTED, session_hex, sigma)]
+
+    # --- time ------------------------------------------------------------------------------------
+
+    def on_tick(self, now_ns: int) -> list[Command]:
+        """Periodic: count starvation (the stream ran dry before it ended) and report finished motion."""
+        commands: list[Command] = []
+        timeline = self.timeline
+        source_ns = int(self.projector.dt * 1e9)
+        if (
+            timeline is not None
+            and timeline.motion_started
+            and not (timeline.ended or timeline.starved)
+            and now_ns > timeline.last_play_ns + source_ns
+        ):
+            timeline.starved = True
+            self.counters["starved"] += 1
+        if self.finishing is not None and now_ns >= self.finishing[2]:
+            sigma, session_hex, _ = self.finishing
+            self.finishing = None
+            event = BridgeEvent(session_id=session_hex, response_id=sigma, event="motion_finished", at_ns=now_ns)
+            commands.append(ToCortex(event, broadcast=True))
+        return commands
+
+    # --- helpers -----------------------------------------------------------------------------
+
+    def _event(self, name: BridgeEventName, timeline: ResponseTimeline, sigma: int, now_ns: int) -> BridgeEvent:
+        return BridgeEvent(session_id=timeline.session_hex, response_id=sigma, event=name, at_ns=now_ns)
+
+    def _to_sim(
+        self,
+        kind: PacketKind,
+        session: bytes,
+        sigma: int,
+        now_ns: int,
+        play_ns: int = NO_PLAY_TIME,
+        joints: np.ndarray | None = None,
+    ) -> ToSim:
+        self._seq += 1
+        payload = np.zeros(0) if joints is None else joints
+        return ToSim(Packet(kind, session, sigma, self._seq, now_ns, play_ns, payload))

@@ -1,0 +1,172 @@
+"""The execution bridge's shell: UDP motion and state in, UDP commands to the controller, control WebSocket."""
+
+from __future__ import annotations
+
+import asyncio
+import contextlib
+import logging
+import time
+
+from fastapi import FastAPI, WebSocket, WebSocketDisconnect
+from prometheus_client import CollectorRegistry, Counter, Histogram
+
+from mira_common.config import MiraConfig
+from mira_common.protocol import ProtocolError, encode, parse
+from mira_common.protocol.base import ErrorMessage
+from mira_common.protocol.bridge import TO_BRIDGE
+from mira_common.robot import load_robot
+from mira_common.service import bind_udp, configure_logging, create_app, serve, udp_sender
+from mira_common.tracing import TraceWriter
+from mira_common.udp import UdpCodec
+from services.bridge.core import BridgeCore, Command, ToCortex, ToSim, Trace
+
+log = logging.getLogger("mira.bridge")
+TICK_S = 0.02  # starvation and motion_finished checks at 50 Hz
+OUTBOX = 64  # messages buffered per control connection before it is dropped as too slow
+
+
+class BridgeMetrics:
+    def __init__(self, registry: CollectorRegistry) -> None:
+        self.events = Counter("mira_bridge_events", "bridge decisions by kind", ["kind"], registry=registry)
+        self.projection = Histogram(
+            "mira_bridge_projection_seconds",
+            "validate + project time per frame",
+            buckets=(1e-4, 2e-4, 5e-4, 1e-3, 2e-3, 5e-3, 1e-2),
+            registry=registry,
+        )
+        self.control_errors = Counter("mira_bridge_control_errors", "refused control messages", registry=registry)
+
+
+class ExecutionBridge:
+    def __init__(self, config: MiraConfig, registry: CollectorRegistry) -> None:
+        self.config = config
+        robot = load_robot()
+        codec = UdpCodec(config.udp.key_bytes, robot.nq)
+        self.core = BridgeCore(robot, config.bridge, codec, config.motion.source_rate_hz)
+        self.metrics = BridgeMetrics(registry)
+        self.tracer = TraceWriter(config.tracing.runs_dir, "bridge", config.tracing.enabled)
+        self.connections: set[asyncio.Queue[str]] = set()
+        self._sim_tx: asyncio.DatagramTransport | None = None
+        self._transports: list[asyncio.BaseTransport] = []
+        self._tasks: list[asyncio.Task[None]] = []
+        self._counted: dict[str, int] = {}
+
+    def execute(self, commands: list[Command], reply: asyncio.Queue[str] | None = None) -> None:
+        sim = self.config.services.sim_command_udp
+        for command in commands:
+            if isinstance(command, ToSim):
+                if self._sim_tx is not None:
+                    self._sim_tx.sendto(self.core.codec.encode(command.packet), (sim.host, sim.port))
+            elif isinstance(command, ToCortex):
+                targets = self.connections if command.broadcast or reply is None else {reply}
+                text = encode(command.message)
+                for queue in list(targets):
+                    self._offer(queue, text)
+            elif isinstance(command, Trace):
+                self.tracer.emit(command.name, command.session_id, command.response_id, **command.attrs)
+        self._sync_counters()
+
+    def _offer(self, queue: asyncio.Queue[str], text: str) -> None:
+        if queue.full():
+            self.metrics.events.labels(kind="control_outbox_overflow").inc()
+            self.connections.discard(queue)  # the connection handler notices and closes it
+            queue.put_nowait("")
+            return
+        queue.put_nowait(text)
+
+    def _sync_counters(self) -> None:
+        """Mirror the core's counters into Prometheus (the core stays free of metrics libraries)."""
+        for name, value in self.core.counters.items():
+            delta = value - self._counted.get(name, 0)
+            if delta:
+                self.metrics.events.labels(kind=name).inc(delta)
+                self._counted[name] = value
+        while self.core.projection_s:
+            self.metrics.projection.observe(self.core.projection_s.popleft())
+
+    # --- sockets -------------------------------------------------------------------------------
+
+    async def start(self) -> None:
+        services = self.config.services
+        motion, state = services.bridge_motion_udp, services.bridge_state_udp
+        self._transports.append(
+            await bind_udp(motion, lambda data: self.execute(self.core.on_motion(data, time.monotonic_ns())))
+        )
+        self._transports.append(
+            await bind_udp(state, lambda data: self.execute(self.core.on_state(data, time.monotonic_ns())))
+        )
+        self._sim_tx = await udp_sender()
+        self._transports.append(self._sim_tx)
+        self._tasks.append(asyncio.create_task(self._ticker(), name="bridge-ticker"))
+        log.info("motion on udp %s:%d, state on udp %s:%d", motion.host, motion.port, state.host, state.port)
+
+    async def _ticker(self) -> None:
+        while True:
+            await asyncio.sleep(TICK_S)
+            self.execute(self.core.on_tick(time.monotonic_ns()))
+
+    async def stop(self) -> None:
+        for task in self._tasks:
+            task.cancel()
+            with contextlib.suppress(asyncio.CancelledError):
+                await task
+        for transport in self._transports:
+            transport.close()
+        self.tracer.close()
+
+    async def control_connection(self, websocket: WebSocket) -> None:
+        await websocket.accept()
+        outbox: asyncio.Queue[str] = asyncio.Queue(maxsize=OUTBOX)
+        self.connections.add(outbox)
+        sender = asyncio.create_task(self._send_loop(websocket, outbox))
+        try:
+            while True:
+                raw = await websocket.receive_text()
+                try:
+                    message = parse(TO_BRIDGE, raw, self.config.bridge.max_control_message_bytes)
+                except ProtocolError as exc:
+                    self.metrics.control_errors.inc()
+                    log.warning("refused control message: %s", exc)
+                    self._offer(outbox, encode(exc.to_message()))
+                    continue
+                if isinstance(message, ErrorMessage):
+                    log.warning("peer reported an error: %s %s", message.code, message.message)
+                    continue
+                self.execute(self.core.on_control(message, time.monotonic_ns()), reply=outbox)
+        except WebSocketDisconnect:
+            pass
+        finally:
+            self.connections.discard(outbox)
+            sender.cancel()
+
+    @staticmethod
+    async def _send_loop(websocket: WebSocket, outbox: asyncio.Queue[str]) -> None:
+        while text := await outbox.get():
+            await websocket.send_text(text)
+        await websocket.close(code=1013, reason="too slow: control outbox overflowed")
+
+    def health(self) -> dict[str, object]:
+        active = self.core.gate.active
+        return {
+            "active_response": None if active is None else active.response_id,
+            "accepted": self.core.gate.accepted,
+            "rejected": sum(self.core.gate.rejected.values()),
+        }
+
+
+def build_app(config: MiraConfig) -> FastAPI:
+    registry = CollectorRegistry()
+    bridge = ExecutionBridge(config, registry)
+    app = create_app("bridge", registry, health=bridge.health, on_start=bridge.start, on_stop=bridge.stop)
+
+    @app.get("/stats")
+    def stats() -> dict[str, object]:
+        return {"counters": dict(bridge.core.counters), "gate_rejected": dict(bridge.core.gate.rejected)}
+
+    app.add_api_websocket_route("/v1/control", bridge.control_connection)
+    return app
+
+
+def main(config: MiraConfig) -> None:
+    configure_logging()
+    serve(build_app(config), config.services.bridge)

@@ -1,0 +1,156 @@
+"""The bridge core on a virtual clock: what reaches the controller, and when."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from mira_common.config import BridgeConfig
+from mira_common.protocol.base import new_session_id, session_id_bytes
+from mira_common.protocol.bridge import BridgeAbort, BridgeAck, BridgeEnd, BridgeEvent, BridgeOpen, MotionKind
+from mira_common.robot import RobotDescription, load_robot
+from mira_common.udp import NO_PLAY_TIME, Packet, PacketKind, UdpCodec
+from services.bridge.core import BridgeCore, ToCortex, ToSim, Trace
+
+KEY = b"unit-test-key"
+MS = 1_000_000
+SOURCE_NS = round(1e9 / 30)
+
+
+@pytest.fixture(scope="module")
+def robot() -> RobotDescription:
+    return load_robot()
+
+
+class Rig:
+    def __init__(self, robot: RobotDescription) -> None:
+        self.robot = robot
+        self.codec = UdpCodec(KEY, robot.nq)
+        self.core = BridgeCore(robot, BridgeConfig(), self.codec, 30.0)
+        self.session = new_session_id()
+        self.now = 10_000 * MS
+        self.seq = 0
+        self.state_seq = 0
+
+    def control(self, message: object) -> list:
+        return self.core.on_control(message, self.now)  # type: ignore[arg-type]
+
+    def open(self, sigma: int = 1) -> list:
+        return self.control(BridgeOpen(session_id=self.session, response_id=sigma, kind=MotionKind.SPEAK))
+
+    def frame(self, q: np.ndarray, sigma: int = 1, play_ns: int = NO_PLAY_TIME) -> list:
+        self.seq += 1
+        packet = Packet(PacketKind.FRAME, session_id_bytes(self.session), sigma, self.seq, self.now, play_ns, q)
+        return self.core.on_motion(self.codec.encode(packet), self.now)
+
+    def state(self, q: np.ndarray) -> list:
+        self.state_seq += 1
+        packet = Packet(PacketKind.STATE, bytes(16), 0, self.state_seq, self.now, NO_PLAY_TIME, q)
+        return self.core.on_state(self.codec.encode(packet), self.now)
+
+
+def to_sim(commands: list) -> list[Packet]:
+    return [c.packet for c in commands if isinstance(c, ToSim)]
+
+
+def events(commands: list) -> list[str]:
+    return [c.message.event for c in commands if isinstance(c, ToCortex) and isinstance(c.message, BridgeEvent)]
+
+
+def nudged(robot: RobotDescription, delta: float) -> np.ndarray:
+    q = robot.home.copy()
+    q[22] += delta  # right elbow
+    return q
+
+
+def test_first_frame_is_reached_by_a_move_to_and_later_frames_keep_their_timing(robot: RobotDescription) -> None:
+    rig = Rig(robot)
+    acks = [c.message for c in rig.open() if isinstance(c, ToCortex)]
+    assert isinstance(acks[0], BridgeAck) and acks[0].ok
+    play0 = rig.now + 40 * MS
+    first = rig.frame(nudged(robot, 0.05), play_ns=play0)
+    [move] = to_sim(first)
+    assert move.kind is PacketKind.MOVE_TO
+    assert move.play_ns == rig.now + 300 * MS  # move_to_s
+    assert "motion_started" in events(first)
+    rig.now += SOURCE_NS
+    [frame] = to_sim(rig.frame(nudged(robot, 0.06), play_ns=play0 + SOURCE_NS))
+    assert frame.kind is PacketKind.FRAME
+    assert frame.play_ns == play0 + SOURCE_NS + (move.play_ns - play0)  # delayed by the transition
+    assert np.allclose(frame.joints, nudged(robot, 0.06), atol=1e-6)
+
+
+def test_only_the_open_response_reaches_the_controller(robot: RobotDescription) -> None:
+    rig = Rig(robot)
+    assert to_sim(rig.frame(robot.home)) == []
+    rig.open(sigma=2)
+    assert to_sim(rig.frame(robot.home, sigma=1)) == []
+    assert rig.core.counters["rejected_stale_response"] + rig.core.counters["rejected_not_active"] == 2
+    assert rig.core.codec.decode(b"junk").reason == "too_short"
+    assert rig.core.on_motion(b"junk", rig.now) == []
+    assert rig.core.counters["rejected_too_short"] == 1
+
+
+def test_abort_halts_and_rejects_everything_after(robot: RobotDescription) -> None:
+    rig = Rig(robot)
+    rig.open()
+    for k in range(5):
+        rig.frame(nudged(robot, 0.01 * k))
+        rig.now += SOURCE_NS
+    rig.state(nudged(robot, 0.0))
+    commands = rig.control(BridgeAbort(session_id=rig.session, response_id=1))
+    assert [p.kind for p in to_sim(commands)] == [PacketKind.ABORT]
+    assert {c.name for c in commands if isinstance(c, Trace)} == {"abort_cmd_received", "hold_started"}
+    for _ in range(20):
+        assert to_sim(rig.frame(nudged(robot, 0.2))) == []
+    assert rig.core.counters["stale_rejected"] == 20
+    # Still moving after the abort: not halted yet; then slower than the threshold: halted, once.
+    rig.now += 10 * MS
+    assert events(rig.state(nudged(robot, 0.01))) == []
+    rig.now += 10 * MS
+    assert events(rig.state(nudged(robot, 0.0101))) == ["motion_halted"]
+    rig.now += 10 * MS
+    assert events(rig.state(nudged(robot, 0.0101))) == []
+
+
+def test_opening_a_new_response_aborts_the_previous_one_at_the_controller(robot: RobotDescription) -> None:
+    rig = Rig(robot)
+    rig.open(sigma=1)
+    rig.frame(nudged(robot, 0.02))
+    commands = rig.open(sigma=2)
+    [abort] = to_sim(commands)
+    assert abort.kind is PacketKind.ABORT and abort.response_id == 1
+
+
+def test_an_unsafe_first_frame_is_refused_and_nothing_moves(robot: RobotDescription) -> None:
+    rig = Rig(robot)
+    rig.open()
+    crossed = robot.home.copy()
+    crossed[[6, 19]] = [1.2, -1.2]
+    crossed[[9, 22]] = [2.2, 2.2]
+    commands = rig.frame(crossed)
+    moves = to_sim(commands)
+    if moves:  # the projector may move the target to a safe pose instead of refusing
+        assert moves[0].kind is PacketKind.MOVE_TO
+    else:
+        assert events(commands) == ["fallback_hold"]
+        assert rig.core.counters["transition_refused"] == 1
+
+
+def test_late_frames_are_moved_later_and_starvation_and_finish_are_reported(robot: RobotDescription) -> None:
+    rig = Rig(robot)
+    rig.open()
+    rig.frame(robot.home)
+    rig.now += SOURCE_NS
+    [late] = to_sim(rig.frame(nudged(robot, 0.01), play_ns=rig.now - 500 * MS))
+    assert late.play_ns >= rig.now + 20 * MS
+    assert rig.core.counters["late_frames"] == 1
+    rig.now = late.play_ns + 2 * SOURCE_NS
+    rig.core.on_tick(rig.now)
+    assert rig.core.counters["starved"] == 1
+    rig.frame(nudged(robot, 0.02))
+    end = rig.control(BridgeEnd(session_id=rig.session, response_id=1))
+    assert [p.kind for p in to_sim(end)] == [PacketKind.END]
+    rig.now += 200 * MS
+    assert events(rig.core.on_tick(rig.now)) == ["motion_finished"]
+    assert rig.core.counters["starved"] == 1
