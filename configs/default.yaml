@@ -60,10 +60,10 @@ bridge:                        # services/bridge: robot-side execution bridge
   max_control_message_bytes: 16384
   safety:
     joint_limit_margin_rad: 0.01
-    min_clearance_m: 0.01      # mink CollisionAvoidanceLimit minimum distance
+    min_clearance_m: 0.02      # mink CollisionAvoidanceLimit minimum distance
     collision_detection_m: 0.05
     collision_gain_per_dt: 0.85  # gain = 0.85 * dt: mink's default gain let arms penetrate 3 cm at 30 Hz
-    velocity_scale: 1.0
+    velocity_scale: 0.5
     ik_iterations: 4
     ik_step_clearance_loss_m: 0.002  # IK steps ending closer than min_clearance_m - this are halved
     solver: daqp

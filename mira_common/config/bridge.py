@@ -13,12 +13,12 @@ class SafetyConfig(Section):
     """Safety projection of every accepted frame (paper section 3.4)."""
 
     joint_limit_margin_rad: float = Field(0.01, ge=0, description="frames are clamped this far inside the limits")
-    min_clearance_m: float = Field(0.01, ge=0, description="CollisionAvoidanceLimit minimum distance")
+    min_clearance_m: float = Field(0.02, ge=0, description="CollisionAvoidanceLimit minimum distance")
     collision_detection_m: float = Field(0.05, gt=0, description="pairs closer than this enter the IK constraint")
     collision_gain_per_dt: float = Field(
         0.85, gt=0, le=1, description="CollisionAvoidanceLimit gain = this × solve dt (mink's 0.85 let arms sink 3 cm)"
     )
-    velocity_scale: float = Field(1.0, gt=0, le=1, description="VelocityLimit = scale × robot.yaml velocity limits")
+    velocity_scale: float = Field(0.5, gt=0, le=1, description="VelocityLimit = scale × robot.yaml velocity limits")
     ik_iterations: int = Field(4, ge=1, le=50, description="mink solves per frame (posture converges geometrically)")
     ik_step_clearance_loss_m: float = Field(
         0.002, ge=0, description="an IK step ending closer than min_clearance_m minus this is halved (measured)"

@@ -44,7 +44,7 @@ from mira_common.udp import NO_PLAY_TIME, Packet, PacketKind, UdpCodec
 from services.bridge.safety import Outcome, SafetyProjector
 from services.bridge.session_gate import SessionGate
 
-SERVICE = "bridge"
+MIN_JERK_PEAK = 1.875  # peak / mean speed of a minimum-jerk move
 
 
 @dataclass(frozen=True)
@@ -89,6 +89,7 @@ class BridgeCore:
         self.codec = codec
         self.gate = SessionGate()
         self.projector = SafetyProjector(robot, config.safety, 1.0 / source_rate_hz)
+        self._source_ns = round(1e9 / source_rate_hz)
         self.measured = robot.home.copy()
         self.measured_speed = np.zeros(robot.nq)
         self._last_state: Packet | None = None
@@ -143,7 +144,15 @@ class BridgeCore:
 
     def _start_response(self, session_hex: str) -> None:
         self.timeline = ResponseTimeline(session_hex)
-        self.projector.reset(self.robot.clip(self.measured))
+        self._restart_from_measured()
+
+    def _restart_from_measured(self) -> np.ndarray:
+        """Project from where the robot is; if that pose is itself unsafe, from the last safe frame sent."""
+        try:
+            self.projector.reset(self.robot.clip(self.measured))
+        except ValueError:
+            self.counters["unsafe_measured_pose"] += 1
+        return self.projector.last_safe
 
     def _finish(self, sigma: int) -> None:
         """The stream of σ is complete: report `motion_finished` once its last frame has played."""
@@ -186,24 +195,25 @@ class BridgeCore:
         commands: list[Command] = []
         session, sigma = packet.session_id, packet.response_id
         if timeline.needs_transition:
-            start = self.robot.clip(self.measured)
-            self.projector.reset(start)
-            target = self.projector.validate_pose(packet.joints.astype(np.float64))
-            if target is None or not self.projector.transition_is_safe(start, target):
-                self.counters["transition_refused"] += 1
-                return [ToCortex(self._event("fallback_hold", timeline, sigma, now_ns), broadcast=True)]
-            self.projector.reset(target)
-            arrive_ns = now_ns + int(self.config.move_to_s * 1e9)
-            wanted_ns = packet.play_ns if packet.play_ns != NO_PLAY_TIME else arrive_ns
-            timeline.delay_ns = max(0, arrive_ns - wanted_ns)
+            start = self._restart_from_measured()
             timeline.needs_transition = False
-            timeline.last_play_ns = arrive_ns
-            commands.append(self._to_sim(PacketKind.MOVE_TO, session, sigma, now_ns, arrive_ns, target))
-        else:
+            target = self.projector.validate_pose(packet.joints.astype(np.float64))
+            if target is not None and self.projector.transition_is_safe(start, target):
+                self.projector.reset(target)
+                arrive_ns = now_ns + int(self._transition_s(start, target) * 1e9)
+                wanted_ns = packet.play_ns if packet.play_ns != NO_PLAY_TIME else arrive_ns
+                timeline.delay_ns = max(0, arrive_ns - wanted_ns)
+                timeline.last_play_ns = arrive_ns
+                commands.append(self._to_sim(PacketKind.MOVE_TO, session, sigma, now_ns, arrive_ns, target))
+            else:
+                # No safe straight transition to this frame: approach it frame by frame, projected.
+                self.counters["transition_refused"] += 1
+        if not commands:
             result = self.projector.project(packet.joints.astype(np.float64))
             self.counters[f"frames_{result.outcome.value}"] += 1
             self.projection_s.append(result.elapsed_s)
             if result.outcome is Outcome.HELD:
+                self.counters[f"held_{result.reason}"] += 1
                 commands.append(ToCortex(self._event("fallback_hold", timeline, sigma, now_ns), broadcast=True))
             play_ns = self._play_time(packet, timeline, now_ns)
             timeline.starved = False
@@ -214,16 +224,26 @@ class BridgeCore:
         self.counters["frames_forwarded"] += 1
         return commands
 
+    def _transition_s(self, start: np.ndarray, target: np.ndarray) -> float:
+        """`move_to_s`, or longer when the minimum-jerk move's peak speed (1.875 × mean) would exceed a limit."""
+        limit = self.robot.velocity_limit * self.config.safety.velocity_scale
+        needed = MIN_JERK_PEAK * float(np.max(np.abs(target - start) / limit))
+        return max(self.config.move_to_s, needed)
+
     def _play_time(self, packet: Packet, timeline: ResponseTimeline, now_ns: int) -> int:
+        """The frame's play time on the controller's clock, never earlier than `min_lead_s` from now and
+        always after the previous frame; a late frame stretches the rest of the response by its lateness."""
         if packet.play_ns == NO_PLAY_TIME:
-            play_ns = max(now_ns + int(self.config.jitter_buffer_s * 1e9), timeline.last_play_ns + 1)
+            play_ns = max(now_ns + int(self.config.jitter_buffer_s * 1e9), timeline.last_play_ns + self._source_ns)
         else:
             play_ns = packet.play_ns + timeline.delay_ns
-        earliest = now_ns + int(self.config.min_lead_s * 1e9)
+        earliest = max(now_ns + int(self.config.min_lead_s * 1e9), timeline.last_play_ns + 1)
         if play_ns < earliest:
             self.counters["late_frames"] += 1
+            if packet.play_ns != NO_PLAY_TIME:
+                timeline.delay_ns += earliest - play_ns
             play_ns = earliest
-        timeline.last_play_ns = max(timeline.last_play_ns, play_ns)
+        timeline.last_play_ns = play_ns
         return play_ns
 
     # --- controller state ----------------------------------------------------------------------
@@ -256,12 +276,11 @@ class BridgeCore:
         """Periodic: count starvation (the stream ran dry before it ended) and report finished motion."""
         commands: list[Command] = []
         timeline = self.timeline
-        source_ns = int(self.projector.dt * 1e9)
         if (
             timeline is not None
             and timeline.motion_started
             and not (timeline.ended or timeline.starved)
-            and now_ns > timeline.last_play_ns + source_ns
+            and now_ns > timeline.last_play_ns + self._source_ns
         ):
             timeline.starved = True
             self.counters["starved"] += 1

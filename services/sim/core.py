@@ -9,8 +9,10 @@ clock in tests). Policy:
   replanning from the actual state keeps velocity continuous at frame boundaries.
 - `move_to(q, at)` is a minimum-jerk segment to rest at `q`; `hold`/`abort` decelerate to rest within
   `hold_decel_s` and drop every queued frame.
-- Every tick's step is clamped to the joint velocity limits (times `step_limit_scale`) and the result
-  to the joint limits: the last line of defence whatever arrives.
+- Every tick's step is scaled down (direction kept) to the joint velocity limits (times
+  `step_limit_scale`) and the result clamped to the joint limits. An optional guard checks each
+  command for self-collision; a command that fails it stops the robot dead where it is. The bridge
+  upstream should make both of these never trigger; they are the last line of defence.
 - Frames of an aborted or ended response, and non-increasing sequence numbers, are dropped and counted.
 """
 
@@ -18,6 +20,7 @@ from __future__ import annotations
 
 import bisect
 from collections import Counter
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from enum import StrEnum
 
@@ -59,12 +62,14 @@ class ControllerCore:
         source_rate_hz: float,
         now: float,
         q0: np.ndarray | None = None,
+        guard: Callable[[np.ndarray], bool] | None = None,
     ) -> None:
         self.robot = robot
         self.config = config
         self.dt = 1.0 / control_rate_hz
         self.source_dt = 1.0 / source_rate_hz
         self.step_limit = robot.velocity_limit * self.dt * config.step_limit_scale
+        self.guard = guard  # True when a command is free of self-collision
         start = robot.home if q0 is None else robot.clip(np.asarray(q0, dtype=np.float64))
         self.state = JointState.at_rest(start)
         self._hold_q = self.state.q  # the pose held while no segment is active
@@ -152,11 +157,15 @@ class ControllerCore:
         desired = self.segment.state(now) if self.segment is not None else JointState.at_rest(self._hold_q)
         previous = self.state.q
         step = desired.q - previous
-        limited = bool(np.any(np.abs(step) > self.step_limit))
+        scale = float(np.min(self.step_limit / np.maximum(np.abs(step), 1e-300)))
+        limited = scale < 1.0
         if limited:
-            step = np.clip(step, -self.step_limit, self.step_limit)
+            # Slow down along the same direction: the path is kept, only time stretches.
+            step = step * scale
             self.counters["step_limited_ticks"] += 1
         q = self.robot.clip(previous + step)
+        if self.guard is not None and not self.guard(q):
+            return self._guard_stop(previous)
         if limited:
             # The plan was not followed: continue from what was actually commanded.
             self.state = JointState(q, (q - previous) / self.dt, np.zeros_like(q))
@@ -167,6 +176,18 @@ class ControllerCore:
             self.state = JointState(q, desired.v, desired.a)
         ratio = float(np.max(np.abs(q - previous) / self.step_limit))
         return TickResult(q, limited, ratio)
+
+    def _guard_stop(self, previous: np.ndarray) -> TickResult:
+        """The command would self-collide: stop dead at the last commanded pose (an emergency stop)."""
+        if self.mode is not Mode.HOLD or self.segment is not None:
+            self.counters["guard_stops"] += 1  # episodes, not the ticks spent stopped
+        self.knots.clear()
+        self.last_knot = None
+        self.segment = None
+        self.mode = Mode.HOLD
+        self._hold_q = previous
+        self.state = JointState.at_rest(previous)
+        return TickResult(previous.copy(), True, 0.0)
 
     def _plan(self, now: float) -> None:
         self._replan = False

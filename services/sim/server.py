@@ -55,9 +55,17 @@ class SimulatedController:
         self.rate = config.motion.control_rate_hz
         self.dt = 1.0 / self.rate
         self.codec = UdpCodec(config.udp.key_bytes, robot.nq)
-        self.core = ControllerCore(robot, config.sim, self.rate, config.motion.source_rate_hz, time.monotonic())
         self.plant = Plant(robot, config.sim.physics, self.dt)
         self.checker = SelfCollisionChecker(self.plant.model, robot)
+        guard = SelfCollisionChecker(robot.load_model(), robot)
+        self.core = ControllerCore(
+            robot,
+            config.sim,
+            self.rate,
+            config.motion.source_rate_hz,
+            time.monotonic(),
+            guard=lambda q: not guard.check(q),
+        )
         self.telemetry = TickTelemetry(config.sim.telemetry_window)
         self.metrics = SimMetrics(registry)
         self.measured = robot.home.copy()

@@ -98,24 +98,27 @@ def test_ten_thousand_bad_datagrams_are_each_rejected_with_a_counted_reason(
     good = codec.encode(Packet(PacketKind.FRAME, bytes(16), 1, 0, 0, -1, robot.home))
     rng = random.Random(7)
     target = ("127.0.0.1", deployment.ports["bridge_motion_udp"])
-    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as tx:
-        for i in range(10_000):
-            if i % 2:
-                data = bytearray(good)
-                data[rng.randrange(len(data))] ^= rng.randrange(1, 256)
-                payload = bytes(data)
-            else:
-                payload = rng.randbytes(rng.randrange(0, 300))
-            tx.sendto(payload, target)
-            if i % 500 == 0:
-                time.sleep(0.01)  # stay under the socket buffer: this test is about the decoder
-    deadline = time.monotonic() + 10
-    while time.monotonic() < deadline:
+
+    def rejected_so_far() -> tuple[int, dict]:
         counters = httpx.get(f"{bridge.url}/stats").json()["counters"]
-        rejected = sum(v for k, v in counters.items() if k.startswith("rejected_"))
-        if rejected >= 10_000:
-            break
-        time.sleep(0.2)
+        return sum(v for k, v in counters.items() if k.startswith("rejected_")), counters
+
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as tx:
+        # Batches small enough for the receiver's socket buffer (the kernel charges ~1 KiB per small
+        # datagram): this test is about the decoder, not about UDP loss under overload.
+        for batch in range(100):
+            for i in range(100):
+                if i % 2:
+                    data = bytearray(good)
+                    data[rng.randrange(len(data))] ^= rng.randrange(1, 256)
+                    payload = bytes(data)
+                else:
+                    payload = rng.randbytes(rng.randrange(0, 300))
+                tx.sendto(payload, target)
+            deadline = time.monotonic() + 5
+            while rejected_so_far()[0] < 100 * (batch + 1) and time.monotonic() < deadline:
+                time.sleep(0.01)
+    rejected, counters = rejected_so_far()
     assert rejected == 10_000, counters
     assert counters.get("frames_forwarded", 0) == 0
     assert httpx.get(f"{bridge.url}/healthz").status_code == 200

@@ -143,9 +143,12 @@ def test_late_frames_are_moved_later_and_starvation_and_finish_are_reported(robo
     rig.frame(robot.home)
     rig.now += SOURCE_NS
     [late] = to_sim(rig.frame(nudged(robot, 0.01), play_ns=rig.now - 500 * MS))
-    assert late.play_ns >= rig.now + 20 * MS
+    assert late.play_ns >= rig.now + 300 * MS - SOURCE_NS  # after the move_to transition, not before it
     assert rig.core.counters["late_frames"] == 1
-    rig.now = late.play_ns + 2 * SOURCE_NS
+    rig.now += SOURCE_NS
+    [next_frame] = to_sim(rig.frame(nudged(robot, 0.012), play_ns=rig.now - 500 * MS))
+    assert next_frame.play_ns == late.play_ns + SOURCE_NS  # the lateness stretched the response: spacing kept
+    rig.now = next_frame.play_ns + 2 * SOURCE_NS
     rig.core.on_tick(rig.now)
     assert rig.core.counters["starved"] == 1
     rig.frame(nudged(robot, 0.02))
