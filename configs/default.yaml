@@ -43,7 +43,8 @@ launcher:
   stop_grace_s: 4
 
 sim:                           # services/sim: simulated 250 Hz S1 joint-position controller
-  physics: dynamic             # dynamic (MuJoCo position actuators) or kinematic (qpos = command)
+  physics: kinematic           # kinematic (qpos = command, a stiff servo) or dynamic (MJCF actuators, softer)
+  spin_before_tick_ms: 0.5     # busy-wait before each tick: asyncio wakes up to 1 ms late
   hold_decel_s: 0.1            # hold/abort: decelerate to rest within this time
   min_move_s: 0.05
   step_limit_scale: 1.0        # per-tick joint step <= scale * velocity_limit / control_rate_hz

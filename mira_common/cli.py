@@ -71,6 +71,19 @@ def cmd_demo(args: argparse.Namespace) -> int:
     return asyncio.run(run_demo(config, out_dir))
 
 
+def cmd_bench_bridge(args: argparse.Namespace) -> int:
+    import asyncio
+
+    from mira_common.config import get_config
+    from services.bridge.bench import format_report, run_bench
+
+    report = asyncio.run(run_bench(get_config(), args.seconds, args.aborts))
+    print(format_report(report))
+    if args.json:
+        print(json.dumps(report))
+    return 0
+
+
 def cmd_doctor(args: argparse.Namespace) -> int:
     from mira_common.doctor import format_results, results_json, run_checks
 
@@ -121,6 +134,13 @@ def build_parser() -> argparse.ArgumentParser:
             stats.set_defaults(func=cmd_sim_stats)
 
     sub.add_parser("demo", help="start the stack and run the scripted scenario").set_defaults(func=cmd_demo)
+
+    bench = sub.add_parser("bench", help="benchmarks that print tables").add_subparsers(dest="bench", required=True)
+    bench_bridge = bench.add_parser("bridge", help="projection latency, tick timing, abort → halted")
+    bench_bridge.add_argument("--seconds", type=float, default=20.0, help="streaming time per load level")
+    bench_bridge.add_argument("--aborts", type=int, default=10, help="abort cycles per load level")
+    bench_bridge.add_argument("--json", action="store_true", help="print one JSON object as the last line")
+    bench_bridge.set_defaults(func=cmd_bench_bridge)
 
     doctor = sub.add_parser("doctor", help="check models, tools, ports and config; say how to fix")
     doctor.add_argument("--json", action="store_true", help="print one JSON object as the last line")

@@ -2,7 +2,7 @@
 
 What runs depends on what is built. With the robot side (sim + bridge) the scenario is a robot-side
 rehearsal of one barge-in: open a speak response at the bridge, stream 30 Hz co-speech-like frames
-(with a few adversarial ones: a crossed-arm pose, an out-of-limit joint), abort mid-stream, keep
+(every 20th one unsafe: a self-colliding pose or an out-of-limit joint), abort mid-stream, keep
 sending frames of the aborted response as a late producer would, and report what reached the
 controller. The end-to-end conversation replaces this once CORTEX, ROSCO and the behavior library exist.
 """
@@ -17,16 +17,14 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import httpx
-import numpy as np
 import websockets
 
 from mira_common.config import MiraConfig
-from mira_common.launcher import Launcher, available_services, service_processes
+from mira_common.launcher import available_services, running_stack
 from mira_common.protocol.base import new_session_id, session_id_bytes
-from mira_common.robot import RobotDescription, load_robot
+from mira_common.robot import load_robot
 from mira_common.udp import Packet, PacketKind, UdpCodec
-
-RIGHT_SHOULDER, RIGHT_ELBOW, LEFT_ELBOW = 19, 22, 9
+from services.bridge.scenarios import gesture_with_faults
 
 
 @dataclass
@@ -39,25 +37,6 @@ class DemoReport:
     sim: dict[str, object]
 
 
-def gesture(robot: RobotDescription, k: int, dt: float) -> np.ndarray:
-    q = robot.home.copy()
-    q[RIGHT_SHOULDER] += 0.35 * np.sin(2 * np.pi * 0.5 * k * dt)
-    q[RIGHT_ELBOW] += 0.3 * np.sin(2 * np.pi * 1.1 * k * dt)
-    q[LEFT_ELBOW] += 0.2 * np.sin(2 * np.pi * 0.7 * k * dt + 1.0)
-    return q
-
-
-def adversarial(robot: RobotDescription, k: int, dt: float) -> np.ndarray:
-    """Every 20th frame is unsafe: elbows folded far across the body, or a joint beyond its limit."""
-    q = gesture(robot, k, dt)
-    if k % 40 == 20:
-        q[[6, 19]] = [1.2, -1.2]  # both shoulders swung inwards: the arms cross
-        q[[9, 22]] = [2.2, 2.2]
-    elif k % 40 == 0 and k:
-        q[RIGHT_ELBOW] = robot.upper[RIGHT_ELBOW] + 1.0
-    return q
-
-
 async def robot_side_rehearsal(config: MiraConfig) -> DemoReport:
     robot = load_robot()
     codec = UdpCodec(config.udp.key_bytes, robot.nq)
@@ -68,8 +47,10 @@ async def robot_side_rehearsal(config: MiraConfig) -> DemoReport:
     motion = (services.bridge_motion_udp.host, services.bridge_motion_udp.port)
     sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
 
+    frames = gesture_with_faults(robot, 150, config.motion.source_rate_hz)
+
     def send(k: int, start_ns: int) -> None:
-        q = adversarial(robot, k, dt)
+        q = frames[k]
         play_ns = start_ns + int(k * dt * 1e9)
         sock.sendto(
             codec.encode(Packet(PacketKind.FRAME, packet_session, 1, k, time.monotonic_ns(), play_ns, q)), motion
@@ -136,24 +117,13 @@ def print_report(report: DemoReport) -> None:
 
 async def run_demo(config: MiraConfig, out_dir: Path) -> int:
     built = available_services()
-    launcher = Launcher(
-        service_processes(config, built), config.launcher.health_timeout_s, config.launcher.stop_grace_s
-    )
-    stack = asyncio.create_task(launcher.run())
-    try:
-        while not launcher.ready.is_set():
-            if stack.done():
-                return stack.result() or 1
-            await asyncio.sleep(0.1)
-        if {"sim", "bridge"} <= set(built):
-            report = await robot_side_rehearsal(config)
-            print_report(report)
-            out_dir.mkdir(parents=True, exist_ok=True)
-            (out_dir / "robot_side.json").write_text(json.dumps(report.__dict__, indent=2))
-            print(f"\nreport written to {out_dir / 'robot_side.json'}")
-        else:
+    async with running_stack(config, built):
+        if not {"sim", "bridge"} <= set(built):
             print(f"built so far: {', '.join(built) or 'nothing'}; the rehearsal needs sim and bridge")
-        return 0
-    finally:
-        launcher.request_stop()
-        await stack
+            return 0
+        report = await robot_side_rehearsal(config)
+    print_report(report)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    (out_dir / "robot_side.json").write_text(json.dumps(report.__dict__, indent=2))
+    print(f"\nreport written to {out_dir / 'robot_side.json'}")
+    return 0 if report.frames_reaching_controller_after_abort == 0 and report.sim["self_contacts"] == 0 else 1

@@ -14,7 +14,7 @@ import os
 import signal
 import sys
 import time
-from collections.abc import Sequence
+from collections.abc import AsyncIterator, Sequence
 from dataclasses import dataclass
 
 import httpx
@@ -173,3 +173,20 @@ def launch(processes: Sequence[ServiceProcess], health_timeout_s: float, stop_gr
         print("mira up: no services are built yet", file=sys.stderr)
         return 1
     return asyncio.run(Launcher(processes, health_timeout_s, stop_grace_s).run())
+
+
+@contextlib.asynccontextmanager
+async def running_stack(config: MiraConfig, names: Sequence[str]) -> AsyncIterator[Launcher]:
+    """Start `names` as `mira up` would, yield once all are healthy, stop them on exit."""
+    limits = config.launcher
+    launcher = Launcher(service_processes(config, names), limits.health_timeout_s, limits.stop_grace_s)
+    stack = asyncio.create_task(launcher.run())
+    try:
+        while not launcher.ready.is_set():
+            if stack.done():
+                raise RuntimeError(f"the stack did not come up (launcher exited with {stack.result()})")
+            await asyncio.sleep(0.1)
+        yield launcher
+    finally:
+        launcher.request_stop()
+        await stack

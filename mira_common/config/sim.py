@@ -11,7 +11,12 @@ from mira_common.config.sections import Section
 
 class SimConfig(Section):
     physics: Literal["dynamic", "kinematic"] = Field(
-        "dynamic", description="dynamic: MuJoCo steps the position actuators; kinematic: qpos = command"
+        "kinematic",
+        description="kinematic: the robot is where it is commanded, like a stiff servo; "
+        "dynamic: MuJoCo steps the MJCF's (softer) position actuators",
+    )
+    spin_before_tick_ms: float = Field(
+        0.5, ge=0, le=4, description="busy-wait this long before each tick for timing (costs ~12% of a core)"
     )
     hold_decel_s: float = Field(0.1, gt=0, le=1.0, description="hold/abort: time to decelerate to rest")
     min_move_s: float = Field(0.05, gt=0, description="shortest move_to the controller accepts")

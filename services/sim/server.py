@@ -97,14 +97,18 @@ class SimulatedController:
     async def run_loop(self) -> None:
         udp_every = max(1, round(self.rate / self.config.sim.state_udp_rate_hz))
         ws_every = max(1, round(self.rate / self.config.sim.state_ws_rate_hz))
+        spin_s = self.config.sim.spin_before_tick_ms / 1e3
         t0 = time.monotonic()
         tick = 0
         while True:
             due = t0 + tick * self.dt
-            delay = due - time.monotonic()
+            # The selector wakes up to ~1 ms late (millisecond timeouts, rounded up): sleep until shortly
+            # before the deadline, then spin the rest.
+            delay = due - time.monotonic() - spin_s
             if delay > 0:
                 await asyncio.sleep(delay)
-            now = time.monotonic()
+            while (now := time.monotonic()) < due:
+                pass
             late_by = now - due
             if late_by > self.dt:  # skip the ticks that are already past; never run them back to back
                 skipped = math.floor(late_by / self.dt)
@@ -195,6 +199,12 @@ def build_app(config: MiraConfig) -> FastAPI:
 
     @app.get("/stats")
     def stats() -> dict[str, object]:
+        return sim.stats()
+
+    @app.post("/stats/reset")
+    def reset_stats() -> dict[str, object]:
+        """Start a fresh telemetry window (benchmarks measure one phase at a time)."""
+        sim.telemetry = TickTelemetry(config.sim.telemetry_window)
         return sim.stats()
 
     @app.websocket("/v1/state")
