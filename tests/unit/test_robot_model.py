@@ -17,6 +17,7 @@ from pydantic import ValidationError
 
 from mira_common.collision import Contact, SelfCollisionChecker
 from mira_common.robot import DEFAULT_ROBOT_YAML, NUM_JOINTS, RobotDescription, load_robot
+from services.bridge.scenarios import both_arms, pose
 
 SHARED = Path(__file__).resolve().parents[2].parent / "shared"
 REFERENCE = SHARED / "reference" / "astribot_s1"
@@ -35,42 +36,8 @@ GRIPPER_VELOCITY_LIMIT = 2.0  # rad/s, our choice: the URDF gives none for the g
 
 
 @pytest.fixture(scope="module")
-def robot() -> RobotDescription:
-    return load_robot()
-
-
-@pytest.fixture(scope="module")
-def model(robot: RobotDescription) -> mujoco.MjModel:
-    return robot.load_model()
-
-
-@pytest.fixture(scope="module")
-def checker(model: mujoco.MjModel, robot: RobotDescription) -> SelfCollisionChecker:
-    return SelfCollisionChecker(model, robot)
-
-
-@pytest.fixture(scope="module")
 def reference() -> mujoco.MjModel:
     return mujoco.MjModel.from_xml_path(str(KINEMATIC_REFERENCE))
-
-
-def pose(robot: RobotDescription, **values: float) -> np.ndarray:
-    """Home with some joints overridden; keys drop the ``astribot_`` prefix (``arm_left_joint_1=...``)."""
-    q = robot.home.copy()
-    for short, value in values.items():
-        q[robot.joint_names.index(f"astribot_{short}")] = value
-    return q
-
-
-def both_arms(robot: RobotDescription, **left: float) -> np.ndarray:
-    """Home with both arms set from left-arm values (``j1=...``); the right arm mirrors the left,
-    which flips the sign of joints 1, 3, 5 and 7."""
-    values = {}
-    for key, value in left.items():
-        index = int(key[1:])
-        values[f"arm_left_joint_{index}"] = value
-        values[f"arm_right_joint_{index}"] = -value if index % 2 else value
-    return pose(robot, **values)
 
 
 def pair_set(contacts: list[Contact]) -> set[frozenset[str]]:

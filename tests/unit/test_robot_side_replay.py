@@ -8,13 +8,12 @@ aborted response may reach the controller.
 from __future__ import annotations
 
 import numpy as np
-import pytest
 
 from mira_common.collision import SelfCollisionChecker
 from mira_common.config import BridgeConfig, SimConfig
 from mira_common.protocol.base import new_session_id, session_id_bytes
 from mira_common.protocol.bridge import BridgeAbort, BridgeOpen, MotionKind
-from mira_common.robot import RobotDescription, load_robot
+from mira_common.robot import RobotDescription
 from mira_common.udp import NO_PLAY_TIME, Packet, PacketKind, UdpCodec
 from services.bridge.core import BridgeCore, ToSim
 from services.bridge.scenarios import adversarial_replay
@@ -73,11 +72,6 @@ class RobotSide:
                 state = Packet(PacketKind.STATE, bytes(16), 0, len(self.trajectory), self.t_ns, NO_PLAY_TIME, q)
                 self.deliver(self.bridge.on_state(self.codec.encode(state), self.t_ns))
             self.deliver(self.bridge.on_tick(self.t_ns))
-
-
-@pytest.fixture(scope="module")
-def robot() -> RobotDescription:
-    return load_robot()
 
 
 def test_adversarial_replay_yields_a_safe_simulated_trajectory(robot: RobotDescription) -> None:

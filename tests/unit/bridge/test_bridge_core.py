@@ -3,23 +3,17 @@
 from __future__ import annotations
 
 import numpy as np
-import pytest
 
 from mira_common.config import BridgeConfig
 from mira_common.protocol.base import new_session_id, session_id_bytes
 from mira_common.protocol.bridge import BridgeAbort, BridgeAck, BridgeEnd, BridgeEvent, BridgeOpen, MotionKind
-from mira_common.robot import RobotDescription, load_robot
+from mira_common.robot import RobotDescription
 from mira_common.udp import NO_PLAY_TIME, Packet, PacketKind, UdpCodec
 from services.bridge.core import BridgeCore, ToCortex, ToSim, Trace
 
 KEY = b"unit-test-key"
 MS = 1_000_000
 SOURCE_NS = round(1e9 / 30)
-
-
-@pytest.fixture(scope="module")
-def robot() -> RobotDescription:
-    return load_robot()
 
 
 class Rig:

@@ -4,13 +4,12 @@ from __future__ import annotations
 
 from collections import Counter
 
-import mujoco
 import numpy as np
 import pytest
 
 from mira_common.collision import SelfCollisionChecker
 from mira_common.config.bridge import SafetyConfig
-from mira_common.robot import RobotDescription, load_robot
+from mira_common.robot import RobotDescription
 from services.bridge.safety import Outcome, ProjectionResult, SafetyProjector
 from services.bridge.scenarios import adversarial_replay, pose, unsafe_poses
 
@@ -20,22 +19,6 @@ DT = 1 / 30
 CONFIG = SafetyConfig(min_clearance_m=0.01, velocity_scale=1.0)
 CLEARANCE_TOLERANCE = 0.003  # m below min_clearance_m an output may end, once projection engaged
 BUDGET_TOLERANCE = 1e-12  # rad: float rounding of (q_safe ± budget) - q_safe
-
-
-@pytest.fixture(scope="module")
-def robot() -> RobotDescription:
-    return load_robot()
-
-
-@pytest.fixture(scope="module")
-def model(robot: RobotDescription) -> mujoco.MjModel:
-    return robot.load_model()
-
-
-@pytest.fixture(scope="module")
-def checker(model: mujoco.MjModel, robot: RobotDescription) -> SelfCollisionChecker:
-    # Independent of the projector's own checkers.
-    return SelfCollisionChecker(model, robot)
 
 
 @pytest.fixture

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from mira_common.config import SimConfig
-from mira_common.robot import RobotDescription, load_robot
+from mira_common.robot import RobotDescription
 from mira_common.udp import Packet, PacketKind
 from services.sim.core import ControllerCore, Mode
 
@@ -14,11 +14,6 @@ RATE, SOURCE = 250.0, 30.0
 DT = 1 / RATE
 SESSION = bytes(range(16))
 ELBOW = 9  # astribot_arm_left_joint_4
-
-
-@pytest.fixture(scope="module")
-def robot() -> RobotDescription:
-    return load_robot()
 
 
 class Harness:
