@@ -44,7 +44,7 @@ class Producer:
         return q
 
 
-def control(ws, message: dict) -> dict:
+def control(ws: websockets.sync.client.ClientConnection, message: dict) -> dict:
     ws.send(json.dumps(message))
     while True:
         reply = json.loads(ws.recv(timeout=5))

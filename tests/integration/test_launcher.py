@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from tests.integration.conftest import free_port
+from tests.integration.conftest import Deployment, free_port
 
 FAKE = Path(__file__).with_name("fake_service.py")
 
@@ -87,3 +87,23 @@ def test_a_child_that_dies_during_start_up_fails_the_launch() -> None:
     assert proc.returncode == 1
     assert "broken exited with status 2 during start-up" in out
     assert "never |" not in out  # later services are not started
+
+
+def test_mira_up_starts_and_stops_the_built_stack(deployment: Deployment) -> None:
+    import os
+
+    env = dict(os.environ, PYTHONUNBUFFERED="1", **deployment.env)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "mira_common.cli", "up", "--services", "sim,bridge"],
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+    )
+    lines = wait_for_line(proc, "all services up", timeout=90)
+    assert any(f"bridge ready at http://127.0.0.1:{deployment.ports['bridge']}" in line for line in lines)
+    started = time.monotonic()
+    proc.send_signal(signal.SIGINT)
+    out, _ = proc.communicate(timeout=15)
+    assert proc.returncode == 0, out
+    assert time.monotonic() - started < 5.0
