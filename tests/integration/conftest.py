@@ -9,6 +9,7 @@ import sys
 import time
 from collections.abc import Iterator
 from dataclasses import dataclass
+from pathlib import Path
 
 import httpx
 import pytest
@@ -27,13 +28,16 @@ class Deployment:
     env: dict[str, str]
     ports: dict[str, int]
 
+    runs_dir: Path
+
     @classmethod
-    def fresh(cls) -> Deployment:
+    def fresh(cls, runs_dir: Path) -> Deployment:
         names = ["cortex", "behavior", "rosco", "bridge", "sim"]
         udp = ["bridge_motion_udp", "bridge_state_udp", "sim_command_udp"]
         ports = {name: free_port() for name in names} | {name: free_port(socket.SOCK_DGRAM) for name in udp}
         env = {f"MIRA_SERVICES__{name.upper()}__PORT": str(port) for name, port in ports.items()}
-        return cls(env, ports)
+        env["MIRA_TRACING__RUNS_DIR"] = str(runs_dir)
+        return cls(env, ports, runs_dir)
 
 
 class ServiceProcess:
@@ -73,8 +77,8 @@ class ServiceProcess:
 
 
 @pytest.fixture
-def deployment() -> Deployment:
-    return Deployment.fresh()
+def deployment(tmp_path: Path) -> Deployment:
+    return Deployment.fresh(tmp_path / "runs")
 
 
 @pytest.fixture

@@ -77,6 +77,12 @@ def test_stream_then_abort_no_frame_of_the_aborted_response_reaches_the_controll
         for k in range(45, 90):  # the producer did not hear about the abort and keeps sending
             producer.send(producer.wave(k), start + int(k * SOURCE_DT * 1e9))
         time.sleep(0.3)
+        # Bad control input gets an error reply and the channel goes on.
+        assert control(ws, {"type": "bridge_open", "session_id": "nope"})["code"] == "invalid_message"
+        ws.send("{not json")
+        assert json.loads(ws.recv(timeout=5))["code"] == "malformed_json"
+        ack = control(ws, {"type": "bridge_end", "session_id": session, "response_id": 1})
+        assert ack["ok"] and ack["reason"] == "already closed"
     after = httpx.get(f"{sim.url}/stats").json()["counters"]
     bridge_stats = httpx.get(f"{bridge.url}/stats").json()["counters"]
     assert after.get("frame_accepted", 0) == before.get("frame_accepted", 0), "a frame of σ reached the controller"
@@ -86,6 +92,10 @@ def test_stream_then_abort_no_frame_of_the_aborted_response_reaches_the_controll
     telemetry = httpx.get(f"{sim.url}/stats").json()["telemetry"]
     assert telemetry["self_contacts"] == 0
     assert telemetry["max_step_ratio"] <= 1.0 + 1e-9
+    bridge.stop()  # flushes the trace file
+    trace = (deployment.runs_dir / "traces" / session / "bridge.jsonl").read_text().splitlines()
+    names = [json.loads(line)["name"] for line in trace]
+    assert names == ["abort_cmd_received", "hold_started", "motion_halted"]
 
 
 def test_ten_thousand_bad_datagrams_are_each_rejected_with_a_counted_reason(
