@@ -8,9 +8,8 @@ processes on one host are directly comparable. Each service writes its own file 
 from __future__ import annotations
 
 import json
-import time
 from collections import defaultdict
-from collections.abc import Callable, Iterable
+from collections.abc import Iterable
 from dataclasses import dataclass
 from enum import StrEnum
 from pathlib import Path
@@ -18,8 +17,6 @@ from typing import IO, Any, Literal
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
-
-Clock = Callable[[], int]
 
 
 class EventName(StrEnum):
@@ -59,15 +56,15 @@ class TraceEvent(BaseModel):
 
 def make_event(
     name: str,
-    clock: Clock,
+    t_ns: int,
     service: str,
     session_id: str | None = None,
     response_id: int | None = None,
     **attrs: Any,
 ) -> TraceEvent:
-    """A trace event stamped by an injected clock (cores pass a virtual one in tests)."""
+    """A trace event at `t_ns`: the time the core decided it (its injected clock), not when it is written."""
     return TraceEvent(
-        name=name, t_ns=clock(), service=service, session_id=session_id, response_id=response_id, attrs=attrs
+        name=name, t_ns=t_ns, service=service, session_id=session_id, response_id=response_id, attrs=attrs
     )
 
 
@@ -90,9 +87,6 @@ class TraceWriter:
             path.parent.mkdir(parents=True, exist_ok=True)
             handle = self._files[key] = path.open("a", buffering=1)  # line-buffered: readable while live
         handle.write(event.model_dump_json() + "\n")
-
-    def emit(self, name: str, session_id: str | None = None, response_id: int | None = None, **attrs: Any) -> None:
-        self.write(make_event(name, time.monotonic_ns, self.service, session_id, response_id, **attrs))
 
     def close_session(self, session_id: str) -> None:
         handle = self._files.pop(session_id, None)

@@ -61,6 +61,7 @@ class ToCortex:
 @dataclass(frozen=True)
 class Trace:
     name: str
+    t_ns: int  # when the core decided it, not when the shell writes it
     session_id: str
     response_id: int
     attrs: dict[str, object] = field(default_factory=dict)
@@ -123,7 +124,7 @@ class BridgeCore:
                 self._finish(sigma)
         elif isinstance(message, BridgeAbort):
             result = self.gate.abort(session, sigma)
-            commands.append(Trace(EventName.ABORT_CMD_RECEIVED, message.session_id, sigma))
+            commands.append(Trace(EventName.ABORT_CMD_RECEIVED, now_ns, message.session_id, sigma))
             if result.closed is not None:
                 commands += self._halt(session, sigma, message.session_id, now_ns)
         else:
@@ -166,7 +167,7 @@ class BridgeCore:
         self.halting = (sigma, session_hex, now_ns)
         return [
             self._to_sim(PacketKind.ABORT, session, sigma, now_ns),
-            Trace(EventName.HOLD_STARTED, session_hex, sigma),
+            Trace(EventName.HOLD_STARTED, now_ns, session_hex, sigma),
         ]
 
     # --- motion datagrams --------------------------------------------------------------------
@@ -268,7 +269,7 @@ class BridgeCore:
             return []  # only a state measured after the abort, and slow enough, counts
         self.halting = None
         event = BridgeEvent(session_id=session_hex, response_id=sigma, event="motion_halted", at_ns=now_ns)
-        return [ToCortex(event, broadcast=True), Trace(EventName.MOTION_HALTED, session_hex, sigma)]
+        return [ToCortex(event, broadcast=True), Trace(EventName.MOTION_HALTED, now_ns, session_hex, sigma)]
 
     # --- time ------------------------------------------------------------------------------------
 

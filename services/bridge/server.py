@@ -16,7 +16,7 @@ from mira_common.protocol.base import ErrorMessage
 from mira_common.protocol.bridge import TO_BRIDGE
 from mira_common.robot import load_robot
 from mira_common.service import bind_udp, configure_logging, create_app, serve, udp_sender
-from mira_common.tracing import TraceWriter
+from mira_common.tracing import TraceWriter, make_event
 from mira_common.udp import UdpCodec
 from services.bridge.core import BridgeCore, Command, ToCortex, ToSim, Trace
 
@@ -63,7 +63,11 @@ class ExecutionBridge:
                 for queue in list(targets):
                     self._offer(queue, text)
             elif isinstance(command, Trace):
-                self.tracer.emit(command.name, command.session_id, command.response_id, **command.attrs)
+                self.tracer.write(
+                    make_event(
+                        command.name, command.t_ns, "bridge", command.session_id, command.response_id, **command.attrs
+                    )
+                )
         self._sync_counters()
 
     def _offer(self, queue: asyncio.Queue[str], text: str) -> None:
