@@ -69,3 +69,16 @@ bridge:                        # services/bridge: robot-side execution bridge
     ik_step_clearance_loss_m: 0.002  # IK steps ending closer than min_clearance_m - this are halved
     solver: daqp
     fallback: hold
+
+behavior:                      # services/behavior: validated clip library for the discrete cues
+  library_dir: robots/astribot_s1/behaviors
+  seed: 0
+  lead_s: 0.15
+  idle_motion: true
+  idle_after_s: 4.0
+  validation:                  # stricter than the bridge, so clips reach the controller unprojected
+    limit_margin_rad: 0.05
+    velocity_fraction: 0.4     # of robot.yaml limits (the bridge admits 0.5)
+    max_acceleration_rad_s2: 40
+    min_clearance_m: 0.03      # the bridge projects below 0.02
+    neutral_tolerance_rad: 0.05

@@ -17,6 +17,7 @@ import yaml
 from pydantic import model_validator
 from pydantic_settings import BaseSettings, PydanticBaseSettingsSource, SettingsConfigDict
 
+from mira_common.config.behavior import BehaviorConfig, ClipValidationConfig
 from mira_common.config.bridge import BridgeConfig, SafetyConfig
 from mira_common.config.sections import (
     DEV_UDP_KEY,
@@ -74,6 +75,7 @@ class MiraConfig(BaseSettings):
     launcher: LauncherConfig = LauncherConfig()
     sim: SimConfig = SimConfig()
     bridge: BridgeConfig = BridgeConfig()
+    behavior: BehaviorConfig = BehaviorConfig()
 
     @model_validator(mode="after")
     def _no_dev_key_off_loopback(self) -> Self:
@@ -134,8 +136,10 @@ def get_config() -> MiraConfig:
 __all__ = [
     "DEV_UDP_KEY",
     "AudioConfig",
+    "BehaviorConfig",
     "BridgeConfig",
     "Cue",
+    "ClipValidationConfig",
     "CueRoute",
     "CuesConfig",
     "Endpoint",

@@ -1,0 +1,30 @@
+"""The behavior library's tunables (services/behavior)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from pydantic import Field
+
+from mira_common.config.sections import Section
+
+
+class ClipValidationConfig(Section):
+    """What every pre-authored clip must satisfy; stricter than the bridge, so clips pass it unprojected."""
+
+    limit_margin_rad: float = Field(0.05, ge=0, description="every frame this far inside the joint limits")
+    velocity_fraction: float = Field(
+        0.4, gt=0, le=1, description="peak joint speed ≤ this × robot.yaml limit (the bridge admits 0.5×)"
+    )
+    max_acceleration_rad_s2: float = Field(40.0, gt=0, description="peak joint acceleration")
+    min_clearance_m: float = Field(0.03, ge=0, description="self-collision clearance (the bridge needs 0.02)")
+    neutral_tolerance_rad: float = Field(0.05, ge=0, description="first and last frame this close to home")
+
+
+class BehaviorConfig(Section):
+    library_dir: Path = Field(Path("robots/astribot_s1/behaviors"), description="clip files, relative to the repo")
+    seed: int = Field(0, description="clip choice is seeded; no clip repeats immediately within a family")
+    lead_s: float = Field(0.15, ge=0, le=1, description="play-time lead of the first frame of a clip")
+    idle_motion: bool = Field(True, description="play the idle family when nothing else plays")
+    idle_after_s: float = Field(4.0, gt=0, description="quiet time before an idle clip starts")
+    validation: ClipValidationConfig = ClipValidationConfig()
