@@ -31,3 +31,14 @@ services:
       test: ["CMD", "python", "-c", "import urllib.request as u; u.urlopen('http://127.0.0.1:8730/healthz')"]
       interval: 2s
       retries: 30
+
+  behavior:
+    <<: *mira
+    command: ["behavior"]
+    depends_on:
+      bridge:
+        condition: service_healthy
+    healthcheck:
+      test: ["CMD", "python", "-c", "import urllib.request as u; u.urlopen('http://127.0.0.1:8710/healthz')"]
+      interval: 2s
+      retries: 30

@@ -74,8 +74,6 @@ behavior:                      # services/behavior: validated clip library for t
   library_dir: robots/astribot_s1/behaviors
   seed: 0
   lead_s: 0.15
-  idle_motion: true
-  idle_after_s: 4.0
   validation:                  # stricter than the bridge, so clips reach the controller unprojected
     limit_margin_rad: 0.05
     velocity_fraction: 0.4     # of robot.yaml limits (the bridge admits 0.5)

@@ -7,3 +7,6 @@ import os as _os
 for _name in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMEXPR_NUM_THREADS"):
     _os.environ.setdefault(_name, "1")
 _os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+# Offscreen rendering without a display (contact sheets, previews): MuJoCo reads this when it is imported.
+if not _os.environ.get("DISPLAY"):
+    _os.environ.setdefault("MUJOCO_GL", "osmesa")

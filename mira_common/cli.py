@@ -71,6 +71,35 @@ def cmd_demo(args: argparse.Namespace) -> int:
     return asyncio.run(run_demo(config, out_dir))
 
 
+def cmd_behavior_validate(args: argparse.Namespace) -> int:
+    from mira_common.config import get_config
+    from mira_common.robot import load_robot
+    from services.behavior.library import check_library
+    from services.behavior.validation import format_reports
+
+    checked = check_library(get_config().behavior, load_robot())
+    print(format_reports(checked.reports))
+    if args.json:
+        print(json.dumps({"ok": checked.ok, "clips": [report.__dict__ for report in checked.reports]}))
+    return 0 if checked.ok else 1
+
+
+def cmd_behavior_render(args: argparse.Namespace) -> int:
+    from mira_common.config import get_config
+    from mira_common.robot import load_robot
+    from services.behavior.library import check_library
+    from services.behavior.render import render_contact_sheet
+
+    robot = load_robot()
+    clips = check_library(get_config().behavior, robot).clips
+    if args.cue not in clips:
+        print(f"mira behavior render: no family {args.cue!r}; known: {', '.join(sorted(clips))}", file=sys.stderr)
+        return 2
+    render_contact_sheet(clips[args.cue], robot, Path(args.out))
+    print(args.out)
+    return 0
+
+
 def cmd_bench_bridge(args: argparse.Namespace) -> int:
     import asyncio
 
@@ -132,6 +161,15 @@ def build_parser() -> argparse.ArgumentParser:
             stats = actions.add_parser("stats", help="telemetry of the running simulator")
             stats.add_argument("--json", action="store_true", help="print one JSON object as the last line")
             stats.set_defaults(func=cmd_sim_stats)
+        if name == "behavior":
+            actions = service.add_subparsers(dest="action", metavar="ACTION")
+            validate = actions.add_parser("validate", help="validate every clip; a table per clip")
+            validate.add_argument("--json", action="store_true", help="print one JSON object as the last line")
+            validate.set_defaults(func=cmd_behavior_validate)
+            render = actions.add_parser("render", help="contact sheet of a cue family's clips")
+            render.add_argument("cue")
+            render.add_argument("--out", required=True, help="PNG file to write")
+            render.set_defaults(func=cmd_behavior_render)
 
     sub.add_parser("demo", help="start the stack and run the scripted scenario").set_defaults(func=cmd_demo)
 

@@ -2,11 +2,16 @@
 
 from __future__ import annotations
 
-import mujoco
+from typing import TYPE_CHECKING
+
 import pytest
 
+# mira_common first: it picks MuJoCo's offscreen GL backend before mujoco is imported.
 from mira_common.collision import SelfCollisionChecker
 from mira_common.robot import RobotDescription, load_robot
+
+if TYPE_CHECKING:
+    import mujoco
 
 
 @pytest.fixture(scope="session")

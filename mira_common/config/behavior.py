@@ -25,6 +25,4 @@ class BehaviorConfig(Section):
     library_dir: Path = Field(Path("robots/astribot_s1/behaviors"), description="clip files, relative to the repo")
     seed: int = Field(0, description="clip choice is seeded; no clip repeats immediately within a family")
     lead_s: float = Field(0.15, ge=0, le=1, description="play-time lead of the first frame of a clip")
-    idle_motion: bool = Field(True, description="play the idle family when nothing else plays")
-    idle_after_s: float = Field(4.0, gt=0, description="quiet time before an idle clip starts")
     validation: ClipValidationConfig = ClipValidationConfig()

@@ -1,0 +1,22 @@
+format: mira-clip/1
+name: wave_right_high
+family: wave
+fps: 30
+description: right hand raised beside the head, four broad waves
+keyframes:
+  - t: 0.0
+    q: {}
+  - t: 0.9
+    q: {astribot_arm_right_joint_1: 0.5, astribot_arm_right_joint_2: -1.3, astribot_arm_right_joint_3: 1.45, astribot_arm_right_joint_4: 1.7}
+  - t: 1.2
+    q: {astribot_arm_right_joint_4: 2, astribot_arm_right_joint_7: 0.25}
+  - t: 1.5
+    q: {astribot_arm_right_joint_4: 1.4, astribot_arm_right_joint_7: -0.25}
+  - t: 1.8
+    q: {astribot_arm_right_joint_4: 2, astribot_arm_right_joint_7: 0.25}
+  - t: 2.1
+    q: {astribot_arm_right_joint_4: 1.4, astribot_arm_right_joint_7: -0.25}
+  - t: 2.4
+    q: {astribot_arm_right_joint_4: 1.7, astribot_arm_right_joint_7: 0.0}
+  - t: 3.3
+    q: {astribot_arm_right_joint_1: 0.1, astribot_arm_right_joint_2: 0.2, astribot_arm_right_joint_3: 1.45, astribot_arm_right_joint_4: 0.6, astribot_arm_right_joint_5: 0.0, astribot_arm_right_joint_6: 0.2, astribot_arm_right_joint_7: 0.0}

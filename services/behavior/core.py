@@ -1,0 +1,148 @@
+"""The behavior library's decisions: which clip plays for a cue, and when each of its frames leaves.
+
+Pure and synchronous with the time passed in (host-monotonic ns). Policy:
+
+- `play(cue, session, σ)` picks one clip of the cue's family at random (seeded), never the clip that
+  family played last, and schedules its frames at the clip's fps from `now + lead_s`. A new play
+  replaces whatever was playing (that one is reported `stopped`).
+- Frames leave `lead_s` before their play time (the bridge and controller buffer them), tagged with
+  the session and σ; after the last frame an END datagram closes the stream.
+- `stop(σ)` stops sending at once; the bridge/controller hold where the robot is.
+"""
+
+from __future__ import annotations
+
+import random
+from collections import Counter
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+
+from mira_common.config import BehaviorConfig
+from mira_common.protocol.base import ErrorMessage, session_id_bytes
+from mira_common.protocol.behavior import BehaviorFinished, BehaviorStarted
+from mira_common.udp import NO_PLAY_TIME, Packet, PacketKind
+from services.behavior.clip import Clip
+
+
+@dataclass(frozen=True)
+class ToBridge:
+    packet: Packet
+
+
+@dataclass(frozen=True)
+class ToCortex:
+    message: BehaviorStarted | BehaviorFinished | ErrorMessage
+
+
+Command = ToBridge | ToCortex
+
+
+@dataclass
+class Playback:
+    session_id: str
+    response_id: int
+    clip: Clip
+    start_ns: int
+    next_frame: int = 0
+
+    def play_ns(self, frame: int) -> int:
+        return self.start_ns + round(frame * 1e9 / self.clip.fps)
+
+
+class BehaviorCore:
+    def __init__(self, library: dict[str, tuple[Clip, ...]], config: BehaviorConfig) -> None:
+        if not library or any(not clips for clips in library.values()):
+            raise ValueError("the behavior library needs at least one clip in every family")
+        self.library = library
+        self.config = config
+        self.rng = random.Random(config.seed)
+        self.last_played: dict[str, str] = {}
+        self.playing: Playback | None = None
+        self.counters: Counter[str] = Counter()
+        self._seq = 0
+
+    def families(self) -> dict[str, tuple[str, ...]]:
+        return {family: tuple(clip.name for clip in clips) for family, clips in self.library.items()}
+
+    def choose(self, family: str) -> Clip:
+        """A random clip of the family, never the one it played last (when it has another)."""
+        clips = self.library[family]
+        candidates = [clip for clip in clips if clip.name != self.last_played.get(family)] or list(clips)
+        clip = self.rng.choice(candidates)
+        self.last_played[family] = clip.name
+        return clip
+
+    # --- inputs --------------------------------------------------------------------------------
+
+    def play(self, cue: str, session_id: str, response_id: int, now_ns: int) -> list[Command]:
+        if cue not in self.library:
+            self.counters["unknown_cue"] += 1
+            error = ErrorMessage(
+                code="unknown_cue",
+                message=f"no behavior family {cue!r}; known: {', '.join(sorted(self.library))}",
+                session_id=session_id,
+                response_id=response_id,
+            )
+            return [ToCortex(error)]
+        commands = self._finish("stopped", now_ns) if self.playing is not None else []
+        clip = self.choose(cue)
+        self.playing = Playback(session_id, response_id, clip, now_ns + round(self.config.lead_s * 1e9))
+        self.counters["plays"] += 1
+        started = BehaviorStarted(
+            session_id=session_id, response_id=response_id, cue=cue, clip=clip.name, duration_s=clip.duration_s
+        )
+        return [*commands, ToCortex(started)]
+
+    def stop(self, session_id: str, response_id: int, now_ns: int) -> list[Command]:
+        playing = self.playing
+        if playing is None or (playing.session_id, playing.response_id) != (session_id, response_id):
+            return []
+        return self._finish("stopped", now_ns)
+
+    def on_tick(self, now_ns: int) -> list[Command]:
+        """Send every frame due within `lead_s`; close the stream after the last one."""
+        playing = self.playing
+        if playing is None:
+            return []
+        lead_ns = round(self.config.lead_s * 1e9)
+        commands: list[Command] = []
+        frames = playing.clip.frames
+        while playing.next_frame < len(frames) and playing.play_ns(playing.next_frame) <= now_ns + lead_ns:
+            k = playing.next_frame
+            commands.append(self._datagram(PacketKind.FRAME, playing, now_ns, playing.play_ns(k), frames[k]))
+            playing.next_frame += 1
+        if playing.next_frame == len(frames) and now_ns >= playing.play_ns(len(frames) - 1):
+            commands += self._finish("completed", now_ns)
+        return commands
+
+    # --- helpers -----------------------------------------------------------------------------
+
+    def _finish(self, status: Literal["completed", "stopped"], now_ns: int) -> list[Command]:
+        playing = self.playing
+        assert playing is not None
+        self.playing = None
+        self.counters[f"finished_{status}"] += 1
+        end = self._datagram(PacketKind.END, playing, now_ns)
+        finished = BehaviorFinished(
+            session_id=playing.session_id,
+            response_id=playing.response_id,
+            cue=playing.clip.family,
+            clip=playing.clip.name,
+            status=status,
+        )
+        return [end, ToCortex(finished)]
+
+    def _datagram(
+        self,
+        kind: PacketKind,
+        playing: Playback,
+        now_ns: int,
+        play_ns: int = NO_PLAY_TIME,
+        joints: np.ndarray | None = None,
+    ) -> ToBridge:
+        self._seq += 1
+        payload = np.zeros(0) if joints is None else joints
+        session = session_id_bytes(playing.session_id)
+        return ToBridge(Packet(kind, session, playing.response_id, self._seq, now_ns, play_ns, payload))

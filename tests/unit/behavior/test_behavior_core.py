@@ -1,0 +1,95 @@
+"""The behavior core on a virtual clock: clip choice, frame timing, stop and replace."""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+
+from mira_common.config import BehaviorConfig
+from mira_common.protocol.base import ErrorMessage, new_session_id
+from mira_common.protocol.behavior import BehaviorFinished, BehaviorStarted
+from mira_common.robot import RobotDescription
+from mira_common.udp import PacketKind
+from services.behavior.clip import Clip
+from services.behavior.core import BehaviorCore, ToBridge, ToCortex
+
+MS = 1_000_000
+SESSION = new_session_id()
+
+
+def clip(robot: RobotDescription, name: str, family: str, frames: int = 30) -> Clip:
+    q = np.repeat(robot.home[None], frames, axis=0)
+    q[:, 4] += np.linspace(0, 0.2, frames)
+    return Clip(name, family, 30, "test clip", q, (frames - 1) / 30)
+
+
+def library(robot: RobotDescription) -> dict[str, tuple[Clip, ...]]:
+    return {
+        "nod": tuple(clip(robot, f"nod_{i}", "nod") for i in range(3)),
+        "wave": (clip(robot, "wave_only", "wave", frames=10),),
+    }
+
+
+def packets(commands: list) -> list:
+    return [c.packet for c in commands if isinstance(c, ToBridge)]
+
+
+def messages(commands: list) -> list:
+    return [c.message for c in commands if isinstance(c, ToCortex)]
+
+
+def test_no_clip_repeats_immediately_and_the_choice_is_seeded(robot: RobotDescription) -> None:
+    core = BehaviorCore(library(robot), BehaviorConfig(seed=1))
+    names = [core.choose("nod").name for _ in range(50)]
+    assert all(a != b for a, b in itertools.pairwise(names))
+    assert len(set(names)) == 3
+    again = BehaviorCore(library(robot), BehaviorConfig(seed=1))
+    assert [again.choose("nod").name for _ in range(50)] == names
+    assert {core.choose("wave").name for _ in range(3)} == {"wave_only"}  # a one-clip family still plays
+
+
+def test_frames_leave_ahead_of_their_play_time_then_end(robot: RobotDescription) -> None:
+    core = BehaviorCore(library(robot), BehaviorConfig(lead_s=0.15))
+    now = 1_000 * MS
+    [started] = messages(core.play("wave", SESSION, 4, now))
+    assert isinstance(started, BehaviorStarted) and started.clip == "wave_only"
+    sent = []
+    finished = []
+    for _ in range(200):
+        now += 5 * MS
+        commands = core.on_tick(now)
+        for packet in packets(commands):
+            if packet.kind is PacketKind.FRAME:
+                assert 0 <= packet.play_ns - now <= 150 * MS  # never later than the lead, never in the past
+            sent.append(packet)
+        finished += messages(commands)
+    frames = [p for p in sent if p.kind is PacketKind.FRAME]
+    assert len(frames) == 10 and sent[-1].kind is PacketKind.END
+    assert all(p.response_id == 4 for p in sent)
+    assert [p.seq for p in sent] == sorted({p.seq for p in sent})
+    gaps = np.diff([p.play_ns for p in frames])
+    assert np.allclose(gaps, 1e9 / 30, atol=1)
+    assert np.allclose(frames[-1].joints, library(robot)["wave"][0].frames[-1], atol=1e-6)
+    assert [m.status for m in finished if isinstance(m, BehaviorFinished)] == ["completed"]
+
+
+def test_stop_and_replace(robot: RobotDescription) -> None:
+    core = BehaviorCore(library(robot), BehaviorConfig())
+    now = 0
+    core.play("nod", SESSION, 1, now)
+    core.on_tick(now + 100 * MS)
+    assert core.stop(SESSION, 2, now) == []  # not the playing response
+    replaced = core.play("wave", SESSION, 2, now + 200 * MS)
+    statuses = [m.status for m in messages(replaced) if isinstance(m, BehaviorFinished)]
+    assert statuses == ["stopped"] and packets(replaced)[0].kind is PacketKind.END
+    stopped = core.stop(SESSION, 2, now + 300 * MS)
+    assert [m.status for m in messages(stopped)] == ["stopped"]
+    assert core.on_tick(now + 400 * MS) == []
+
+
+def test_unknown_cue_is_an_error_message(robot: RobotDescription) -> None:
+    core = BehaviorCore(library(robot), BehaviorConfig())
+    [error] = messages(core.play("moonwalk", SESSION, 1, 0))
+    assert isinstance(error, ErrorMessage) and error.code == "unknown_cue" and "nod" in error.message
+    assert core.playing is None
