@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import asyncio
+import contextlib
 import logging
 import socket
 import time
@@ -96,3 +97,11 @@ async def udp_sender() -> asyncio.DatagramTransport:
         asyncio.DatagramProtocol, family=socket.AF_INET
     )
     return transport
+
+
+async def cancel_tasks(tasks: list[asyncio.Task[None]]) -> None:
+    """Cancel a shell's background loops and wait until each has stopped."""
+    for task in tasks:
+        task.cancel()
+        with contextlib.suppress(asyncio.CancelledError):
+            await task

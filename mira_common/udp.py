@@ -156,3 +156,23 @@ class UdpCodec:
 
 def max_datagram_size(joint_count: int) -> int:
     return HEADER.size + 4 * joint_count + TAG_BYTES
+
+
+class PacketSequencer:
+    """Stamps a sender's outgoing packets with its own increasing sequence number."""
+
+    def __init__(self) -> None:
+        self.seq = 0
+
+    def packet(
+        self,
+        kind: PacketKind,
+        session_id: bytes,
+        response_id: int,
+        emit_ns: int,
+        play_ns: int = NO_PLAY_TIME,
+        joints: np.ndarray | None = None,
+    ) -> Packet:
+        self.seq += 1
+        payload = np.zeros(0, dtype=np.float32) if joints is None else joints
+        return Packet(kind, session_id, response_id, self.seq, emit_ns, play_ns, payload)

@@ -22,7 +22,7 @@ import numpy as np
 from mira_common.config import BehaviorConfig
 from mira_common.protocol.base import ErrorMessage, session_id_bytes
 from mira_common.protocol.behavior import BehaviorFinished, BehaviorStarted
-from mira_common.udp import NO_PLAY_TIME, Packet, PacketKind
+from mira_common.udp import NO_PLAY_TIME, Packet, PacketKind, PacketSequencer
 from services.behavior.clip import Clip
 
 
@@ -61,7 +61,7 @@ class BehaviorCore:
         self.last_played: dict[str, str] = {}
         self.playing: Playback | None = None
         self.counters: Counter[str] = Counter()
-        self._seq = 0
+        self._sequencer = PacketSequencer()
 
     def families(self) -> dict[str, tuple[str, ...]]:
         return {family: tuple(clip.name for clip in clips) for family, clips in self.library.items()}
@@ -142,7 +142,5 @@ class BehaviorCore:
         play_ns: int = NO_PLAY_TIME,
         joints: np.ndarray | None = None,
     ) -> ToBridge:
-        self._seq += 1
-        payload = np.zeros(0) if joints is None else joints
         session = session_id_bytes(playing.session_id)
-        return ToBridge(Packet(kind, session, playing.response_id, self._seq, now_ns, play_ns, payload))
+        return ToBridge(self._sequencer.packet(kind, session, playing.response_id, now_ns, play_ns, joints))

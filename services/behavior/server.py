@@ -14,7 +14,7 @@ from mira_common.config import MiraConfig
 from mira_common.protocol import ProtocolError, encode, parse
 from mira_common.protocol.behavior import TO_BEHAVIOR, BehaviorCatalog, BehaviorList, BehaviorPlay, BehaviorStop
 from mira_common.robot import load_robot
-from mira_common.service import configure_logging, create_app, serve, udp_sender
+from mira_common.service import cancel_tasks, configure_logging, create_app, serve, udp_sender
 from mira_common.udp import UdpCodec
 from services.behavior.core import BehaviorCore, Command, ToBridge, ToCortex
 from services.behavior.library import check_library
@@ -54,10 +54,7 @@ class BehaviorService:
         log.info("%d families, %d clips", len(self.core.library), sum(map(len, self.core.library.values())))
 
     async def stop(self) -> None:
-        for task in self._tasks:
-            task.cancel()
-            with contextlib.suppress(asyncio.CancelledError):
-                await task
+        await cancel_tasks(self._tasks)
         if self._tx is not None:
             self._tx.close()
 

@@ -40,7 +40,7 @@ from mira_common.protocol.bridge import (
 from mira_common.rejection import Rejection
 from mira_common.robot import RobotDescription
 from mira_common.tracing import EventName
-from mira_common.udp import NO_PLAY_TIME, Packet, PacketKind, UdpCodec
+from mira_common.udp import NO_PLAY_TIME, Packet, PacketKind, PacketSequencer, UdpCodec
 from services.bridge.safety import Outcome, SafetyProjector
 from services.bridge.session_gate import SessionGate
 
@@ -99,7 +99,7 @@ class BridgeCore:
         self.finishing: tuple[int, str, int] | None = None  # (σ, session, last play time) awaiting its end
         self.counters: Counter[str] = Counter()
         self.projection_s: deque[float] = deque(maxlen=10_000)  # recent per-frame projection latencies
-        self._seq = 0
+        self._sequencer = PacketSequencer()
 
     # --- control channel ---------------------------------------------------------------------
 
@@ -306,6 +306,4 @@ class BridgeCore:
         play_ns: int = NO_PLAY_TIME,
         joints: np.ndarray | None = None,
     ) -> ToSim:
-        self._seq += 1
-        payload = np.zeros(0) if joints is None else joints
-        return ToSim(Packet(kind, session, sigma, self._seq, now_ns, play_ns, payload))
+        return ToSim(self._sequencer.packet(kind, session, sigma, now_ns, play_ns, joints))

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import asyncio
-import contextlib
 import logging
 import time
 
@@ -15,7 +14,7 @@ from mira_common.protocol import ProtocolError, encode, parse
 from mira_common.protocol.base import ErrorMessage
 from mira_common.protocol.bridge import TO_BRIDGE
 from mira_common.robot import load_robot
-from mira_common.service import bind_udp, configure_logging, create_app, serve, udp_sender
+from mira_common.service import bind_udp, cancel_tasks, configure_logging, create_app, serve, udp_sender
 from mira_common.tracing import TraceWriter, make_event
 from mira_common.udp import UdpCodec
 from services.bridge.core import BridgeCore, Command, ToCortex, ToSim, Trace
@@ -110,10 +109,7 @@ class ExecutionBridge:
             self.execute(self.core.on_tick(time.monotonic_ns()))
 
     async def stop(self) -> None:
-        for task in self._tasks:
-            task.cancel()
-            with contextlib.suppress(asyncio.CancelledError):
-                await task
+        await cancel_tasks(self._tasks)
         for transport in self._transports:
             transport.close()
         self.tracer.close()

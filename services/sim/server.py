@@ -7,7 +7,6 @@ counted as missed and the loop skips to the next due tick instead of running tic
 from __future__ import annotations
 
 import asyncio
-import contextlib
 import logging
 import math
 import time
@@ -23,7 +22,7 @@ from mira_common.protocol import encode
 from mira_common.protocol.sim import SimHello, SimState
 from mira_common.rejection import Rejection
 from mira_common.robot import RobotDescription, load_robot
-from mira_common.service import bind_udp, configure_logging, create_app, serve
+from mira_common.service import bind_udp, cancel_tasks, configure_logging, create_app, serve
 from mira_common.udp import NO_PLAY_TIME, Packet, PacketKind, UdpCodec
 from services.sim.core import ControllerCore
 from services.sim.plant import Plant
@@ -178,10 +177,7 @@ class SimulatedController:
         log.info("controller at %.0f Hz, commands on udp %s:%d", self.rate, endpoint.host, endpoint.port)
 
     async def stop(self) -> None:
-        for task in self._tasks:
-            task.cancel()
-            with contextlib.suppress(asyncio.CancelledError):
-                await task
+        await cancel_tasks(self._tasks)
         if self._transport is not None:
             self._transport.close()
 
