@@ -74,6 +74,7 @@ behavior:                      # services/behavior: validated clip library for t
   library_dir: robots/astribot_s1/behaviors
   seed: 0
   lead_s: 0.15
+  hold_families: [listen]      # hold the attentive pose until stop(σ), then return to neutral
   validation:                  # stricter than the bridge, so clips reach the controller unprojected
     limit_margin_rad: 0.05
     velocity_fraction: 0.4     # of robot.yaml limits (the bridge admits 0.5)

@@ -25,4 +25,8 @@ class BehaviorConfig(Section):
     library_dir: Path = Field(Path("robots/astribot_s1/behaviors"), description="clip files, relative to the repo")
     seed: int = Field(0, description="clip choice is seeded; no clip repeats immediately within a family")
     lead_s: float = Field(0.15, ge=0, le=1, description="play-time lead of the first frame of a clip")
+    hold_families: tuple[str, ...] = Field(
+        ("listen",),
+        description="families that hold their most expressive pose until stopped (listen while the user speaks)",
+    )
     validation: ClipValidationConfig = ClipValidationConfig()

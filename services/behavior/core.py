@@ -8,6 +8,8 @@ Pure and synchronous with the time passed in (host-monotonic ns). Policy:
 - Frames leave `lead_s` before their play time (the bridge and controller buffer them), tagged with
   the session and σ; after the last frame an END datagram closes the stream.
 - `stop(σ)` stops sending at once; the bridge/controller hold where the robot is.
+- Families in `hold_families` (listen) play up to their most expressive frame — the one farthest from
+  the first — and hold it while the user speaks; `stop(σ)` then plays the rest, back to neutral.
 """
 
 from __future__ import annotations
@@ -46,6 +48,7 @@ class Playback:
     clip: Clip
     start_ns: int
     next_frame: int = 0
+    hold_frame: int | None = None  # frames after this wait for stop(σ)
 
     def play_ns(self, frame: int) -> int:
         return self.start_ns + round(frame * 1e9 / self.clip.fps)
@@ -88,7 +91,14 @@ class BehaviorCore:
             return [ToCortex(error)]
         commands = self._finish("stopped", now_ns) if self.playing is not None else []
         clip = self.choose(cue)
-        self.playing = Playback(session_id, response_id, clip, now_ns + round(self.config.lead_s * 1e9))
+        hold = (
+            int(np.argmax(np.abs(clip.frames - clip.frames[0]).max(axis=1)))
+            if cue in self.config.hold_families
+            else None
+        )
+        self.playing = Playback(
+            session_id, response_id, clip, now_ns + round(self.config.lead_s * 1e9), hold_frame=hold
+        )
         self.counters["plays"] += 1
         started = BehaviorStarted(
             session_id=session_id, response_id=response_id, cue=cue, clip=clip.name, duration_s=clip.duration_s
@@ -98,6 +108,12 @@ class BehaviorCore:
     def stop(self, session_id: str, response_id: int, now_ns: int) -> list[Command]:
         playing = self.playing
         if playing is None or (playing.session_id, playing.response_id) != (session_id, response_id):
+            return []
+        if playing.hold_frame is not None:
+            # Release the hold: the rest of the clip follows on, one frame period after now + lead.
+            frame = playing.hold_frame + 1
+            playing.start_ns = now_ns + round(self.config.lead_s * 1e9) - round((frame - 1) * 1e9 / playing.clip.fps)
+            playing.hold_frame = None
             return []
         return self._finish("stopped", now_ns)
 
@@ -109,7 +125,8 @@ class BehaviorCore:
         lead_ns = round(self.config.lead_s * 1e9)
         commands: list[Command] = []
         frames = playing.clip.frames
-        while playing.next_frame < len(frames) and playing.play_ns(playing.next_frame) <= now_ns + lead_ns:
+        last = len(frames) if playing.hold_frame is None else playing.hold_frame + 1
+        while playing.next_frame < last and playing.play_ns(playing.next_frame) <= now_ns + lead_ns:
             k = playing.next_frame
             commands.append(self._datagram(PacketKind.FRAME, playing, now_ns, playing.play_ns(k), frames[k]))
             playing.next_frame += 1

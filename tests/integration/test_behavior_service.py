@@ -8,6 +8,7 @@ import time
 import httpx
 import websockets.sync.client
 
+from mira_common.config import load_config
 from mira_common.protocol.base import new_session_id
 from tests.integration.conftest import Deployment
 
@@ -42,6 +43,9 @@ def test_every_cue_plays_through_the_bridge_unprojected(deployment: Deployment, 
             library.send(json.dumps({"type": "behavior_play", "cue": cue, **ids}))
             started = recv_until(library, "behavior_started")
             assert started["cue"] == cue, started
+            if cue in load_config().behavior.hold_families:  # held while the user speaks, until stopped
+                time.sleep(started["duration_s"] + 0.5)
+                library.send(json.dumps({"type": "behavior_stop", **ids}))
             finished = recv_until(library, "behavior_finished", timeout=started["duration_s"] + 10)
             assert finished["status"] == "completed"
             control.send(json.dumps({"type": "bridge_end", **ids}))

@@ -93,3 +93,27 @@ def test_unknown_cue_is_an_error_message(robot: RobotDescription) -> None:
     [error] = messages(core.play("moonwalk", SESSION, 1, 0))
     assert isinstance(error, ErrorMessage) and error.code == "unknown_cue" and "nod" in error.message
     assert core.playing is None
+
+
+def test_listen_holds_its_attentive_pose_until_stopped_then_returns(robot: RobotDescription) -> None:
+    lean = clip(robot, "listen_lean", "listen", frames=31)
+    lean.frames[:, 4] = robot.home[4] + 0.2 * np.sin(np.linspace(0, np.pi, 31))  # out and back: peak at frame 15
+    core = BehaviorCore({"listen": (lean,)}, BehaviorConfig(hold_families=("listen",)))
+    now = 0
+    core.play("listen", SESSION, 1, now)
+    sent = []
+    for _ in range(400):  # 2 s of the user speaking: far longer than the clip
+        now += 5 * MS
+        sent += packets(core.on_tick(now))
+    assert len(sent) == 16 and np.allclose(sent[-1].joints, lean.frames[15], atol=1e-6)  # holding at the peak
+    assert core.stop(SESSION, 1, now) == []  # releases the hold: the clip goes on, back to neutral
+    finished = []
+    for _ in range(200):
+        now += 5 * MS
+        commands = core.on_tick(now)
+        sent += packets(commands)
+        finished += messages(commands)
+    frames = [p for p in sent if p.kind is PacketKind.FRAME]
+    assert len(frames) == 31 and np.allclose(frames[-1].joints, lean.frames[-1], atol=1e-6)
+    assert frames[16].play_ns - now < 0 and frames[16].play_ns > frames[15].play_ns
+    assert [m.status for m in finished if isinstance(m, BehaviorFinished)] == ["completed"]
