@@ -1,10 +1,11 @@
 """`mira demo`: start the built stack and run a scripted scenario against it, then print what happened.
 
-What runs depends on what is built. With the robot side (sim + bridge) the scenario is a robot-side
-rehearsal of one barge-in: open a speak response at the bridge, stream 30 Hz co-speech-like frames
-(every 20th one unsafe: a self-colliding pose or an out-of-limit joint), abort mid-stream, keep
-sending frames of the aborted response as a late producer would, and report what reached the
-controller. The end-to-end conversation replaces this once CORTEX, ROSCO and the behavior library exist.
+What runs depends on what is built. With the robot side (sim, bridge, behavior) it is a rehearsal of
+a greeting and one barge-in: play the greeting behavior as CORTEX would, then open a speak response
+at the bridge and stream 30 Hz co-speech-like frames (every 20th one unsafe: a self-colliding pose or
+an out-of-limit joint), abort mid-stream, keep sending frames of the aborted response as a late
+producer would, and report what reached the controller. The end-to-end conversation replaces this
+once CORTEX and ROSCO exist.
 """
 
 from __future__ import annotations
@@ -29,6 +30,7 @@ from services.bridge.scenarios import gesture_with_faults
 
 @dataclass
 class DemoReport:
+    greeting: str  # the behavior clip played first, and how it ended
     frames_sent: int
     frames_after_abort: int
     frames_reaching_controller_after_abort: int
@@ -37,7 +39,22 @@ class DemoReport:
     sim: dict[str, object]
 
 
-async def robot_side_rehearsal(config: MiraConfig) -> DemoReport:
+async def play_behavior(config: MiraConfig, ws: websockets.ClientConnection, session: str, cue: str) -> str:
+    """What CORTEX does for a behavior cue: open a behavior response at the bridge, ask the library to play."""
+    ids = {"session_id": session, "response_id": 1}
+    await ws.send(json.dumps({"type": "bridge_open", "kind": "behavior", **ids}))
+    async with websockets.connect(f"{config.services.behavior.ws_url}/v1/behavior") as library:
+        await library.send(json.dumps({"type": "behavior_play", "cue": cue, **ids}))
+        while (message := json.loads(await asyncio.wait_for(library.recv(), timeout=15)))[
+            "type"
+        ] != "behavior_finished":
+            if message["type"] == "error":
+                return f"refused: {message['message']}"
+    await ws.send(json.dumps({"type": "bridge_end", **ids}))
+    return f"{message['clip']} ({message['status']})"
+
+
+async def robot_side_rehearsal(config: MiraConfig, with_behavior: bool) -> DemoReport:
     robot = load_robot()
     codec = UdpCodec(config.udp.key_bytes, robot.nq)
     services = config.services
@@ -53,21 +70,23 @@ async def robot_side_rehearsal(config: MiraConfig) -> DemoReport:
         q = frames[k]
         play_ns = start_ns + int(k * dt * 1e9)
         sock.sendto(
-            codec.encode(Packet(PacketKind.FRAME, packet_session, 1, k, time.monotonic_ns(), play_ns, q)), motion
+            codec.encode(Packet(PacketKind.FRAME, packet_session, 2, k, time.monotonic_ns(), play_ns, q)), motion
         )
 
     async with (
         websockets.connect(f"{services.bridge.ws_url}/v1/control") as ws,
         httpx.AsyncClient(timeout=2.0) as http,
     ):
-        await ws.send(json.dumps({"type": "bridge_open", "session_id": session, "response_id": 1, "kind": "speak"}))
+        greeting = await play_behavior(config, ws, session, "greeting") if with_behavior else "not built"
+        before_speak = (await http.get(f"{services.bridge.http_url}/stats")).json()["counters"]
+        await ws.send(json.dumps({"type": "bridge_open", "session_id": session, "response_id": 2, "kind": "speak"}))
         start_ns = time.monotonic_ns() + 100_000_000
         for k in range(120):  # 4 s of motion
             send(k, start_ns)
             await asyncio.sleep(dt)
         before = (await http.get(f"{services.sim.http_url}/stats")).json()["counters"].get("frame_accepted", 0)
         abort_ns = time.monotonic_ns()
-        await ws.send(json.dumps({"type": "bridge_abort", "session_id": session, "response_id": 1}))
+        await ws.send(json.dumps({"type": "bridge_abort", "session_id": session, "response_id": 2}))
         halted_ms = None
         deadline = time.monotonic() + 2.0
         while time.monotonic() < deadline:
@@ -80,14 +99,15 @@ async def robot_side_rehearsal(config: MiraConfig) -> DemoReport:
             await asyncio.sleep(dt / 4)
         await asyncio.sleep(0.3)
         sim_stats = (await http.get(f"{services.sim.http_url}/stats")).json()
-        bridge_stats = (await http.get(f"{services.bridge.http_url}/stats")).json()["counters"]
+        after = (await http.get(f"{services.bridge.http_url}/stats")).json()["counters"]
     sock.close()
     return DemoReport(
+        greeting=greeting,
         frames_sent=150,
         frames_after_abort=30,
         frames_reaching_controller_after_abort=sim_stats["counters"].get("frame_accepted", 0) - before,
         abort_to_halted_ms=halted_ms,
-        bridge=bridge_stats,
+        bridge={name: value - before_speak.get(name, 0) for name, value in after.items()},
         sim=sim_stats["telemetry"],
     )
 
@@ -95,6 +115,7 @@ async def robot_side_rehearsal(config: MiraConfig) -> DemoReport:
 def print_report(report: DemoReport) -> None:
     halted = "not observed" if report.abort_to_halted_ms is None else f"{report.abort_to_halted_ms:.0f} ms"
     rows = [
+        ("greeting behavior", report.greeting),
         ("frames streamed (4 s at 30 Hz, every 20th unsafe)", report.frames_sent - report.frames_after_abort),
         ("frames forwarded to the controller", report.bridge.get("frames_forwarded", 0)),
         (
@@ -121,7 +142,7 @@ async def run_demo(config: MiraConfig, out_dir: Path) -> int:
         if not {"sim", "bridge"} <= set(built):
             print(f"built so far: {', '.join(built) or 'nothing'}; the rehearsal needs sim and bridge")
             return 0
-        report = await robot_side_rehearsal(config)
+        report = await robot_side_rehearsal(config, with_behavior="behavior" in built)
     print_report(report)
     out_dir.mkdir(parents=True, exist_ok=True)
     (out_dir / "robot_side.json").write_text(json.dumps(report.__dict__, indent=2))
