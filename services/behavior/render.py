@@ -100,14 +100,14 @@ def render_contact_sheet(
 
 def main() -> None:
     """Render one contact sheet per family of the library into ``docs/behaviors/<family>.png``."""
-    from mira_common.config.behavior import BehaviorConfig
+    from mira_common.config import get_config
     from mira_common.paths import repo_root
     from mira_common.robot import load_robot
     from services.behavior.clip import load_library
 
     robot = load_robot()
     model = robot.load_model()
-    library = load_library(repo_root() / BehaviorConfig().library_dir, robot)
+    library = load_library(repo_root() / get_config().behavior.library_dir, robot)
     for family, clips in library.items():
         out = repo_root() / "docs" / "behaviors" / f"{family}.png"
         render_contact_sheet(clips, robot, out, camera=three_quarter_view(), model=model)
