@@ -71,8 +71,11 @@ class ExecutionBridge:
 
     def _offer(self, queue: asyncio.Queue[str], text: str) -> None:
         if queue.full():
+            # Too slow to keep up: drop what it has not read and close it (the sender sees the "").
             self.metrics.events.labels(kind="control_outbox_overflow").inc()
-            self.connections.discard(queue)  # the connection handler notices and closes it
+            self.connections.discard(queue)
+            while not queue.empty():
+                queue.get_nowait()
             queue.put_nowait("")
             return
         queue.put_nowait(text)
