@@ -3,14 +3,14 @@
 from __future__ import annotations
 
 import asyncio
-import contextlib
 import logging
 import time
 
-from fastapi import FastAPI, WebSocket, WebSocketDisconnect
+from fastapi import FastAPI, WebSocket
 from prometheus_client import CollectorRegistry, Counter
 
 from mira_common.config import MiraConfig
+from mira_common.connections import Connections, Outbox
 from mira_common.protocol import ProtocolError, encode, parse
 from mira_common.protocol.behavior import TO_BEHAVIOR, BehaviorCatalog, BehaviorList, BehaviorPlay, BehaviorStop
 from mira_common.robot import load_robot
@@ -21,6 +21,7 @@ from services.behavior.library import check_library
 
 log = logging.getLogger("mira.behavior")
 TICK_S = 0.005  # frame clock: 30 Hz frames leave within 5 ms of their send time
+OUTBOX = 64  # messages buffered per CORTEX connection before it is dropped as too slow
 
 
 class BehaviorService:
@@ -31,11 +32,11 @@ class BehaviorService:
         self.core = BehaviorCore(check_library(config.behavior, robot).require_valid(), config.behavior)
         self.codec = UdpCodec(config.udp.key_bytes, robot.nq)
         self.events = Counter("mira_behavior_events", "behavior decisions by kind", ["kind"], registry=registry)
-        self.connections: set[WebSocket] = set()
+        self.connections = Connections(OUTBOX, on_overflow=lambda: self.events.labels(kind="outbox_overflow").inc())
         self._tx: asyncio.DatagramTransport | None = None
         self._tasks: list[asyncio.Task[None]] = []
 
-    async def execute(self, commands: list[Command], reply: WebSocket | None = None) -> None:
+    def execute(self, commands: list[Command], reply: Outbox | None = None) -> None:
         bridge = self.config.services.bridge_motion_udp
         for command in commands:
             if isinstance(command, ToBridge):
@@ -43,10 +44,11 @@ class BehaviorService:
                     self._tx.sendto(self.codec.encode(command.packet), (bridge.host, bridge.port))
                 self.events.labels(kind=f"datagram_{command.packet.kind.name.lower()}").inc()
             elif isinstance(command, ToCortex):
-                targets = [reply] if reply is not None else list(self.connections)
-                for websocket in targets:
-                    with contextlib.suppress(RuntimeError, WebSocketDisconnect):
-                        await websocket.send_text(encode(command.message))
+                text = encode(command.message)
+                if reply is None:
+                    self.connections.broadcast(text)
+                else:
+                    self.connections.offer(reply, text)
 
     async def start(self) -> None:
         self._tx = await udp_sender()
@@ -61,31 +63,22 @@ class BehaviorService:
     async def _clock(self) -> None:
         while True:
             await asyncio.sleep(TICK_S)
-            await self.execute(self.core.on_tick(time.monotonic_ns()))
+            self.execute(self.core.on_tick(time.monotonic_ns()))
 
-    async def connection(self, websocket: WebSocket) -> None:
-        await websocket.accept()
-        self.connections.add(websocket)
+    def on_text(self, raw: str, outbox: Outbox) -> None:
         try:
-            while True:
-                raw = await websocket.receive_text()
-                try:
-                    message = parse(TO_BEHAVIOR, raw)
-                except ProtocolError as exc:
-                    self.events.labels(kind="refused_message").inc()
-                    await websocket.send_text(encode(exc.to_message()))
-                    continue
-                now = time.monotonic_ns()
-                if isinstance(message, BehaviorPlay):
-                    await self.execute(self.core.play(message.cue, message.session_id, message.response_id, now))
-                elif isinstance(message, BehaviorStop):
-                    await self.execute(self.core.stop(message.session_id, message.response_id, now))
-                elif isinstance(message, BehaviorList):
-                    await self.execute([ToCortex(BehaviorCatalog(cues=self.core.families()))], reply=websocket)
-        except WebSocketDisconnect:
-            pass
-        finally:
-            self.connections.discard(websocket)
+            message = parse(TO_BEHAVIOR, raw)
+        except ProtocolError as exc:
+            self.events.labels(kind="refused_message").inc()
+            self.connections.offer(outbox, encode(exc.to_message()))
+            return
+        now = time.monotonic_ns()
+        if isinstance(message, BehaviorPlay):
+            self.execute(self.core.play(message.cue, message.session_id, message.response_id, now))
+        elif isinstance(message, BehaviorStop):
+            self.execute(self.core.stop(message.session_id, message.response_id, now))
+        elif isinstance(message, BehaviorList):
+            self.execute([ToCortex(BehaviorCatalog(cues=self.core.families()))], reply=outbox)
 
 
 def build_app(config: MiraConfig) -> FastAPI:
@@ -98,7 +91,11 @@ def build_app(config: MiraConfig) -> FastAPI:
         on_start=service.start,
         on_stop=service.stop,
     )
-    app.add_api_websocket_route("/v1/behavior", service.connection)
+
+    @app.websocket("/v1/behavior")
+    async def behavior(websocket: WebSocket) -> None:
+        await service.connections.serve(websocket, service.on_text)
+
     return app
 
 

@@ -6,10 +6,11 @@ import asyncio
 import logging
 import time
 
-from fastapi import FastAPI, WebSocket, WebSocketDisconnect
+from fastapi import FastAPI, WebSocket
 from prometheus_client import CollectorRegistry, Counter, Histogram
 
 from mira_common.config import MiraConfig
+from mira_common.connections import Connections, Outbox
 from mira_common.protocol import ProtocolError, encode, parse
 from mira_common.protocol.base import ErrorMessage
 from mira_common.protocol.bridge import TO_BRIDGE
@@ -44,23 +45,26 @@ class ExecutionBridge:
         self.core = BridgeCore(robot, config.bridge, codec, config.motion.source_rate_hz)
         self.metrics = BridgeMetrics(registry)
         self.tracer = TraceWriter(config.tracing.runs_dir, "bridge", config.tracing.enabled)
-        self.connections: set[asyncio.Queue[str]] = set()
+        self.connections = Connections(
+            OUTBOX, on_overflow=lambda: self.metrics.events.labels(kind="control_outbox_overflow").inc()
+        )
         self._sim_tx: asyncio.DatagramTransport | None = None
         self._transports: list[asyncio.BaseTransport] = []
         self._tasks: list[asyncio.Task[None]] = []
         self._counted: dict[str, int] = {}
 
-    def execute(self, commands: list[Command], reply: asyncio.Queue[str] | None = None) -> None:
+    def execute(self, commands: list[Command], reply: Outbox | None = None) -> None:
         sim = self.config.services.sim_command_udp
         for command in commands:
             if isinstance(command, ToSim):
                 if self._sim_tx is not None:
                     self._sim_tx.sendto(self.core.codec.encode(command.packet), (sim.host, sim.port))
             elif isinstance(command, ToCortex):
-                targets = self.connections if command.broadcast or reply is None else {reply}
                 text = encode(command.message)
-                for queue in list(targets):
-                    self._offer(queue, text)
+                if command.broadcast or reply is None:
+                    self.connections.broadcast(text)
+                else:
+                    self.connections.offer(reply, text)
             elif isinstance(command, Trace):
                 self.tracer.write(
                     make_event(
@@ -68,17 +72,6 @@ class ExecutionBridge:
                     )
                 )
         self._sync_counters()
-
-    def _offer(self, queue: asyncio.Queue[str], text: str) -> None:
-        if queue.full():
-            # Too slow to keep up: drop what it has not read and close it (the sender sees the "").
-            self.metrics.events.labels(kind="control_outbox_overflow").inc()
-            self.connections.discard(queue)
-            while not queue.empty():
-                queue.get_nowait()
-            queue.put_nowait("")
-            return
-        queue.put_nowait(text)
 
     def _sync_counters(self) -> None:
         """Mirror the core's counters into Prometheus (the core stays free of metrics libraries)."""
@@ -117,36 +110,18 @@ class ExecutionBridge:
             transport.close()
         self.tracer.close()
 
-    async def control_connection(self, websocket: WebSocket) -> None:
-        await websocket.accept()
-        outbox: asyncio.Queue[str] = asyncio.Queue(maxsize=OUTBOX)
-        self.connections.add(outbox)
-        sender = asyncio.create_task(self._send_loop(websocket, outbox))
+    def on_control_text(self, raw: str, outbox: Outbox) -> None:
         try:
-            while True:
-                raw = await websocket.receive_text()
-                try:
-                    message = parse(TO_BRIDGE, raw, self.config.bridge.max_control_message_bytes)
-                except ProtocolError as exc:
-                    self.metrics.control_errors.inc()
-                    log.warning("refused control message: %s", exc)
-                    self._offer(outbox, encode(exc.to_message()))
-                    continue
-                if isinstance(message, ErrorMessage):
-                    log.warning("peer reported an error: %s %s", message.code, message.message)
-                    continue
-                self.execute(self.core.on_control(message, time.monotonic_ns()), reply=outbox)
-        except WebSocketDisconnect:
-            pass
-        finally:
-            self.connections.discard(outbox)
-            sender.cancel()
-
-    @staticmethod
-    async def _send_loop(websocket: WebSocket, outbox: asyncio.Queue[str]) -> None:
-        while text := await outbox.get():
-            await websocket.send_text(text)
-        await websocket.close(code=1013, reason="too slow: control outbox overflowed")
+            message = parse(TO_BRIDGE, raw, self.config.bridge.max_control_message_bytes)
+        except ProtocolError as exc:
+            self.metrics.control_errors.inc()
+            log.warning("refused control message: %s", exc)
+            self.connections.offer(outbox, encode(exc.to_message()))
+            return
+        if isinstance(message, ErrorMessage):
+            log.warning("peer reported an error: %s %s", message.code, message.message)
+            return
+        self.execute(self.core.on_control(message, time.monotonic_ns()), reply=outbox)
 
     def health(self) -> dict[str, object]:
         active = self.core.gate.active
@@ -166,7 +141,10 @@ def build_app(config: MiraConfig) -> FastAPI:
     def stats() -> dict[str, object]:
         return {"counters": dict(bridge.core.counters), "gate_rejected": dict(bridge.core.gate.rejected)}
 
-    app.add_api_websocket_route("/v1/control", bridge.control_connection)
+    @app.websocket("/v1/control")
+    async def control(websocket: WebSocket) -> None:
+        await bridge.connections.serve(websocket, bridge.on_control_text)
+
     return app
 
 

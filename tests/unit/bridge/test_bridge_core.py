@@ -151,22 +151,3 @@ def test_late_frames_are_moved_later_and_starvation_and_finish_are_reported(robo
     rig.now += 200 * MS
     assert events(rig.core.on_tick(rig.now)) == ["motion_finished"]
     assert rig.core.counters["starved"] == 1
-
-
-def test_a_control_client_too_slow_to_read_is_dropped_not_buffered_forever() -> None:
-    import asyncio
-
-    from prometheus_client import CollectorRegistry
-
-    from mira_common.config import load_config
-    from services.bridge.server import OUTBOX, ExecutionBridge
-
-    bridge = ExecutionBridge(load_config(), CollectorRegistry())
-    outbox: asyncio.Queue[str] = asyncio.Queue(maxsize=OUTBOX)
-    bridge.connections.add(outbox)
-    for i in range(OUTBOX + 5):
-        bridge._offer(outbox, f"event {i}")
-    assert outbox not in bridge.connections
-    assert outbox.qsize() <= OUTBOX
-    contents = [outbox.get_nowait() for _ in range(outbox.qsize())]
-    assert "" in contents  # the close sentinel for its sender loop
