@@ -100,6 +100,29 @@ def cmd_behavior_render(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_parse_cue(args: argparse.Namespace) -> int:
+    """JSON lines `{"chunks": [...]}` on stdin → `{"cue", "text", "fallback"}` per line on stdout."""
+    from mira_common.config import get_config
+    from services.cortex.cues import parse_reply
+
+    cues = get_config().cues
+    status = 0
+    for line_no, line in enumerate(sys.stdin, start=1):
+        if not line.strip():
+            continue
+        try:
+            chunks = json.loads(line)["chunks"]
+            if not isinstance(chunks, list) or not all(isinstance(chunk, str) for chunk in chunks):
+                raise TypeError("chunks must be a list of strings")
+        except (ValueError, KeyError, TypeError) as exc:
+            print(json.dumps({"line": line_no, "error": f"{type(exc).__name__}: {exc}"}))
+            status = 1
+            continue
+        decision, text = parse_reply(chunks, cues.names(), cues.fallback_nonempty, cues.fallback_empty)
+        print(json.dumps({"cue": decision.cue, "text": text, "fallback": decision.fallback}))
+    return status
+
+
 def cmd_bench_bridge(args: argparse.Namespace) -> int:
     import asyncio
 
@@ -179,6 +202,9 @@ def build_parser() -> argparse.ArgumentParser:
     bench_bridge.add_argument("--aborts", type=int, default=10, help="abort cycles per load level")
     bench_bridge.add_argument("--json", action="store_true", help="print one JSON object as the last line")
     bench_bridge.set_defaults(func=cmd_bench_bridge)
+
+    parse_cue = sub.add_parser("parse-cue", help="parse embodiment cues from chunked replies (JSON lines on stdin)")
+    parse_cue.set_defaults(func=cmd_parse_cue)
 
     doctor = sub.add_parser("doctor", help="check models, tools, ports and config; say how to fix")
     doctor.add_argument("--json", action="store_true", help="print one JSON object as the last line")
