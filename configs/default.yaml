@@ -81,3 +81,11 @@ behavior:                      # services/behavior: validated clip library for t
     max_acceleration_rad_s2: 40
     min_clearance_m: 0.03      # the bridge projects below 0.02
     neutral_tolerance_rad: 0.05
+
+arbiter:                       # CORTEX Deliberative Turn Arbiter: deterministic rules first (paper 3.2)
+  robot_name: MIRA
+  wake_words: [mira, hey mira, ok mira]
+  echo_overlap: 0.8            # a transcript mostly made of the robot's own words is its echo
+  echo_min_words: 2
+  backend_timeout_ms: 3000     # the model/classifier query; on timeout a safe fallback decides
+  # fillers, laughter, backchannels and stop_phrases: see mira_common/config/cortex.py (override here)

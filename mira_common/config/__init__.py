@@ -19,6 +19,7 @@ from pydantic_settings import BaseSettings, PydanticBaseSettingsSource, Settings
 
 from mira_common.config.behavior import BehaviorConfig, ClipValidationConfig
 from mira_common.config.bridge import BridgeConfig, SafetyConfig
+from mira_common.config.cortex import ArbiterConfig
 from mira_common.config.sections import (
     DEV_UDP_KEY,
     AudioConfig,
@@ -76,6 +77,7 @@ class MiraConfig(BaseSettings):
     sim: SimConfig = SimConfig()
     bridge: BridgeConfig = BridgeConfig()
     behavior: BehaviorConfig = BehaviorConfig()
+    arbiter: ArbiterConfig = ArbiterConfig()
 
     @model_validator(mode="after")
     def _no_dev_key_off_loopback(self) -> Self:
@@ -135,6 +137,7 @@ def get_config() -> MiraConfig:
 
 __all__ = [
     "DEV_UDP_KEY",
+    "ArbiterConfig",
     "AudioConfig",
     "BehaviorConfig",
     "BridgeConfig",
