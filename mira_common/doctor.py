@@ -112,6 +112,21 @@ def check_robot(_: MiraConfig) -> list[CheckResult]:
     return [CheckResult("robot model", Status.OK, f"{robot.name}: nq={model.nq}, {robot.mjcf_path.name}")]
 
 
+def check_behaviors(config: MiraConfig) -> list[CheckResult]:
+    try:
+        from mira_common.robot import load_robot
+        from services.behavior.library import check_library
+
+        checked = check_library(config.behavior, load_robot())
+    except Exception as exc:  # a broken clip file is the finding
+        return [CheckResult("behavior library", Status.FAIL, f"{type(exc).__name__}: {exc}", "fix the named clip file")]
+    bad = [report.clip for report in checked.reports if not report.ok]
+    if bad:
+        return [CheckResult("behavior library", Status.FAIL, f"invalid clips: {bad}", "mira behavior validate")]
+    families = len(checked.clips)
+    return [CheckResult("behavior library", Status.OK, f"{len(checked.reports)} valid clips in {families} families")]
+
+
 def check_ports(config: MiraConfig) -> list[CheckResult]:
     results = []
     for name, endpoint in config.services.endpoints().items():
@@ -151,6 +166,7 @@ CHECKS: list[Check] = [
     check_packages,
     check_debian_tools,
     check_robot,
+    check_behaviors,
     check_ports,
     check_security,
 ]

@@ -14,7 +14,7 @@ def test_doctor_json_is_the_last_line(capsys: pytest.CaptureFixture[str]) -> Non
     summary = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
     assert status == (0 if summary["ok"] else 1)
     names = {check["name"] for check in summary["checks"]}
-    assert {"config", "python", "robot model", "port sim", "udp key"} <= names
+    assert {"config", "python", "robot model", "behavior library", "port sim", "udp key"} <= names
     robot = next(check for check in summary["checks"] if check["name"] == "robot model")
     assert robot["status"] == "ok" and "nq=32" in robot["detail"]
 
