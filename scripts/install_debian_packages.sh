@@ -13,9 +13,10 @@ if [ ${#missing[@]} -eq 0 ]; then
 fi
 command="apt-get install -y --no-install-recommends ${missing[*]}"
 if [ "$(id -u)" -ne 0 ]; then
+  # Not ours to install: say exactly what is missing and go on (`mira doctor` reports it too).
   echo "MIRA needs Debian packages: ${missing[*]}" >&2
   echo "run: sudo apt-get update && sudo $command" >&2
-  exit 1
+  exit 0
 fi
 echo "installing Debian packages: ${missing[*]}"
 DEBIAN_FRONTEND=noninteractive apt-get update -qq
