@@ -27,6 +27,8 @@ from mira_common.robot import load_robot
 from mira_common.udp import Packet, PacketKind, UdpCodec
 from services.bridge.scenarios import gesture_with_faults
 
+STREAMED, LATE = 120, 30  # frames before the abort (4 s at 30 Hz), frames a late producer sends after it
+
 
 @dataclass
 class DemoReport:
@@ -64,7 +66,7 @@ async def robot_side_rehearsal(config: MiraConfig, with_behavior: bool) -> DemoR
     motion = (services.bridge_motion_udp.host, services.bridge_motion_udp.port)
     sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
 
-    frames = gesture_with_faults(robot, 150, config.motion.source_rate_hz)
+    frames = gesture_with_faults(robot, STREAMED + LATE, config.motion.source_rate_hz)
 
     def send(k: int, start_ns: int) -> None:
         q = frames[k]
@@ -81,7 +83,7 @@ async def robot_side_rehearsal(config: MiraConfig, with_behavior: bool) -> DemoR
         before_speak = (await http.get(f"{services.bridge.http_url}/stats")).json()["counters"]
         await ws.send(json.dumps({"type": "bridge_open", "session_id": session, "response_id": 2, "kind": "speak"}))
         start_ns = time.monotonic_ns() + 100_000_000
-        for k in range(120):  # 4 s of motion
+        for k in range(STREAMED):
             send(k, start_ns)
             await asyncio.sleep(dt)
         before = (await http.get(f"{services.sim.http_url}/stats")).json()["counters"].get("frame_accepted", 0)
@@ -94,7 +96,7 @@ async def robot_side_rehearsal(config: MiraConfig, with_behavior: bool) -> DemoR
             if message.get("event") == "motion_halted":
                 halted_ms = (message["at_ns"] - abort_ns) / 1e6
                 break
-        for k in range(120, 150):  # a late producer keeps streaming the aborted response
+        for k in range(STREAMED, STREAMED + LATE):  # a late producer keeps streaming the aborted response
             send(k, start_ns)
             await asyncio.sleep(dt / 4)
         await asyncio.sleep(0.3)
@@ -103,8 +105,8 @@ async def robot_side_rehearsal(config: MiraConfig, with_behavior: bool) -> DemoR
     sock.close()
     return DemoReport(
         greeting=greeting,
-        frames_sent=150,
-        frames_after_abort=30,
+        frames_sent=STREAMED + LATE,
+        frames_after_abort=LATE,
         frames_reaching_controller_after_abort=sim_stats["counters"].get("frame_accepted", 0) - before,
         abort_to_halted_ms=halted_ms,
         bridge={name: value - before_speak.get(name, 0) for name, value in after.items()},

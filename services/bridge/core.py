@@ -116,7 +116,7 @@ class BridgeCore:
                     self.counters["superseded"] += 1
                     closed = result.closed
                     commands.append(self._to_sim(PacketKind.ABORT, closed.session_id, closed.response_id, now_ns))
-                self._start_response(message.session_id)
+                self.timeline = ResponseTimeline(message.session_id)  # its first frame restarts the projector
         elif isinstance(message, BridgeEnd):
             result = self.gate.end(session, sigma)
             if result.closed is not None:
@@ -142,10 +142,6 @@ class BridgeCore:
             reason=result.reason,
         )
         return [ToCortex(ack), *commands]
-
-    def _start_response(self, session_hex: str) -> None:
-        self.timeline = ResponseTimeline(session_hex)
-        self._restart_from_measured()
 
     def _restart_from_measured(self) -> np.ndarray:
         """Project from where the robot is; if that pose is itself unsafe, from the last safe frame sent."""
