@@ -38,6 +38,7 @@ class EventName(StrEnum):
     DECISION = "decision"
     RESPONSE_START = "response_start"
     RESPONSE_END = "response_end"
+    RESPONSE_RESUMED = "response_resumed"
     CUE_PARSED = "cue_parsed"
     STALE_REJECTED = "stale_rejected"
     DEADLINE_MISSED = "deadline_missed"

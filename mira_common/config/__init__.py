@@ -19,7 +19,7 @@ from pydantic_settings import BaseSettings, PydanticBaseSettingsSource, Settings
 
 from mira_common.config.behavior import BehaviorConfig, ClipValidationConfig
 from mira_common.config.bridge import BridgeConfig, SafetyConfig
-from mira_common.config.cortex import ArbiterConfig
+from mira_common.config.cortex import ArbiterConfig, DialogueConfig, ToolsConfig
 from mira_common.config.sections import (
     DEV_UDP_KEY,
     AudioConfig,
@@ -38,7 +38,7 @@ from mira_common.config.sections import (
 from mira_common.config.sim import SimConfig
 from mira_common.paths import configs_dir
 
-BASE_CONFIG_FILES = ("default.yaml", "cues.yaml")
+BASE_CONFIG_FILES = ("default.yaml", "cues.yaml", "persona.yaml", "tools.yaml")
 
 
 class YamlFilesSource(PydanticBaseSettingsSource):
@@ -78,6 +78,8 @@ class MiraConfig(BaseSettings):
     bridge: BridgeConfig = BridgeConfig()
     behavior: BehaviorConfig = BehaviorConfig()
     arbiter: ArbiterConfig = ArbiterConfig()
+    dialogue: DialogueConfig = DialogueConfig()
+    tools: ToolsConfig = ToolsConfig()
 
     @model_validator(mode="after")
     def _no_dev_key_off_loopback(self) -> Self:
@@ -145,6 +147,7 @@ __all__ = [
     "Cue",
     "CueRoute",
     "CuesConfig",
+    "DialogueConfig",
     "Endpoint",
     "InterruptionConfig",
     "LauncherConfig",
@@ -154,6 +157,7 @@ __all__ = [
     "SafetyConfig",
     "ServicesConfig",
     "SimConfig",
+    "ToolsConfig",
     "TracingConfig",
     "UdpConfig",
     "get_config",

@@ -1,8 +1,8 @@
-"""CORTEX's tunables: the turn arbiter's word lists and names (services/cortex)."""
+"""CORTEX's tunables: the turn arbiter, the dialogue generator and its tools (services/cortex)."""
 
 from __future__ import annotations
 
-from pydantic import Field
+from pydantic import Field, field_validator
 
 from mira_common.config.sections import Section
 
@@ -27,3 +27,84 @@ class ArbiterConfig(Section):
     echo_overlap: float = Field(0.8, gt=0, le=1, description="share of words also in the robot's utterance")
     echo_min_words: int = Field(2, ge=1)
     backend_timeout_ms: float = Field(3000.0, gt=0, description="model/classifier query budget")
+
+
+class DialogueConfig(Section):
+    """The Reactive Dialogue Generator's instructions and the response lifecycle (paper section 3.2)."""
+
+    persona: str = Field(
+        "You are MIRA, a friendly humanoid companion robot. You speak briefly and warmly, in plain spoken "
+        "English without lists or markup.",
+        min_length=1,
+    )
+    task: str = Field("Help the people around you and keep the conversation going.", min_length=1)
+    cue_instruction: str = Field(
+        "Begin every reply with exactly one embodiment cue, <motion:CUE>, chosen from: {cues}. Use speak for "
+        "ordinary answers. After the cue, write only the words you will say.",
+        description="{cues} is replaced by the vocabulary",
+    )
+    continuation_instruction: str = Field(
+        'You were interrupted by speech that was not meant for you. You had already said: "{spoken}". '
+        'You had planned to go on: "{unspoken}". Continue your reply from exactly where you stopped, '
+        "without repeating what you already said.",
+        description="{spoken}/{unspoken} are replaced from the saved response context",
+    )
+    timer_instruction: str = Field(
+        'The timer "{label}" that the user set has just gone off. Tell them, briefly.',
+        description="{label} is replaced by the timer's label",
+    )
+    failure_reply: str = Field(
+        "<motion:apologize> Sorry, I lost my train of thought. Could you say that again?",
+        description="spoken when the dialogue model fails before saying anything",
+    )
+    history_turns: int = Field(20, ge=1, description="dialogue turns kept for generation")
+    arbiter_history_turns: int = Field(6, ge=0, description="recent turns shown to the turn arbiter")
+    listening_cues: tuple[str, ...] = Field(
+        ("listen",), description="cues that put the robot in embodiment listening mode: the gate is off"
+    )
+    playout_delay_ms: float = Field(
+        150.0, ge=0, description="audio clock anchor: first TTS audio plays this long after it is sent"
+    )
+    clock_resync_ms: float = Field(
+        40.0, gt=0, description="a client playhead report this far off the anchor re-anchors σ's audio clock"
+    )
+    playback_grace_ms: float = Field(
+        500.0, ge=0, description="without client playback reports, playback ends this long after the audio"
+    )
+    sentence_max_chars: int = Field(160, ge=20, description="a longer sentence is split at a clause boundary")
+    max_tool_rounds: int = Field(3, ge=1, description="LLM rounds with tool calls per response")
+
+
+class Climate(Section):
+    """Typical weather of one month: what an offline weather tool can honestly report."""
+
+    condition: str
+    high_c: float
+    low_c: float
+
+
+class Track(Section):
+    title: str
+    artist: str
+    genre: str = ""
+    path: str | None = Field(None, description="a local audio file, when the deployment has one")
+
+
+class ToolsConfig(Section):
+    """Local data behind the dialogue tools (configs/tools.yaml): nothing is fetched from a network."""
+
+    timezone: str = Field("UTC", description="IANA zone for the time tool")
+    default_city: str = "Berlin"
+    climate: dict[str, tuple[Climate, ...]] = Field(
+        default_factory=dict, description="city → 12 monthly climate normals, January first"
+    )
+    music: tuple[Track, ...] = ()
+    max_timer_s: float = Field(24 * 3600.0, gt=0)
+
+    @field_validator("climate")
+    @classmethod
+    def _twelve_months(cls, climate: dict[str, tuple[Climate, ...]]) -> dict[str, tuple[Climate, ...]]:
+        for city, months in climate.items():
+            if len(months) != 12:
+                raise ValueError(f"climate for {city!r} needs 12 months, got {len(months)}")
+        return climate

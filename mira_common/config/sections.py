@@ -5,7 +5,7 @@ from __future__ import annotations
 import ipaddress
 from enum import StrEnum
 from pathlib import Path
-from typing import Self
+from typing import Literal, Self
 
 from pydantic import BaseModel, ConfigDict, Field, SecretStr, field_validator, model_validator
 
@@ -57,6 +57,14 @@ class InterruptionConfig(Section):
     """Fast Interruption Gate (paper section 3.2): sustained speech this long during playback aborts."""
 
     threshold_ms: float = Field(450.0, gt=0)
+    false_interruption: Literal["abort", "resume"] = Field(
+        "abort",
+        description="abort: the paper's early abort (IGNORE then continues in a new response); resume "
+        "(beyond the paper): pause audio and hold motion at the gate, resume both on IGNORE",
+    )
+    final_transcript_timeout_ms: float = Field(
+        6000.0, gt=0, description="after an early abort, no final transcript this long after speech end = IGNORE"
+    )
 
 
 class CueRoute(StrEnum):

@@ -137,6 +137,26 @@ class TtsStop(ResponseScoped):
     type: Literal["tts_stop"] = "tts_stop"
 
 
+class TtsEnd(ResponseScoped):
+    """All of σ's audio has been sent: report `playback_done` once it has played."""
+
+    type: Literal["tts_end"] = "tts_end"
+    frames: int = Field(ge=0, description="Audio frames σ sent")
+    audio_ms: float = Field(ge=0)
+
+
+class TtsPause(ResponseScoped):
+    """Pause σ's audio where it is and keep the buffer (`false_interruption: resume`)."""
+
+    type: Literal["tts_pause"] = "tts_pause"
+
+
+class TtsResume(ResponseScoped):
+    """Resume σ's paused audio from where it stopped."""
+
+    type: Literal["tts_resume"] = "tts_resume"
+
+
 class ResponseEnd(ResponseScoped):
     type: Literal["response_end"] = "response_end"
     status: Literal["completed", "aborted", "failed"]
@@ -153,6 +173,9 @@ ServerMessage = Annotated[
     | TextDelta
     | ToolCall
     | TtsStop
+    | TtsEnd
+    | TtsPause
+    | TtsResume
     | ResponseEnd
     | ErrorMessage,
     Field(discriminator="type"),

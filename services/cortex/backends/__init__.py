@@ -1,5 +1,8 @@
-"""Which arbiter backend CORTEX uses. The embedded default needs no model; LLM backends come with the
-CORTEX service (issue 6) behind the same `ArbiterBackend` interface."""
+"""CORTEX's speech and language backends behind the interfaces of `base.py`, chosen by configuration.
+
+The turn arbiter's embedded default needs no model (`LexicalClassifier`); model backends plug in
+behind the same `ArbiterBackend` interface.
+"""
 
 from __future__ import annotations
 

@@ -1,0 +1,152 @@
+"""What the InteractionController asks the service shell to do. Every command about a response carries σ."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from mira_common.protocol.behavior import BehaviorPlay, BehaviorStop
+from mira_common.protocol.bridge import BridgeAbort, BridgeEnd, BridgeOpen, BridgePause, BridgeResume
+from mira_common.protocol.client import (
+    CueEvent,
+    DecisionEvent,
+    ResponseEnd,
+    ResponseStart,
+    TextDelta,
+    ToolCall,
+    TranscriptEvent,
+    TtsEnd,
+    TtsPause,
+    TtsResume,
+    TtsStop,
+    VadEvent,
+)
+from mira_common.protocol.rosco import CoSpeechAbort, CoSpeechAudioEnd, CoSpeechClock, CoSpeechOpen
+from services.cortex.arbiter import TurnContext
+from services.cortex.dialogue import GenerationRequest
+
+ClientEvent = (
+    VadEvent
+    | TranscriptEvent
+    | DecisionEvent
+    | ResponseStart
+    | CueEvent
+    | TextDelta
+    | ToolCall
+    | TtsStop
+    | TtsEnd
+    | TtsPause
+    | TtsResume
+    | ResponseEnd
+)
+
+
+@dataclass(frozen=True)
+class ToClient:
+    message: ClientEvent
+
+
+@dataclass(frozen=True)
+class ClientAudio:
+    """σ's TTS audio to the client, at the voice's native rate; `seq` counts σ's frames."""
+
+    response_id: int
+    seq: int
+    pcm: bytes
+    sample_rate_hz: int
+
+
+@dataclass(frozen=True)
+class ToRosco:
+    message: CoSpeechOpen | CoSpeechClock | CoSpeechAudioEnd | CoSpeechAbort
+
+
+@dataclass(frozen=True)
+class RoscoAudio:
+    """The same audio for σ's co-speech session; the shell resamples it to ROSCO's 16 kHz."""
+
+    response_id: int
+    seq: int
+    pcm: bytes
+    sample_rate_hz: int
+
+
+@dataclass(frozen=True)
+class ToBehavior:
+    message: BehaviorPlay | BehaviorStop
+
+
+@dataclass(frozen=True)
+class ToBridge:
+    message: BridgeOpen | BridgeEnd | BridgeAbort | BridgePause | BridgeResume
+
+
+@dataclass(frozen=True)
+class Arbitrate:
+    utterance_id: int
+    context: TurnContext
+
+
+@dataclass(frozen=True)
+class Generate:
+    response_id: int
+    request: GenerationRequest
+
+
+@dataclass(frozen=True)
+class CancelGeneration:
+    response_id: int
+
+
+@dataclass(frozen=True)
+class Synthesize:
+    response_id: int
+    segment: int
+    text: str
+
+
+@dataclass(frozen=True)
+class ClearTts:
+    """Drop σ's pending and in-flight synthesis."""
+
+    response_id: int
+
+
+@dataclass(frozen=True)
+class RunTool:
+    response_id: int
+    call_id: str
+    name: str
+    arguments: dict[str, Any]
+
+
+@dataclass(frozen=True)
+class CancelTool:
+    response_id: int
+    call_id: str
+
+
+@dataclass(frozen=True)
+class Trace:
+    name: str
+    t_ns: int
+    response_id: int | None = None
+    attrs: dict[str, Any] = field(default_factory=dict)
+
+
+Command = (
+    ToClient
+    | ClientAudio
+    | ToRosco
+    | RoscoAudio
+    | ToBehavior
+    | ToBridge
+    | Arbitrate
+    | Generate
+    | CancelGeneration
+    | Synthesize
+    | ClearTts
+    | RunTool
+    | CancelTool
+    | Trace
+)

@@ -1,0 +1,706 @@
+"""CORTEX's decisions for one client connection (paper sections 3.2–3.3): events in, commands out.
+
+Pure and synchronous; `now` is host-monotonic seconds, passed with every event. Policy:
+
+- **Fast Interruption Gate.** While σ's audio plays and listening mode is off, user speech sustained for
+  `interruption.threshold_ms` early-aborts σ: generation, synthesis and tools are cancelled, the client
+  stops σ's audio, ROSCO and the behavior library stop, the bridge halts σ. Audio keeps flowing to ASR.
+  With `false_interruption: resume` the gate pauses σ instead (audio paused, motion held).
+- **Turn arbitration** starts on each final transcript (or typed input), with the playback state *at
+  the utterance's start*: an utterance that began over the robot's speech is judged as a barge-in
+  even though the gate has stopped that speech since.
+- **Decisions.** IGNORE does not admit the input. If the utterance early-aborted σ, a new response
+  continues σ from its saved context (what was heard up to the playhead, and what was still planned);
+  if it paused σ, σ resumes where it stopped. REPLY and INTERRUPT_AND_REPLY stop whatever response is
+  still active (a new turn always supersedes) and admit the turn under a fresh σ.
+- **Generation.** LLM text goes through the incremental cue parser; the cue opens σ's motion (`speak`:
+  a ROSCO co-speech session fed with σ's TTS audio; any other cue: a validated behavior), the text goes
+  to TTS sentence by sentence and never contains markup. Tool calls run when their LLM round ends;
+  their results enter the history and the model gets another round (up to `max_tool_rounds`).
+- **Identity.** Every command carries σ; an event of any σ other than the active one (of an aborted
+  σ above all) is dropped and counted in `counters["stale_<event>"]`, so nothing of an aborted σ —
+  audio, motion, behavior, tool effect — is emitted after its abort.
+- **Lifecycle.** σ completes when its text is exhausted, all its segments are synthesized, and its
+  audio has played (the client's `playback_done`, or the audio clock plus `playback_grace_ms` for a
+  client without playback reports). Motion ends when ROSCO or the behavior library says so.
+"""
+
+from __future__ import annotations
+
+import json
+from collections import Counter
+from dataclasses import dataclass
+from typing import Any
+
+from mira_common.config import CueRoute, MiraConfig
+from mira_common.protocol.behavior import BehaviorFinished, BehaviorPlay, BehaviorStop
+from mira_common.protocol.bridge import (
+    BridgeAbort,
+    BridgeAck,
+    BridgeEnd,
+    BridgeOpen,
+    BridgePause,
+    BridgeResume,
+    MotionKind,
+)
+from mira_common.protocol.client import (
+    CueEvent,
+    Decision,
+    DecisionEvent,
+    PlaybackDone,
+    PlaybackProgress,
+    ResponseEnd,
+    ResponseStart,
+    TextDelta,
+    ToolCall,
+    TranscriptEvent,
+    TtsEnd,
+    TtsPause,
+    TtsResume,
+    TtsStop,
+    VadEvent,
+    VadState,
+)
+from mira_common.protocol.rosco import CoSpeechAbort, CoSpeechAudioEnd, CoSpeechClock, CoSpeechClosed, CoSpeechOpen
+from mira_common.tracing import EventName
+from services.cortex.arbiter import TurnContext
+from services.cortex.commands import (
+    Arbitrate,
+    CancelGeneration,
+    CancelTool,
+    ClearTts,
+    ClientAudio,
+    ClientEvent,
+    Command,
+    Generate,
+    RoscoAudio,
+    RunTool,
+    Synthesize,
+    ToBehavior,
+    ToBridge,
+    ToClient,
+    ToRosco,
+    Trace,
+)
+from services.cortex.cues import CueDecision, CueParser, ParseEvent
+from services.cortex.dialogue import ChatMessage, DialogueHistory, GenerationRequest, PromptBuilder, ToolCallRequest
+from services.cortex.events import (
+    Arbitrated,
+    Event,
+    LlmDelta,
+    LlmDone,
+    LlmFailed,
+    LlmToolCall,
+    SpeechContinues,
+    SpeechEnded,
+    SpeechStarted,
+    ToolDone,
+    TranscriptFinal,
+    TranscriptPartial,
+    TtsAudio,
+    TtsFailed,
+    TtsSegmentDone,
+    UserText,
+)
+from services.cortex.gate import EarlyAbort, InterruptionGate
+from services.cortex.response import Response, Segment, Status
+from services.cortex.sentences import SentenceSplitter
+
+KEPT_RESPONSES = 16  # finished responses remembered, to close their motion and recognise their stragglers
+
+
+@dataclass
+class Utterance:
+    id: int
+    during_playback: bool  # the robot was speaking when it began
+    robot_utterance: str
+    ended_at: float | None = None
+    interrupted: int | None = None  # σ the gate aborted (or paused) during this utterance
+    transcript: str = ""
+    affect: str | None = None
+
+
+@dataclass(frozen=True)
+class Timer:
+    due: float
+    label: str
+
+
+class InteractionController:
+    def __init__(
+        self,
+        session_id: str,
+        config: MiraConfig,
+        tools: tuple[dict[str, Any], ...] = (),
+        client_reports_playback: bool = False,
+    ) -> None:
+        self.session_id = session_id
+        self.config = config
+        self.tools = tools  # JSON schemas offered to the dialogue model
+        self.client_reports_playback = client_reports_playback
+        self.gate = InterruptionGate(config.interruption.threshold_ms / 1000)
+        self.prompts = PromptBuilder(config.dialogue, config.cues.names())
+        self.history = DialogueHistory(config.dialogue.history_turns)
+        self.response: Response | None = None  # the newest response: σ
+        self.responses: dict[int, Response] = {}
+        self.utterances: dict[int, Utterance] = {}
+        self.timers: list[Timer] = []
+        self.counters: Counter[str] = Counter()
+        self._last_sigma = 0
+        self._speaking: int | None = None  # the utterance VAD is in
+        self._gate_playback = False
+        self._last_robot_text = ""
+
+    # --- entry points ------------------------------------------------------------------------
+
+    def handle(self, event: Event, now: float) -> list[Command]:
+        commands = self._dispatch(event, now)
+        return commands + self._sync_gate(now)
+
+    def tick(self, now: float) -> list[Command]:
+        """Time-driven decisions: missing final transcripts, estimated playback end, due timers."""
+        commands: list[Command] = []
+        timeout = self.config.interruption.final_transcript_timeout_ms / 1000
+        for utterance in list(self.utterances.values()):
+            ended = utterance.ended_at
+            if utterance.interrupted is not None and ended is not None and now - ended >= timeout:
+                self.counters["final_transcript_timeout"] += 1  # no transcript: treated as IGNORE
+                del self.utterances[utterance.id]
+                commands += self._ignored(utterance, now)
+        response = self.response
+        if response is not None and not self.client_reports_playback and response.audio_start is not None:
+            grace = self.config.dialogue.playback_grace_ms / 1000
+            played_out = now >= response.audio_start + response.audio_sent_s + grace
+            if response.tts_done and response.paused_at is None and not response.playback_done and played_out:
+                response.playback_done = True
+                commands += self._maybe_complete(response, now)
+        if self.timers and (self.response is None or not self.response.active):
+            due = [timer for timer in self.timers if timer.due <= now]
+            if due:
+                self.timers.remove(due[0])
+                note = self.prompts.timer_note(due[0].label)
+                commands += self._start_response(now, self._request(note=note))
+        return commands + self._sync_gate(now)
+
+    @property
+    def playback_active(self) -> bool:
+        response = self.response
+        return (
+            response is not None
+            and response.active
+            and response.has_audio
+            and not response.playback_done
+            and response.paused_at is None
+        )
+
+    def _dispatch(self, event: Event, now: float) -> list[Command]:
+        match event:
+            case SpeechStarted():
+                return self._on_speech_started(event, now)
+            case SpeechContinues():
+                return self._on_gate(self.gate.on_speech(now), now)
+            case SpeechEnded():
+                return self._on_speech_ended(event, now)
+            case TranscriptPartial():
+                return [self._client(TranscriptEvent, utterance_id=event.utterance_id, text=event.text, final=False)]
+            case TranscriptFinal():
+                return self._on_final(event.utterance_id, event.text, event.affect, now, spoken=True)
+            case UserText():
+                return self._on_final(event.utterance_id, event.text, None, now, spoken=False)
+            case Arbitrated():
+                return self._on_decision(event, now)
+            case LlmDelta():
+                return self._on_llm_delta(event, now)
+            case LlmToolCall():
+                return self._on_tool_call(event)
+            case LlmDone():
+                return self._on_llm_done(event, now)
+            case LlmFailed():
+                return self._on_llm_failed(event, now)
+            case ToolDone():
+                return self._on_tool_done(event, now)
+            case TtsAudio():
+                return self._on_tts_audio(event, now)
+            case TtsSegmentDone() | TtsFailed():
+                return self._on_segment_done(event, now)
+            case PlaybackProgress() | PlaybackDone():
+                return self._on_playback(event, now)
+            case CoSpeechClosed() | BehaviorFinished():
+                return self._on_motion_closed(event, now)
+            case _:
+                return self._on_downstream(event)
+
+    # --- voice activity, the gate and transcripts ------------------------------------------------
+
+    def _on_speech_started(self, event: SpeechStarted, now: float) -> list[Command]:
+        self._speaking = event.utterance_id
+        during = self.playback_active or self._paused is not None
+        self.utterances[event.utterance_id] = Utterance(event.utterance_id, during, self._robot_utterance())
+        commands: list[Command] = [
+            self._trace(EventName.SPEECH_STARTED, now, utterance_id=event.utterance_id, during_playback=during),
+            self._client(VadEvent, state=VadState.SPEECH_STARTED, at_ms=event.audio_ms),
+        ]
+        return commands + self._on_gate(self.gate.on_speech_start(now), now)
+
+    def _on_speech_ended(self, event: SpeechEnded, now: float) -> list[Command]:
+        self.gate.on_speech_end(now)
+        self._speaking = None
+        utterance = self.utterances.get(event.utterance_id)
+        if utterance is not None:
+            utterance.ended_at = now
+        return [
+            self._trace(EventName.SPEECH_END, now, utterance_id=event.utterance_id),
+            self._client(VadEvent, state=VadState.SPEECH_ENDED, at_ms=event.audio_ms),
+        ]
+
+    def _on_gate(self, fired: EarlyAbort | None, now: float) -> list[Command]:
+        response = self.response
+        if fired is None or response is None or not response.active:
+            return []
+        utterance = self.utterances.get(self._speaking) if self._speaking is not None else None
+        if utterance is not None:
+            utterance.interrupted = response.id
+        pause = self.config.interruption.false_interruption == "resume"
+        attrs = {"sustained_ms": round(fired.sustained_s * 1e3, 1), "action": "pause" if pause else "abort"}
+        commands: list[Command] = [self._trace(EventName.EARLY_BARGE_IN_ABORT, now, response.id, **attrs)]
+        if pause:
+            return commands + self._pause(response, now)
+        return commands + self._abort(response, now, "early barge-in")
+
+    def _on_final(self, utterance_id: int, text: str, affect: str | None, now: float, spoken: bool) -> list[Command]:
+        utterance = self.utterances.setdefault(
+            utterance_id, Utterance(utterance_id, self.playback_active, self._robot_utterance())
+        )
+        utterance.transcript, utterance.affect = text, affect
+        commands: list[Command] = [self._trace(EventName.USER_TURN, now, utterance_id=utterance_id, typed=not spoken)]
+        if spoken:
+            commands.append(self._client(TranscriptEvent, utterance_id=utterance_id, text=text, final=True))
+        context = TurnContext(
+            transcript=text,
+            playback_active=utterance.during_playback or self.playback_active,
+            robot_utterance=utterance.robot_utterance,
+            history=self.history.recent_turns(self.config.dialogue.arbiter_history_turns),
+            affect=affect,
+        )
+        return [*commands, Arbitrate(utterance_id, context)]
+
+    def _on_decision(self, event: Arbitrated, now: float) -> list[Command]:
+        result = event.result
+        utterance = self.utterances.pop(event.utterance_id, None)
+        commands: list[Command] = [
+            self._client(
+                DecisionEvent,
+                utterance_id=event.utterance_id,
+                decision=result.decision,
+                basis=result.basis,
+                rule=result.rule,
+                reason=result.reason,
+            ),
+            self._trace(
+                EventName.DECISION,
+                now,
+                utterance_id=event.utterance_id,
+                decision=result.decision.value,
+                basis=result.basis,
+                rule=result.rule,
+                latency_ms=round(result.latency_ms, 3),
+            ),
+        ]
+        if utterance is None:
+            self.counters["decision_unknown_utterance"] += 1
+            return commands
+        if result.decision is Decision.IGNORE:
+            return commands + self._ignored(utterance, now)
+        return commands + self._admit(utterance, result.reason, now)
+
+    def _ignored(self, utterance: Utterance, now: float) -> list[Command]:
+        """Not a turn. Undo the gate's false alarm: resume a paused σ, or continue an aborted one."""
+        response = self.response
+        if utterance.interrupted is None or response is None or response.id != utterance.interrupted:
+            return []  # nothing was interrupted, or a newer response has begun since
+        if response.paused_at is not None:
+            return self._resume(response, now)
+        if response.status is Status.ABORTED:
+            return self._continue(response, now)
+        return []
+
+    def _admit(self, utterance: Utterance, reason: str, now: float) -> list[Command]:
+        commands: list[Command] = []
+        if self.response is not None and self.response.active:
+            commands += self._abort(self.response, now, f"superseded by a new turn ({reason})")
+        self.history.add(ChatMessage("user", utterance.transcript))
+        request = self._request(affect=utterance.affect)
+        return commands + self._start_response(now, request, utterance_id=utterance.id)
+
+    # --- responses ------------------------------------------------------------------------------
+
+    def _request(
+        self, affect: str | None = None, note: str | None = None, continuation: bool = False
+    ) -> GenerationRequest:
+        return self.prompts.build(self.history, self.tools, affect=affect, note=note, continuation=continuation)
+
+    def _start_response(
+        self,
+        now: float,
+        request: GenerationRequest,
+        utterance_id: int | None = None,
+        continuation_of: int | None = None,
+    ) -> list[Command]:
+        commands = self._release_hold(now)
+        self._last_sigma += 1
+        cues = self.config.cues
+        response = Response(
+            id=self._last_sigma,
+            parser=CueParser(cues.names(), cues.fallback_nonempty, cues.fallback_empty),
+            splitter=SentenceSplitter(self.config.dialogue.sentence_max_chars),
+            utterance_id=utterance_id,
+            continuation_of=continuation_of,
+            request=request,
+        )
+        self.response = response
+        self.responses[response.id] = response
+        for old in sorted(self.responses)[:-KEPT_RESPONSES]:
+            del self.responses[old]
+        return [
+            *commands,
+            self._client(ResponseStart, response.id, continuation=continuation_of is not None),
+            self._trace(
+                EventName.RESPONSE_START, now, response.id, utterance_id=utterance_id, continuation_of=continuation_of
+            ),
+            Generate(response.id, request),
+        ]
+
+    def _release_hold(self, now: float) -> list[Command]:
+        """A finished response whose behavior still holds (listen) lets go when the next one begins."""
+        previous = self.response
+        if previous is None or previous.active or previous.status is Status.ABORTED:
+            return []
+        if previous.route is CueRoute.BEHAVIOR and previous.motion_open and not previous.motion_ended:
+            return [ToBehavior(self._scoped(BehaviorStop, previous.id))]
+        return []
+
+    def _continue(self, aborted: Response, now: float) -> list[Command]:
+        spoken, unspoken = aborted.saved_context
+        if not unspoken and aborted.text_complete:
+            return []  # it had said everything: nothing to continue
+        self.counters["continuations"] += 1
+        note = self.prompts.continuation_note(spoken, unspoken)
+        return self._start_response(now, self._request(note=note, continuation=True), continuation_of=aborted.id)
+
+    def _abort(self, response: Response, now: float, reason: str) -> list[Command]:
+        sigma = response.id
+        spoken, unspoken = response.split_at_playhead(response.playhead_s(now))
+        response.saved_context = (spoken, unspoken)
+        response.text_complete = response.status is not Status.GENERATING
+        response.status = Status.ABORTED
+        response.held_audio.clear()
+        commands: list[Command] = [CancelGeneration(sigma), ClearTts(sigma)]
+        commands += [CancelTool(sigma, call_id) for call_id in response.pending_tools]
+        response.pending_tools.clear()
+        if response.has_audio:
+            commands.append(self._client(TtsStop, sigma))
+        if response.route is CueRoute.ROSCO:
+            commands.append(ToRosco(self._scoped(CoSpeechAbort, sigma)))
+        elif response.route is CueRoute.BEHAVIOR:
+            commands.append(ToBehavior(self._scoped(BehaviorStop, sigma)))
+        commands += [
+            ToBridge(self._scoped(BridgeAbort, sigma)),  # also invalidates a σ whose motion has not opened yet
+            self._trace(EventName.ABORT_CMD_SENT, now, sigma, reason=reason),
+            self._client(ResponseEnd, sigma, status="aborted", reason=reason),
+            self._trace(EventName.RESPONSE_END, now, sigma, status="aborted", spoken_words=len(spoken.split())),
+        ]
+        if spoken:
+            self.history.add(ChatMessage("assistant", spoken, interrupted=True))
+        self._last_robot_text = spoken
+        return commands
+
+    def _pause(self, response: Response, now: float) -> list[Command]:
+        response.paused_at = now
+        commands: list[Command] = []
+        if response.has_audio:
+            commands.append(self._client(TtsPause, response.id))
+        if response.motion_open:
+            commands.append(ToBridge(self._scoped(BridgePause, response.id)))
+        return [
+            *commands,
+            self._trace(EventName.ABORT_CMD_SENT, now, response.id, reason="early barge-in", action="pause"),
+        ]
+
+    def _resume(self, response: Response, now: float) -> list[Command]:
+        assert response.paused_at is not None
+        paused_s = now - response.paused_at
+        response.paused_at = None
+        commands: list[Command] = []
+        if response.has_audio:
+            commands.append(self._client(TtsResume, response.id))
+        if response.motion_open:
+            commands.append(ToBridge(self._scoped(BridgeResume, response.id)))
+        if response.audio_start is not None:
+            response.audio_start += paused_s  # the audio clock stood still while paused
+            commands += self._clock(response)
+        commands.append(self._trace(EventName.RESPONSE_RESUMED, now, response.id, paused_ms=round(paused_s * 1e3, 1)))
+        held, response.held_audio = response.held_audio, []
+        for audio in held:
+            commands += self._send_audio(response, audio, now)
+        return commands + self._audio_end(response) + self._maybe_complete(response, now)
+
+    def _maybe_complete(self, response: Response, now: float) -> list[Command]:
+        if not response.active or not response.tts_done:
+            return []
+        if response.has_audio and not response.playback_done:
+            return []
+        response.status = Status.FAILED if response.failure else Status.COMPLETED
+        status = "failed" if response.failure else "completed"
+        new_text = " ".join(s.text for s in response.segments[response.recorded_segments :])
+        if new_text:
+            self.history.add(ChatMessage("assistant", new_text))
+        self._last_robot_text = response.text
+        return [
+            self._client(ResponseEnd, response.id, status=status, reason=response.failure),
+            self._trace(EventName.RESPONSE_END, now, response.id, status=status),
+        ]
+
+    # --- the dialogue model ----------------------------------------------------------------------
+
+    def _on_llm_delta(self, event: LlmDelta, now: float) -> list[Command]:
+        response = self._current(event.response_id, "llm_delta")
+        if response is None:
+            return []
+        commands: list[Command] = []
+        if not response.first_token:
+            response.first_token = True
+            commands.append(self._trace(EventName.LLM_FIRST_TOKEN, now, response.id))
+        return commands + self._parsed(response, response.parser.feed(event.text), now)
+
+    def _parsed(self, response: Response, events: list[ParseEvent], now: float) -> list[Command]:
+        commands: list[Command] = []
+        for parsed in events:
+            if isinstance(parsed, CueDecision):
+                commands += self._route(response, parsed, now)
+            elif parsed.text:
+                commands.append(self._client(TextDelta, response.id, text=parsed.text))
+                commands += self._synthesize(response, response.splitter.feed(parsed.text))
+        return commands
+
+    def _route(self, response: Response, decision: CueDecision, now: float) -> list[Command]:
+        route = self.config.cues.route(decision.cue)
+        response.cue, response.route = decision, route
+        response.listening = decision.cue in self.config.dialogue.listening_cues
+        response.motion_open = True
+        sigma = response.id
+        if route is CueRoute.ROSCO:
+            kind, start = (
+                MotionKind.SPEAK,
+                ToRosco(self._scoped(CoSpeechOpen, sigma, sample_rate_hz=self.config.audio.sample_rate_hz)),
+            )
+        else:
+            kind, start = MotionKind.BEHAVIOR, ToBehavior(self._scoped(BehaviorPlay, sigma, cue=decision.cue))
+        return [
+            self._client(CueEvent, sigma, cue=decision.cue, route=route.value, fallback=decision.fallback),
+            self._trace(
+                EventName.CUE_PARSED, now, sigma, cue=decision.cue, fallback=decision.fallback, reason=decision.reason
+            ),
+            ToBridge(self._scoped(BridgeOpen, sigma, kind=kind)),
+            start,
+        ]
+
+    def _synthesize(self, response: Response, sentences: list[str]) -> list[Command]:
+        commands: list[Command] = []
+        for sentence in sentences:
+            segment = Segment(len(response.segments), sentence)
+            response.segments.append(segment)
+            commands.append(Synthesize(response.id, segment.index, sentence))
+        return commands
+
+    def _on_tool_call(self, event: LlmToolCall) -> list[Command]:
+        response = self._current(event.response_id, "tool_call")
+        if response is None:
+            return []  # a call of an aborted σ never runs
+        response.round_tool_calls.append(ToolCallRequest(event.call_id, event.name, event.arguments))
+        return [self._client(ToolCall, response.id, name=event.name, arguments=event.arguments)]
+
+    def _on_llm_done(self, event: LlmDone, now: float) -> list[Command]:
+        response = self._current(event.response_id, "llm_done")
+        if response is None:
+            return []
+        calls, response.round_tool_calls = response.round_tool_calls, []
+        if not calls:
+            return self._finish_text(response, now)
+        if response.rounds >= self.config.dialogue.max_tool_rounds:
+            self.counters["tool_rounds_exhausted"] += 1
+            return self._finish_text(response, now)
+        # One assistant message with the round's words and calls, as chat-completions expects.
+        round_text = " ".join(s.text for s in response.segments[response.recorded_segments :])
+        response.recorded_segments = len(response.segments)
+        self.history.add(ChatMessage("assistant", round_text, tool_calls=tuple(calls)))
+        response.pending_tools = {call.call_id: call for call in calls}
+        return [RunTool(response.id, call.call_id, call.name, call.arguments) for call in calls]
+
+    def _on_tool_done(self, event: ToolDone, now: float) -> list[Command]:
+        response = self._current(event.response_id, "tool_result")
+        call = response.pending_tools.pop(event.call_id, None) if response is not None else None
+        if response is None or call is None:
+            if response is not None:
+                self.counters["unknown_tool_result"] += 1
+            return []  # the result of a cancelled call is never acted on
+        self.history.add(ChatMessage("tool", json.dumps(event.result), tool_call_id=call.call_id))
+        if call.name == "set_timer" and "error" not in event.result:
+            self.timers.append(Timer(now + float(event.result["seconds"]), str(event.result.get("timer", "timer"))))
+        commands: list[Command] = [
+            self._client(ToolCall, response.id, name=call.name, arguments=call.arguments, result=event.result)
+        ]
+        if response.pending_tools:
+            return commands
+        response.rounds += 1
+        return [*commands, Generate(response.id, self._request(continuation=response.request.continuation))]
+
+    def _on_llm_failed(self, event: LlmFailed, now: float) -> list[Command]:
+        response = self._current(event.response_id, "llm_failed")
+        if response is None:
+            return []
+        self.counters["llm_failed"] += 1
+        response.failure = event.reason
+        commands: list[Command] = [self._trace("llm_failed", now, response.id, reason=event.reason)]
+        if response.cue is None and not response.segments:
+            # Nothing said yet: the robot apologises rather than going silent.
+            commands += self._parsed(response, response.parser.feed(self.config.dialogue.failure_reply), now)
+        return commands + self._finish_text(response, now)
+
+    def _finish_text(self, response: Response, now: float) -> list[Command]:
+        commands = self._parsed(response, response.parser.finish(), now)
+        commands += self._synthesize(response, response.splitter.flush())
+        response.status = Status.SPEAKING
+        return commands + self._audio_end(response) + self._maybe_complete(response, now)
+
+    # --- speech synthesis and playback -------------------------------------------------------------
+
+    def _on_tts_audio(self, event: TtsAudio, now: float) -> list[Command]:
+        response = self._current(event.response_id, "tts_audio")
+        if response is None or not 0 <= event.segment < len(response.segments):
+            return []
+        if response.paused_at is not None:
+            response.held_audio.append(event)
+            return []
+        return self._send_audio(response, event, now)
+
+    def _send_audio(self, response: Response, audio: TtsAudio, now: float) -> list[Command]:
+        commands: list[Command] = []
+        if not response.has_audio:
+            response.audio_start = now + self.config.dialogue.playout_delay_ms / 1000
+            commands.append(self._trace(EventName.TTS_FIRST_AUDIO, now, response.id))
+            commands += self._clock(response)
+        seq = response.audio_seq
+        response.audio_seq += 1
+        response.audio_sent_s += audio.duration_s
+        response.segments[audio.segment].audio_s += audio.duration_s
+        commands.append(ClientAudio(response.id, seq, audio.pcm, audio.sample_rate_hz))
+        if response.route is CueRoute.ROSCO:
+            commands.append(RoscoAudio(response.id, seq, audio.pcm, audio.sample_rate_hz))
+        return commands
+
+    def _on_segment_done(self, event: TtsSegmentDone | TtsFailed, now: float) -> list[Command]:
+        response = self._current(event.response_id, "tts_segment")
+        if response is None or not 0 <= event.segment < len(response.segments):
+            return []
+        if isinstance(event, TtsFailed):
+            self.counters["tts_failed"] += 1
+        response.segments[event.segment].done = True
+        return self._audio_end(response) + self._maybe_complete(response, now)
+
+    def _audio_end(self, response: Response) -> list[Command]:
+        """Once σ's audio is complete: the client reports when it has played it, ROSCO generates to the end."""
+        if not response.tts_done or response.audio_ended or response.paused_at is not None:
+            return []
+        response.audio_ended = True
+        commands: list[Command] = []
+        if response.has_audio:
+            audio_ms = round(response.audio_sent_s * 1e3, 1)
+            commands.append(self._client(TtsEnd, response.id, frames=response.audio_seq, audio_ms=audio_ms))
+        if response.route is CueRoute.ROSCO:
+            commands.append(ToRosco(self._scoped(CoSpeechAudioEnd, response.id)))
+        return commands
+
+    def _clock(self, response: Response) -> list[Command]:
+        if response.route is not CueRoute.ROSCO or response.audio_start is None:
+            return []
+        return [ToRosco(self._scoped(CoSpeechClock, response.id, audio_start_ns=round(response.audio_start * 1e9)))]
+
+    def _on_playback(self, event: PlaybackProgress | PlaybackDone, now: float) -> list[Command]:
+        response = self._current(event.response_id, event.type)
+        if response is None or not response.has_audio:
+            return []
+        response.played_s = event.played_ms / 1000
+        if isinstance(event, PlaybackDone):
+            response.playback_done = True
+            return self._maybe_complete(response, now)
+        reported_start = now - response.played_s
+        assert response.audio_start is not None
+        drift = abs(reported_start - response.audio_start)
+        if response.paused_at is None and drift > self.config.dialogue.clock_resync_ms / 1000:
+            response.audio_start = reported_start  # the client's playhead is the audio clock
+            self.counters["audio_clock_resync"] += 1
+            return self._clock(response)
+        return []
+
+    # --- motion and other downstream reports ------------------------------------------------------
+
+    def _on_motion_closed(self, event: CoSpeechClosed | BehaviorFinished, now: float) -> list[Command]:
+        response = self.responses.get(event.response_id)
+        if response is None or response.status is Status.ABORTED or response.motion_ended:
+            self.counters[f"stale_{event.type}"] += 1
+            return []
+        response.motion_ended = True
+        return [ToBridge(self._scoped(BridgeEnd, response.id))]  # play out what is committed, then hold
+
+    def _on_downstream(self, event: Event) -> list[Command]:
+        kind = getattr(event, "type", type(event).__name__)
+        sigma = getattr(event, "response_id", None)
+        response = self.responses.get(sigma) if sigma is not None else None
+        if response is None or response.status is Status.ABORTED:
+            self.counters[f"stale_{kind}"] += 1
+        elif isinstance(event, BridgeAck) and not event.ok:
+            self.counters[f"bridge_refused_{event.command}"] += 1
+        else:
+            self.counters[kind] += 1
+        return []
+
+    # --- helpers ----------------------------------------------------------------------------------
+
+    @property
+    def _paused(self) -> Response | None:
+        response = self.response
+        return response if response is not None and response.active and response.paused_at is not None else None
+
+    def _current(self, sigma: int, kind: str) -> Response | None:
+        """The active response σ, or None (counted as stale) for anything else."""
+        response = self.response
+        if response is None or response.id != sigma or not response.active:
+            self.counters[f"stale_{kind}"] += 1
+            return None
+        return response
+
+    def _robot_utterance(self) -> str:
+        """What the robot is saying now, or said last."""
+        if self.response is not None and self.response.active and self.response.segments:
+            return self.response.text
+        return self._last_robot_text
+
+    def _sync_gate(self, now: float) -> list[Command]:
+        response = self.response
+        self.gate.set_listening(response is not None and response.active and response.listening)
+        active = self.playback_active
+        if active == self._gate_playback:
+            return []
+        self._gate_playback = active
+        return self._on_gate(self.gate.on_playback(active, now), now)
+
+    def _scoped(self, message_type: type, sigma: int, **fields: Any) -> Any:
+        return message_type(session_id=self.session_id, response_id=sigma, **fields)
+
+    def _client(self, message_type: type[ClientEvent], sigma: int | None = None, **fields: Any) -> ToClient:
+        if sigma is None:
+            return ToClient(message_type(session_id=self.session_id, **fields))
+        return ToClient(self._scoped(message_type, sigma, **fields))
+
+    def _trace(self, name: str, now: float, sigma: int | None = None, **attrs: Any) -> Trace:
+        return Trace(name, round(now * 1e9), sigma, attrs)
