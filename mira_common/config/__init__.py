@@ -19,7 +19,17 @@ from pydantic_settings import BaseSettings, PydanticBaseSettingsSource, Settings
 
 from mira_common.config.behavior import BehaviorConfig, ClipValidationConfig
 from mira_common.config.bridge import BridgeConfig, SafetyConfig
-from mira_common.config.cortex import ArbiterConfig, DialogueConfig, ToolsConfig
+from mira_common.config.cortex import (
+    AffectConfig,
+    ArbiterConfig,
+    AsrConfig,
+    DialogueConfig,
+    EchoConfig,
+    LlmConfig,
+    ToolsConfig,
+    TtsConfig,
+    VadConfig,
+)
 from mira_common.config.sections import (
     DEV_UDP_KEY,
     AudioConfig,
@@ -80,6 +90,12 @@ class MiraConfig(BaseSettings):
     arbiter: ArbiterConfig = ArbiterConfig()
     dialogue: DialogueConfig = DialogueConfig()
     tools: ToolsConfig = ToolsConfig()
+    vad: VadConfig = VadConfig()
+    echo: EchoConfig = EchoConfig()
+    asr: AsrConfig = AsrConfig()
+    tts: TtsConfig = TtsConfig()
+    llm: LlmConfig = LlmConfig()
+    affect: AffectConfig = AffectConfig()
 
     @model_validator(mode="after")
     def _no_dev_key_off_loopback(self) -> Self:
@@ -139,7 +155,9 @@ def get_config() -> MiraConfig:
 
 __all__ = [
     "DEV_UDP_KEY",
+    "AffectConfig",
     "ArbiterConfig",
+    "AsrConfig",
     "AudioConfig",
     "BehaviorConfig",
     "BridgeConfig",
@@ -148,9 +166,11 @@ __all__ = [
     "CueRoute",
     "CuesConfig",
     "DialogueConfig",
+    "EchoConfig",
     "Endpoint",
     "InterruptionConfig",
     "LauncherConfig",
+    "LlmConfig",
     "MiraConfig",
     "MotionConfig",
     "RhpcConfig",
@@ -159,7 +179,9 @@ __all__ = [
     "SimConfig",
     "ToolsConfig",
     "TracingConfig",
+    "TtsConfig",
     "UdpConfig",
+    "VadConfig",
     "get_config",
     "load_config",
 ]
