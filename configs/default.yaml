@@ -93,6 +93,14 @@ arbiter:                       # CORTEX Deliberative Turn Arbiter: deterministic
   backend: lexical             # lexical (embedded classifier) | llm (the dialogue model, constrained)
   # fillers, laughter, backchannels and stop_phrases: see mira_common/config/cortex.py (override here)
 
+cortex:                        # CORTEX's client endpoint
+  auth_token: ""               # required (MIRA_CORTEX__AUTH_TOKEN) when services.cortex binds beyond loopback
+  max_message_bytes: 65536
+  max_input_frame_ms: 100
+  outbox_messages: 512
+  tick_ms: 20
+  link_retry_s: 1.0
+
 vad:                           # CORTEX voice activity: silero-vad (ONNX), 512-sample chunks at 16 kHz
   start_threshold: 0.5
   end_threshold: 0.35
@@ -104,8 +112,8 @@ vad:                           # CORTEX voice activity: silero-vad (ONNX), 512-s
 echo:                          # the robot's own voice must not trigger the gate (see README)
   enabled: true
   max_delay_ms: 400
-  correlation: 0.5
-  residual_db: -6
+  correlation: 0.8            # mic chunk vs what the client plays: at or above this it is the robot's own voice
+  min_reference_db: -50
 
 asr:
   backend: whisper             # whisper (faster-whisper, offline) | openai (a /v1/audio/transcriptions endpoint)

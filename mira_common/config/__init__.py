@@ -23,6 +23,7 @@ from mira_common.config.cortex import (
     AffectConfig,
     ArbiterConfig,
     AsrConfig,
+    CortexConfig,
     DialogueConfig,
     EchoConfig,
     LlmConfig,
@@ -90,6 +91,7 @@ class MiraConfig(BaseSettings):
     arbiter: ArbiterConfig = ArbiterConfig()
     dialogue: DialogueConfig = DialogueConfig()
     tools: ToolsConfig = ToolsConfig()
+    cortex: CortexConfig = CortexConfig()
     vad: VadConfig = VadConfig()
     echo: EchoConfig = EchoConfig()
     asr: AsrConfig = AsrConfig()
@@ -105,6 +107,8 @@ class MiraConfig(BaseSettings):
                 f"services {exposed} bind beyond loopback but udp.key is the development key; "
                 "set MIRA_UDP__KEY to a deployment secret"
             )
+        if not self.services.cortex.is_loopback and not self.cortex.auth_token.get_secret_value():
+            raise ValueError("services.cortex binds beyond loopback: set MIRA_CORTEX__AUTH_TOKEN for client hellos")
         return self
 
     @classmethod
@@ -162,6 +166,7 @@ __all__ = [
     "BehaviorConfig",
     "BridgeConfig",
     "ClipValidationConfig",
+    "CortexConfig",
     "Cue",
     "CueRoute",
     "CuesConfig",

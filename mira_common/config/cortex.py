@@ -131,8 +131,10 @@ class EchoConfig(Section):
 
     enabled: bool = True
     max_delay_ms: float = Field(400.0, gt=0, description="longest playback → microphone delay searched")
-    correlation: float = Field(0.5, gt=0, le=1, description="normalized correlation above which a chunk is echo")
-    residual_db: float = Field(-6.0, description="a chunk this much louder than the echo estimate is speech")
+    correlation: float = Field(
+        0.8, gt=0, le=1, description="a chunk correlating this well with the playback reference is echo"
+    )
+    min_reference_db: float = Field(-50.0, description="a quieter playback reference cannot explain the chunk")
 
 
 class AsrConfig(Section):
@@ -179,3 +181,14 @@ class AffectConfig(Section):
 
     enabled: bool = True
     min_voiced_ms: float = Field(200.0, ge=0, description="less voiced audio than this: no estimate")
+
+
+class CortexConfig(Section):
+    """CORTEX's client endpoint: authentication, message limits and per-connection queues."""
+
+    auth_token: SecretStr = Field(SecretStr(""), description="required in `hello` when CORTEX binds beyond loopback")
+    max_message_bytes: int = Field(65_536, ge=1024, description="larger client messages get an error event")
+    max_input_frame_ms: float = Field(100.0, gt=0, description="longest microphone frame accepted")
+    outbox_messages: int = Field(512, ge=16, description="per-client queue; when full, TTS audio is dropped first")
+    tick_ms: float = Field(20.0, gt=0, description="controller tick: timers, playback estimates")
+    link_retry_s: float = Field(1.0, gt=0, description="reconnect delay of the ROSCO/behavior/bridge links")

@@ -1,0 +1,111 @@
+"""CORTEX's ears: microphone audio in; speech events for the controller and transcription requests out.
+
+Sans-I/O with the VAD model injected (silero runs in well under a millisecond per chunk, so it is
+called inline). Input PCM is cut into `vad.chunk_samples` chunks; a chunk the echo guard attributes
+to the robot's own playback counts as silence; the segmenter turns probabilities into utterances.
+An open utterance's audio (from `pre_roll_ms` before its speech) is re-transcribed every
+`partial_interval_ms` of audio and once more, final, when it closes — audio keeps flowing to ASR
+whatever the gate does. Utterance ids count VAD segments and typed input alike.
+"""
+
+from __future__ import annotations
+
+from collections import Counter, deque
+from dataclasses import dataclass
+
+import numpy as np
+
+from mira_common.config import MiraConfig
+from services.cortex.backends.base import VoiceActivityDetector
+from services.cortex.echo import EchoGuard
+from services.cortex.events import SpeechContinues, SpeechEnded, SpeechStarted
+from services.cortex.segmenter import Closed, Continues, Opened, VadSegmenter
+
+
+@dataclass(frozen=True)
+class Transcribe:
+    utterance_id: int
+    audio: np.ndarray  # 16 kHz float32, the utterance so far
+    final: bool
+
+
+ListenerOutput = SpeechStarted | SpeechContinues | SpeechEnded | Transcribe
+
+
+class Listener:
+    def __init__(self, config: MiraConfig, vad: VoiceActivityDetector, echo: EchoGuard) -> None:
+        self.rate = config.audio.sample_rate_hz
+        self.vad = vad
+        self.echo = echo
+        self.chunk = vad.chunk_samples
+        self.segmenter = VadSegmenter(config.vad, self.chunk / self.rate)
+        self.partial_every = round(config.asr.partial_interval_ms / 1000 * self.rate)
+        self.pre_roll = round(config.vad.pre_roll_ms / 1000 * self.rate)
+        self.counters: Counter[str] = Counter()
+        self.samples_in = 0  # position of the input audio
+        self._pending = np.zeros(0, dtype=np.float32)
+        self._recent: deque[np.ndarray] = deque(maxlen=max(1, -(-(self.pre_roll + self.chunk * 8) // self.chunk)))
+        self._utterance: list[np.ndarray] | None = None
+        self._utterance_id = 0
+        self._since_partial = 0
+
+    def next_utterance_id(self) -> int:
+        self._utterance_id += 1
+        return self._utterance_id
+
+    def feed(self, audio: np.ndarray, now: float) -> list[ListenerOutput]:
+        """16 kHz float32 microphone samples, the last of them captured at host time `now`."""
+        self._pending = np.concatenate([self._pending, audio.astype(np.float32, copy=False)])
+        outputs: list[ListenerOutput] = []
+        whole = len(self._pending) // self.chunk * self.chunk
+        chunks, self._pending = self._pending[:whole], self._pending[whole:]
+        for index in range(0, whole, self.chunk):
+            chunk = chunks[index : index + self.chunk]
+            captured_until = now - (len(self._pending) + whole - index - self.chunk) / self.rate
+            outputs += self._on_chunk(chunk, captured_until)
+        return outputs
+
+    def _on_chunk(self, chunk: np.ndarray, captured_until: float) -> list[ListenerOutput]:
+        start_s = self.samples_in / self.rate
+        self.samples_in += len(chunk)
+        probability = self.vad.probability(chunk)
+        if probability >= self.segmenter.config.end_threshold and self.echo.is_echo(chunk, captured_until):
+            self.counters["echo_chunks"] += 1
+            probability = 0.0
+        self._recent.append(chunk)
+        outputs: list[ListenerOutput] = []
+        for event in self.segmenter.push(probability, start_s):
+            if isinstance(event, Opened):
+                outputs += self._open(event)
+            elif isinstance(event, Continues):
+                outputs += self._continue(chunk)
+            else:
+                outputs += self._close(event)
+        return outputs
+
+    def _open(self, event: Opened) -> list[ListenerOutput]:
+        self._utterance_id += 1
+        history = np.concatenate(list(self._recent))
+        speech_samples = round((self.samples_in / self.rate - event.speech_from_s) * self.rate)
+        self._utterance = [history[-min(len(history), speech_samples + self.pre_roll) :]]
+        self._since_partial = 0
+        return [SpeechStarted(self._utterance_id, event.speech_from_s * 1e3)]
+
+    def _continue(self, chunk: np.ndarray) -> list[ListenerOutput]:
+        assert self._utterance is not None
+        self._utterance.append(chunk)
+        self._since_partial += len(chunk)
+        outputs: list[ListenerOutput] = [SpeechContinues(self._utterance_id)]
+        if self._since_partial >= self.partial_every:
+            self._since_partial = 0
+            outputs.append(Transcribe(self._utterance_id, np.concatenate(self._utterance), final=False))
+        return outputs
+
+    def _close(self, event: Closed) -> list[ListenerOutput]:
+        assert self._utterance is not None
+        audio = np.concatenate(self._utterance)
+        self._utterance = None
+        return [
+            SpeechEnded(self._utterance_id, event.speech_until_s * 1e3),
+            Transcribe(self._utterance_id, audio, True),
+        ]

@@ -1,0 +1,70 @@
+"""Speech probabilities per VAD chunk → utterance start, continuation and end (paper section 3.2).
+
+Hysteresis with VAD stabilization: an utterance opens after `min_speech_ms` of chunks at or above
+`start_threshold` (then the gate starts measuring), stays open while probability is above
+`end_threshold` or silence is shorter than `min_silence_ms`, and closes at the first silent chunk of a
+silence that long. An utterance longer than `max_utterance_s` is closed so ASR can finalise it.
+Times are seconds of input audio.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from mira_common.config import VadConfig
+
+
+@dataclass(frozen=True)
+class Opened:
+    speech_from_s: float  # where the speech itself began (before stabilization)
+
+
+@dataclass(frozen=True)
+class Continues:
+    pass
+
+
+@dataclass(frozen=True)
+class Closed:
+    speech_until_s: float  # end of the last speech chunk
+
+
+SegmentEvent = Opened | Continues | Closed
+
+
+class VadSegmenter:
+    def __init__(self, config: VadConfig, chunk_s: float) -> None:
+        self.config = config
+        self.chunk_s = chunk_s
+        self.open = False
+        self._speech_run_s = 0.0  # consecutive speech before opening
+        self._speech_from_s = 0.0
+        self._last_speech_end_s = 0.0
+        self._silence_s = 0.0
+
+    def push(self, probability: float, chunk_start_s: float) -> list[SegmentEvent]:
+        chunk_end_s = chunk_start_s + self.chunk_s
+        if not self.open:
+            if probability < self.config.start_threshold:
+                self._speech_run_s = 0.0
+                return []
+            if self._speech_run_s == 0.0:
+                self._speech_from_s = chunk_start_s
+            self._speech_run_s += self.chunk_s
+            if self._speech_run_s + 1e-9 < self.config.min_speech_ms / 1000:
+                return []
+            self.open, self._silence_s, self._last_speech_end_s = True, 0.0, chunk_end_s
+            return [Opened(self._speech_from_s)]
+        if probability >= self.config.end_threshold:
+            self._silence_s = 0.0
+            self._last_speech_end_s = chunk_end_s
+        else:
+            self._silence_s += self.chunk_s
+        too_long = chunk_end_s - self._speech_from_s >= self.config.max_utterance_s
+        if self._silence_s + 1e-9 >= self.config.min_silence_ms / 1000 or too_long:
+            return [self._close()]
+        return [Continues()]
+
+    def _close(self) -> Closed:
+        self.open, self._speech_run_s = False, 0.0
+        return Closed(self._last_speech_end_s)

@@ -1,0 +1,115 @@
+"""The audio front end: VAD segmentation, the echo guard, and what goes to ASR."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from mira_common.config import load_config
+from services.cortex.echo import EchoGuard, best_correlation
+from services.cortex.events import SpeechContinues, SpeechEnded, SpeechStarted
+from services.cortex.listener import Listener, Transcribe
+from services.cortex.segmenter import Closed, Opened, VadSegmenter
+
+RATE = 16_000
+CONFIG = load_config()
+rng = np.random.default_rng(0)
+
+
+class EnergyVad:
+    """A VoiceActivityDetector for tests: speech probability from chunk loudness."""
+
+    name = "energy"
+    chunk_samples = 512
+
+    def probability(self, chunk: np.ndarray) -> float:
+        if len(chunk) != self.chunk_samples:
+            raise ValueError("wrong chunk length")
+        return float(np.clip((20 * np.log10(np.sqrt(np.mean(chunk**2)) + 1e-9) + 50) / 30, 0, 1))
+
+    def reset(self) -> None:
+        pass
+
+
+def voice(seconds: float, level: float = 0.1, f0_hz: float = 140.0) -> np.ndarray:
+    """A voiced, speech-like signal: a jittered harmonic tone with syllable-rate amplitude modulation."""
+    t = np.arange(round(seconds * RATE)) / RATE
+    f0 = f0_hz + 20 * np.sin(2 * np.pi * 0.7 * t) + rng.normal(0, 2, len(t)).cumsum() / 200
+    phase = 2 * np.pi * np.cumsum(f0) / RATE
+    tone = sum(np.sin(k * phase) / k for k in range(1, 8))
+    return (level * tone * (0.6 + 0.4 * np.sin(2 * np.pi * 4 * t) ** 2)).astype(np.float32)
+
+
+def silence(seconds: float) -> np.ndarray:
+    return np.zeros(round(seconds * RATE), dtype=np.float32)
+
+
+def listen(listener: Listener, audio: np.ndarray, start: float = 0.0) -> list:
+    outputs = []
+    for i in range(0, len(audio), 320):  # 20 ms client frames
+        frame = audio[i : i + 320]
+        outputs += listener.feed(frame, start + (i + len(frame)) / RATE)
+    return outputs
+
+
+def test_segmenter_needs_stabilization_and_a_long_enough_silence() -> None:
+    segmenter = VadSegmenter(CONFIG.vad, 0.032)
+    probabilities = [0.9] + [0.1] * 20 + [0.9] * 10 + [0.4] * 5 + [0.1] * 12
+    events = [(i, e) for i, p in enumerate(probabilities) for e in segmenter.push(p, i * 0.032)]
+    opened = [(i, e) for i, e in events if isinstance(e, Opened)]
+    closed = [(i, e) for i, e in events if isinstance(e, Closed)]
+    assert [i for i, _ in opened] == [22]  # a single speech chunk is not an utterance; two are (64 ms)
+    assert opened[0][1].speech_from_s == pytest.approx(21 * 0.032)
+    assert [i for i, _ in closed] == [45]  # 0.4 is above end_threshold; 10 silent chunks (320 ms) close
+    assert closed[0][1].speech_until_s == pytest.approx(36 * 0.032)
+
+
+def test_an_utterance_goes_to_asr_with_pre_roll_partials_and_a_final() -> None:
+    listener = Listener(CONFIG, EnergyVad(), EchoGuard(CONFIG.echo, RATE))
+    outputs = listen(listener, np.concatenate([silence(1.0), voice(1.6), silence(0.6)]))
+    kinds = [type(o) for o in outputs]
+    assert kinds.count(SpeechStarted) == 1 and kinds.count(SpeechEnded) == 1
+    start = next(o for o in outputs if isinstance(o, SpeechStarted))
+    assert start.audio_ms == pytest.approx(1000, abs=40)
+    transcripts = [o for o in outputs if isinstance(o, Transcribe)]
+    assert [t.final for t in transcripts] == [False, False, False, True]  # every 500 ms of audio, then final
+    final = transcripts[-1].audio
+    expected_s = CONFIG.vad.pre_roll_ms / 1000 + 1.6 + CONFIG.vad.min_silence_ms / 1000  # pre-roll, speech, silence
+    assert len(final) / RATE == pytest.approx(expected_s, abs=0.05)
+    assert kinds.index(SpeechEnded) < kinds.index(Transcribe, kinds.index(SpeechEnded))
+    assert SpeechContinues in kinds
+
+
+def test_the_robots_own_voice_is_not_speech_but_a_person_over_it_is() -> None:
+    guard = EchoGuard(CONFIG.echo, RATE)
+    listener = Listener(CONFIG, EnergyVad(), guard)
+    robot = voice(3.0, level=0.3)
+    guard.played(robot, starts_at=0.0)
+    echo = 0.4 * np.concatenate([silence(0.12), robot])[: len(robot)]  # the room: 120 ms later, attenuated
+    outputs = listen(listener, echo)
+    assert not any(isinstance(o, SpeechStarted) for o in outputs)
+    assert listener.counters["echo_chunks"] > 50
+
+    person = voice(1.5, level=0.15, f0_hz=230.0)  # another voice, about as loud as the echo, over it
+    mixed = echo.copy()
+    mixed[RATE : RATE + len(person)] += person
+    guard_2 = EchoGuard(CONFIG.echo, RATE)
+    guard_2.played(robot, starts_at=10.0)
+    barge_in = Listener(CONFIG, EnergyVad(), guard_2)
+    assert any(isinstance(o, SpeechStarted) for o in listen(barge_in, mixed, start=10.0))
+
+
+def test_after_a_stop_the_reference_no_longer_explains_the_microphone() -> None:
+    guard = EchoGuard(CONFIG.echo, RATE)
+    robot = voice(2.0, 0.3)
+    guard.played(robot, starts_at=0.0)
+    chunk = robot[RATE : RATE + 512]
+    assert guard.is_echo(chunk, captured_until=(RATE + 512) / RATE)
+    guard.stop(at=0.5)
+    assert not guard.is_echo(chunk, captured_until=(RATE + 512) / RATE)
+
+
+def test_best_correlation_finds_a_delayed_copy() -> None:
+    reference = rng.normal(size=4000).astype(np.float32)
+    assert best_correlation(reference[1234:1746] * 0.2, reference) == pytest.approx(1.0, abs=1e-3)
+    assert best_correlation(rng.normal(size=512).astype(np.float32), reference) < 0.3
