@@ -42,3 +42,14 @@ services:
       test: ["CMD", "python", "-c", "import urllib.request as u; u.urlopen('http://127.0.0.1:8710/healthz')"]
       interval: 2s
       retries: 30
+
+  cortex:
+    <<: *mira
+    command: ["cortex"]
+    depends_on:
+      behavior:
+        condition: service_healthy
+    healthcheck:
+      test: ["CMD", "python", "-c", "import urllib.request as u; u.urlopen('http://127.0.0.1:8700/healthz')"]
+      interval: 2s
+      retries: 60

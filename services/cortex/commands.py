@@ -54,6 +54,7 @@ class ClientAudio:
     seq: int
     pcm: bytes
     sample_rate_hz: int
+    plays_at: float  # host time its first sample is expected to play (σ's audio clock)
 
 
 @dataclass(frozen=True)

@@ -182,6 +182,13 @@ class InteractionController:
                 commands += self._start_response(now, self._request(note=note))
         return commands + self._sync_gate(now)
 
+    def close(self, now: float) -> list[Command]:
+        """The client left: stop the active response (above all its motion) and let any held behavior go."""
+        response = self.response
+        if response is not None and response.active:
+            return self._abort(response, now, "client left")
+        return self._release_hold(now)
+
     @property
     def playback_active(self) -> bool:
         response = self.response
@@ -590,10 +597,12 @@ class InteractionController:
             commands.append(self._trace(EventName.TTS_FIRST_AUDIO, now, response.id))
             commands += self._clock(response)
         seq = response.audio_seq
+        assert response.audio_start is not None
+        plays_at = response.audio_start + response.audio_sent_s
         response.audio_seq += 1
         response.audio_sent_s += audio.duration_s
         response.segments[audio.segment].audio_s += audio.duration_s
-        commands.append(ClientAudio(response.id, seq, audio.pcm, audio.sample_rate_hz))
+        commands.append(ClientAudio(response.id, seq, audio.pcm, audio.sample_rate_hz, plays_at))
         if response.route is CueRoute.ROSCO:
             commands.append(RoscoAudio(response.id, seq, audio.pcm, audio.sample_rate_hz))
         return commands

@@ -78,7 +78,7 @@ class Listener:
             if isinstance(event, Opened):
                 outputs += self._open(event)
             elif isinstance(event, Continues):
-                outputs += self._continue(chunk)
+                outputs += self._continue(chunk, event.voiced)
             else:
                 outputs += self._close(event)
         return outputs
@@ -91,11 +91,11 @@ class Listener:
         self._since_partial = 0
         return [SpeechStarted(self._utterance_id, event.speech_from_s * 1e3)]
 
-    def _continue(self, chunk: np.ndarray) -> list[ListenerOutput]:
+    def _continue(self, chunk: np.ndarray, voiced: bool) -> list[ListenerOutput]:
         assert self._utterance is not None
         self._utterance.append(chunk)
         self._since_partial += len(chunk)
-        outputs: list[ListenerOutput] = [SpeechContinues(self._utterance_id)]
+        outputs: list[ListenerOutput] = [SpeechContinues(self._utterance_id)] if voiced else []
         if self._since_partial >= self.partial_every:
             self._since_partial = 0
             outputs.append(Transcribe(self._utterance_id, np.concatenate(self._utterance), final=False))

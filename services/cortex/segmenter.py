@@ -3,7 +3,9 @@
 Hysteresis with VAD stabilization: an utterance opens after `min_speech_ms` of chunks at or above
 `start_threshold` (then the gate starts measuring), stays open while probability is above
 `end_threshold` or silence is shorter than `min_silence_ms`, and closes at the first silent chunk of a
-silence that long. An utterance longer than `max_utterance_s` is closed so ASR can finalise it.
+silence that long. Only voiced chunks count as the speech continuing: the trailing silence that ends
+an utterance must not push a short filler over the gate's threshold. An utterance longer than
+`max_utterance_s` is closed so ASR can finalise it.
 Times are seconds of input audio.
 """
 
@@ -21,7 +23,7 @@ class Opened:
 
 @dataclass(frozen=True)
 class Continues:
-    pass
+    voiced: bool  # False inside a pause that may yet end the utterance: the gate does not count it
 
 
 @dataclass(frozen=True)
@@ -55,7 +57,8 @@ class VadSegmenter:
                 return []
             self.open, self._silence_s, self._last_speech_end_s = True, 0.0, chunk_end_s
             return [Opened(self._speech_from_s)]
-        if probability >= self.config.end_threshold:
+        voiced = probability >= self.config.end_threshold
+        if voiced:
             self._silence_s = 0.0
             self._last_speech_end_s = chunk_end_s
         else:
@@ -63,7 +66,7 @@ class VadSegmenter:
         too_long = chunk_end_s - self._speech_from_s >= self.config.max_utterance_s
         if self._silence_s + 1e-9 >= self.config.min_silence_ms / 1000 or too_long:
             return [self._close()]
-        return [Continues()]
+        return [Continues(voiced)]
 
     def _close(self) -> Closed:
         self.open, self._speech_run_s = False, 0.0

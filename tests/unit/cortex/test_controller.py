@@ -329,3 +329,10 @@ def test_cue_markup_never_reaches_tts_or_the_client(reply: str, data: st.DataObj
     out = [s.text for _, s in harness.commands(Synthesize, 1)] + [d.text for _, d in harness.commands(TextDelta, 1)]
     assert not any("<motion" in text for text in out)
     assert len(harness.commands(CueEvent, 1)) == 1
+
+
+def test_a_client_leaving_stops_the_response_and_its_motion() -> None:
+    harness = presenting()
+    harness._execute(harness.controller.close(harness.now))
+    assert harness.first(BridgeAbort, 1)[0] == harness.now
+    assert end_status(harness, 1) == "aborted"

@@ -113,3 +113,11 @@ def test_best_correlation_finds_a_delayed_copy() -> None:
     reference = rng.normal(size=4000).astype(np.float32)
     assert best_correlation(reference[1234:1746] * 0.2, reference) == pytest.approx(1.0, abs=1e-3)
     assert best_correlation(rng.normal(size=512).astype(np.float32), reference) < 0.3
+
+
+def test_the_silence_that_ends_a_filler_does_not_count_as_speech() -> None:
+    listener = Listener(CONFIG, EnergyVad(), EchoGuard(CONFIG.echo, RATE))
+    outputs = listen(listener, np.concatenate([silence(0.5), voice(0.3), silence(0.8)]), start=0.0)
+    starts = [i for i, o in enumerate(outputs) if isinstance(o, SpeechStarted)]
+    continues = [o for o in outputs[starts[0] :] if isinstance(o, SpeechContinues)]
+    assert len(continues) <= round(0.3 / 0.032)  # voiced chunks only, not the 320 ms that close it

@@ -1,0 +1,204 @@
+"""CORTEX's shell: the client WebSocket (`/v1/session`), health, metrics and `/stats`.
+
+A connection must open with `hello` (and the configured token when one is set, as it must be beyond
+loopback). Then binary frames are microphone audio and text frames are control messages. Anything
+malformed, too large, of the wrong audio format, or out of order gets an `error` event and the
+session goes on; the service never ends because of a client.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import contextlib
+import logging
+import secrets
+from collections import Counter
+from pathlib import Path
+from typing import Any
+
+from fastapi import FastAPI, WebSocket, WebSocketDisconnect
+from prometheus_client import CollectorRegistry, Gauge
+from prometheus_client import Counter as PromCounter
+
+from mira_common.config import MiraConfig
+from mira_common.protocol import ProtocolError, encode, parse
+from mira_common.protocol.audio_frame import decode_audio_frame
+from mira_common.protocol.base import ErrorMessage, new_session_id
+from mira_common.protocol.client import CLIENT_MESSAGE, Hello
+from mira_common.rejection import Rejection
+from mira_common.service import configure_logging, create_app, serve
+from mira_common.tracing import TraceWriter
+from services.cortex.components import Components
+from services.cortex.session import ClientChannel, Session, SessionEnded
+
+log = logging.getLogger("mira.cortex")
+
+
+class CortexService:
+    def __init__(self, config: MiraConfig, registry: CollectorRegistry) -> None:
+        self.config = config
+        self.components: Components | None = None
+        self.sessions: dict[str, Session] = {}
+        self.tracer = TraceWriter(Path(config.tracing.runs_dir), "cortex", config.tracing.enabled)
+        self.counters: Counter[str] = Counter()
+        self.refusals = PromCounter(
+            "mira_cortex_refused", "client input refused, by reason", ["code"], registry=registry
+        )
+        self.active = Gauge("mira_cortex_sessions", "open client sessions", registry=registry)
+        self.load_error = ""
+
+    async def start(self) -> None:
+        try:
+            self.components = await asyncio.to_thread(Components.build, self.config)
+            log.info("components ready: %s", self.components.describe())
+        except Exception as exc:  # reported by /healthz; the service stays up to say why
+            self.load_error = f"{type(exc).__name__}: {exc}"
+            log.exception("CORTEX components failed to load")
+
+    async def stop(self) -> None:
+        for session in list(self.sessions.values()):
+            await session.close()
+        if self.components is not None:
+            self.components.shutdown()
+        self.tracer.close()
+
+    def health(self) -> dict[str, Any]:
+        if self.components is None:
+            return {"healthy": False, "error": self.load_error or "loading models"}
+        return {"sessions": len(self.sessions), **self.components.describe()}
+
+    def stats(self) -> dict[str, Any]:
+        return {
+            "service": dict(self.counters),
+            "sessions": {
+                sid: {
+                    "controller": dict(s.controller.counters),
+                    "listener": dict(s.listener.counters),
+                    "session": dict(s.counters),
+                    "links": {name: {"up": link.up, **link.counters} for name, link in s.links.items()},
+                }
+                for sid, s in self.sessions.items()
+            },
+        }
+
+    # --- one client connection ------------------------------------------------------------------
+
+    async def serve_client(self, websocket: WebSocket) -> None:
+        await websocket.accept()
+        counters: Counter[str] = Counter()
+        channel = ClientChannel(self.config.cortex.outbox_messages, counters)
+        sender = asyncio.create_task(self._send(websocket, channel))
+        session: Session | None = None
+        try:
+            hello = await self._await_hello(websocket, channel)
+            if hello is None:
+                return
+            if self.components is None:
+                channel.send(encode(ErrorMessage(code="not_ready", message=self.health().get("error", ""))))
+                return
+            session_id = new_session_id()
+            session = Session(
+                session_id,
+                self.config,
+                self.components,
+                channel,
+                hello.capabilities,
+                hello.input_audio,
+                self.tracer,
+                counters,
+            )
+            self.sessions[session_id] = session
+            self.active.set(len(self.sessions))
+            session.start()
+            log.info("session %s: client %r, capabilities %s", session_id, hello.client, hello.capabilities)
+            await self._receive(websocket, session)
+        except (WebSocketDisconnect, SessionEnded):
+            pass
+        finally:
+            if session is not None:
+                await session.close()
+                self.sessions.pop(session.session_id, None)
+                self.active.set(len(self.sessions))
+            await asyncio.sleep(0.05)  # flush the last events
+            sender.cancel()
+            with contextlib.suppress(asyncio.CancelledError):
+                await sender
+
+    async def _await_hello(self, websocket: WebSocket, channel: ClientChannel) -> Hello | None:
+        while True:
+            received = await websocket.receive()
+            if received["type"] == "websocket.disconnect":
+                return None
+            text = received.get("text")
+            if text is None:
+                self._refuse(channel, "hello_required", "send `hello` before any audio")
+                continue
+            try:
+                message = parse(CLIENT_MESSAGE, text, self.config.cortex.max_message_bytes)
+            except ProtocolError as exc:
+                self._refuse(channel, exc.code, str(exc))
+                continue
+            if not isinstance(message, Hello):
+                self._refuse(channel, "hello_required", f"`{message.type}` before `hello`")
+                continue
+            expected = self.config.cortex.auth_token.get_secret_value()
+            if expected and not secrets.compare_digest((message.token or "").encode(), expected.encode()):
+                self._refuse(channel, "bad_token", "the hello token is missing or wrong")
+                continue
+            return message
+
+    async def _receive(self, websocket: WebSocket, session: Session) -> None:
+        limit = self.config.cortex.max_message_bytes
+        while True:
+            received = await websocket.receive()
+            if received["type"] == "websocket.disconnect":
+                return
+            data = received.get("bytes")
+            if data is None:
+                session.on_text(received.get("text") or "")
+                continue
+            if len(data) > limit:
+                self._refuse(session.client, "too_large", f"binary frame of {len(data)} bytes exceeds {limit}")
+                continue
+            frame = decode_audio_frame(data)
+            if isinstance(frame, Rejection):
+                self._refuse(session.client, f"bad_audio_{frame.reason}", frame.detail)
+                continue
+            session.on_audio(frame)
+
+    def _refuse(self, channel: ClientChannel, code: str, message: str) -> None:
+        self.refusals.labels(code=code).inc()
+        self.counters[f"refused_{code}"] += 1
+        channel.send(encode(ErrorMessage(code=code, message=message)))
+
+    @staticmethod
+    async def _send(websocket: WebSocket, channel: ClientChannel) -> None:
+        with contextlib.suppress(WebSocketDisconnect, RuntimeError):
+            while True:
+                item = await channel.queue.get()
+                if isinstance(item, bytes):
+                    await websocket.send_bytes(item)
+                else:
+                    await websocket.send_text(item)
+
+
+def build_app(config: MiraConfig) -> FastAPI:
+    registry = CollectorRegistry()
+    service = CortexService(config, registry)
+    app = create_app("cortex", registry, health=service.health, on_start=service.start, on_stop=service.stop)
+
+    @app.websocket("/v1/session")
+    async def session(websocket: WebSocket) -> None:
+        await service.serve_client(websocket)
+
+    @app.get("/stats")
+    def stats() -> dict[str, Any]:
+        return service.stats()
+
+    app.state.service = service
+    return app
+
+
+def main(config: MiraConfig) -> None:
+    configure_logging()
+    serve(build_app(config), config.services.cortex)

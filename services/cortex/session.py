@@ -1,0 +1,419 @@
+"""One client connection's runtime: the InteractionController and Listener driven by real I/O.
+
+Everything the controller decides runs on the event loop; blocking work (ASR, the dialogue model,
+TTS, tools, an LLM arbiter) runs on the components' worker threads, and each result comes back to the
+loop as a controller event. Cancellation is cooperative: a cancelled stream stops at its next piece,
+and whatever it still delivers is dropped by the controller as stale (and counted there).
+"""
+
+from __future__ import annotations
+
+import asyncio
+import logging
+import threading
+import time
+from collections import Counter
+from collections.abc import Callable, Iterator
+from concurrent.futures import Executor
+from typing import Any
+
+from mira_common.audio import pcm16_to_float, resample, resample_pcm16
+from mira_common.config import MiraConfig
+from mira_common.protocol import ProtocolError, encode, parse
+from mira_common.protocol.audio_frame import AudioFrame
+from mira_common.protocol.base import ErrorMessage
+from mira_common.protocol.behavior import FROM_BEHAVIOR
+from mira_common.protocol.bridge import FROM_BRIDGE
+from mira_common.protocol.client import (
+    CLIENT_MESSAGE,
+    AudioSpec,
+    Bye,
+    Hello,
+    PlaybackDone,
+    PlaybackProgress,
+    SessionStarted,
+    TextInput,
+    TtsPause,
+    TtsStop,
+)
+from mira_common.protocol.rosco import FROM_ROSCO
+from mira_common.tracing import TraceWriter, make_event
+from services.cortex.backends.base import TextPiece
+from services.cortex.commands import (
+    Arbitrate,
+    CancelGeneration,
+    CancelTool,
+    ClearTts,
+    ClientAudio,
+    Command,
+    Generate,
+    RoscoAudio,
+    RunTool,
+    Synthesize,
+    ToBehavior,
+    ToBridge,
+    ToClient,
+    ToRosco,
+    Trace,
+)
+from services.cortex.components import Components
+from services.cortex.core import InteractionController
+from services.cortex.echo import EchoGuard
+from services.cortex.events import (
+    Arbitrated,
+    Event,
+    LlmDelta,
+    LlmDone,
+    LlmFailed,
+    LlmToolCall,
+    ToolDone,
+    TranscriptFinal,
+    TranscriptPartial,
+    TtsAudio,
+    TtsFailed,
+    TtsSegmentDone,
+    UserText,
+)
+from services.cortex.links import Link, Payload
+from services.cortex.listener import Listener, Transcribe
+
+log = logging.getLogger("mira.cortex.session")
+
+
+class ClientChannel:
+    """The client's bounded outbox. When it is full, TTS audio is dropped first, then events; both counted."""
+
+    def __init__(self, size: int, counters: Counter[str]) -> None:
+        self.queue: asyncio.Queue[str | bytes] = asyncio.Queue(maxsize=size)
+        self.counters = counters
+
+    def send(self, item: str | bytes) -> None:
+        if self.queue.full():
+            self.counters["client_audio_dropped" if isinstance(item, bytes) else "client_events_dropped"] += 1
+            return
+        if isinstance(item, bytes) and self.queue.qsize() >= self.queue.maxsize * 3 // 4:
+            self.counters["client_audio_dropped"] += 1  # keep room for events when the client is slow
+            return
+        self.queue.put_nowait(item)
+
+
+class Stream:
+    """A cancellable producer on a worker thread: every item it yields becomes a controller event."""
+
+    def __init__(self) -> None:
+        self.cancelled = threading.Event()
+
+    def run(self, produce: Callable[[], Iterator[Event]], post: Callable[[Event], None]) -> None:
+        items = produce()
+        try:
+            for event in items:
+                if self.cancelled.is_set():
+                    break
+                post(event)
+        finally:
+            close = getattr(items, "close", None)
+            if close is not None:
+                close()
+
+
+class Session:
+    def __init__(
+        self,
+        session_id: str,
+        config: MiraConfig,
+        components: Components,
+        client: ClientChannel,
+        capabilities: tuple[str, ...],
+        input_audio: AudioSpec,
+        tracer: TraceWriter,
+        counters: Counter[str],
+    ) -> None:
+        self.session_id = session_id
+        self.config = config
+        self.components = components
+        self.client = client
+        self.input_audio = input_audio
+        self.tracer = tracer
+        self.counters = counters
+        self.controller = InteractionController(
+            session_id, config, components.tools.schemas(), client_reports_playback="playback_progress" in capabilities
+        )
+        self.echo = EchoGuard(config.echo, config.audio.sample_rate_hz)
+        self.listener = Listener(config, components.new_vad(), self.echo)
+        self.affect = components.new_affect()
+        self.loop = asyncio.get_running_loop()
+        self._streams: dict[tuple[str, int], Stream] = {}  # ("llm" | "tts", σ) → running stream
+        self._tts_queue: asyncio.Queue[Synthesize] = asyncio.Queue()
+        self._asr_queue: asyncio.Queue[Transcribe] = asyncio.Queue()
+        self._cleared_tts: set[int] = set()
+        self._tasks: list[asyncio.Task[None]] = []
+        self.links = {
+            name: Link(
+                name,
+                f"ws://{endpoint.host}:{endpoint.port}{path}",
+                config.cortex.link_retry_s,
+                lambda payload, name=name: self._downstream(name, payload),
+                self._link_state,
+            )
+            for name, endpoint, path in (
+                ("rosco", config.services.rosco, "/v1/cospeech"),
+                ("behavior", config.services.behavior, "/v1/behavior"),
+                ("bridge", config.services.bridge, "/v1/control"),
+            )
+        }
+
+    # --- lifecycle -----------------------------------------------------------------------------
+
+    def start(self) -> None:
+        tts_rate = self.components.synthesizer.sample_rate_hz
+        self.client.send(
+            encode(SessionStarted(session_id=self.session_id, output_audio=AudioSpec(sample_rate_hz=tts_rate)))
+        )
+        for link in self.links.values():
+            link.start()
+        self._tasks += [
+            asyncio.create_task(self._ticks(), name="cortex-tick"),
+            asyncio.create_task(self._asr_worker(), name="cortex-asr"),
+            asyncio.create_task(self._tts_worker(), name="cortex-tts"),
+        ]
+
+    async def close(self) -> None:
+        self.execute(self.controller.close(time.monotonic()))
+        await asyncio.sleep(0.05)  # let the abort reach the bridge before the links go
+        for stream in self._streams.values():
+            stream.cancelled.set()
+        for task in self._tasks:
+            task.cancel()
+        for link in self.links.values():
+            await link.close()
+        self.tracer.close_session(self.session_id)
+
+    # --- inputs ----------------------------------------------------------------------------------
+
+    def handle(self, event: Event) -> None:
+        self.execute(self.controller.handle(event, time.monotonic()))
+
+    def on_text(self, raw: str) -> None:
+        try:
+            message = parse(CLIENT_MESSAGE, raw, self.config.cortex.max_message_bytes)
+        except ProtocolError as exc:
+            self._error(exc.code, str(exc))
+            return
+        if isinstance(message, PlaybackProgress | PlaybackDone):
+            if message.session_id != self.session_id:
+                self._error("wrong_session", f"session {message.session_id} is not this connection's")
+                return
+            self.handle(message)
+        elif isinstance(message, TextInput):
+            self.handle(UserText(self.listener.next_utterance_id(), message.text))
+        elif isinstance(message, Hello):
+            self._error("duplicate_hello", "this session has already started")
+        elif isinstance(message, Bye):
+            raise SessionEnded
+        else:
+            self.counters["client_error_messages"] += 1
+            log.info("client reported an error: %s", message)
+
+    def on_audio(self, frame: AudioFrame) -> None:
+        spec = self.input_audio
+        if frame.sample_rate != spec.sample_rate_hz:
+            self._error("bad_audio_format", f"frame at {frame.sample_rate} Hz; hello declared {spec.sample_rate_hz} Hz")
+            return
+        if frame.duration_s * 1000 > self.config.cortex.max_input_frame_ms:
+            self._error(
+                "frame_too_long", f"{frame.duration_s * 1000:.0f} ms > {self.config.cortex.max_input_frame_ms} ms"
+            )
+            return
+        audio = resample(frame.samples(), frame.sample_rate, self.config.audio.sample_rate_hz)
+        for output in self.listener.feed(audio, time.monotonic()):
+            if isinstance(output, Transcribe):
+                self._asr_queue.put_nowait(output)
+            else:
+                self.handle(output)
+
+    # --- commands ----------------------------------------------------------------------------------
+
+    def execute(self, commands: list[Command]) -> None:
+        for command in commands:
+            match command:
+                case ToClient(message=message):
+                    self.client.send(encode(message))
+                    if isinstance(message, TtsStop | TtsPause):
+                        self.echo.stop(time.monotonic())
+                case ClientAudio():
+                    self._client_audio(command)
+                case ToRosco() | ToBehavior() | ToBridge():
+                    link = {ToRosco: "rosco", ToBehavior: "behavior", ToBridge: "bridge"}[type(command)]
+                    self.links[link].send(encode(command.message))
+                case RoscoAudio():
+                    rate = self.config.audio.sample_rate_hz
+                    pcm = resample_pcm16(command.pcm, command.sample_rate_hz, rate)
+                    self.links["rosco"].send(AudioFrame(command.response_id, command.seq, rate, pcm).encode())
+                case Arbitrate():
+                    self._arbitrate(command)
+                case Generate():
+                    self._generate(command)
+                case CancelGeneration():
+                    self._cancel("llm", command.response_id)
+                case Synthesize():
+                    self._tts_queue.put_nowait(command)
+                case ClearTts():
+                    self._cleared_tts.add(command.response_id)
+                    self._cancel("tts", command.response_id)
+                case RunTool():
+                    self._run_tool(command)
+                case CancelTool():
+                    pass  # tools are short; the controller never acts on the result of a cancelled call
+                case Trace():
+                    attrs = {k: v for k, v in command.attrs.items() if v is not None}
+                    event = make_event(
+                        command.name, command.t_ns, "cortex", self.session_id, command.response_id, **attrs
+                    )
+                    self.tracer.write(event)
+
+    def _client_audio(self, command: ClientAudio) -> None:
+        frame = AudioFrame(command.response_id, command.seq, command.sample_rate_hz, command.pcm)
+        self.client.send(frame.encode())
+        reference = resample(pcm16_to_float(command.pcm), command.sample_rate_hz, self.config.audio.sample_rate_hz)
+        self.echo.played(reference, command.plays_at)
+
+    # --- workers -----------------------------------------------------------------------------------
+
+    def _post(self, event: Event) -> None:
+        self.loop.call_soon_threadsafe(self.handle, event)
+
+    def _submit(self, executor: Executor, work: Callable[[], None]) -> None:
+        future = self.loop.run_in_executor(executor, work)
+        future.add_done_callback(self._worker_done)
+
+    def _worker_done(self, future: asyncio.Future[Any]) -> None:
+        if not future.cancelled() and future.exception() is not None:
+            log.error("worker failed: %r", future.exception())
+            self.counters["worker_failures"] += 1
+
+    def _arbitrate(self, command: Arbitrate) -> None:
+        arbiter = self.components.arbiter
+
+        def decide() -> None:
+            self._post(Arbitrated(command.utterance_id, arbiter.decide(command.context)))
+
+        self._submit(self.components.arbiter_pool, decide)
+
+    def _generate(self, command: Generate) -> None:
+        sigma = command.response_id
+        stream = self._streams[("llm", sigma)] = Stream()
+        model = self.components.model
+
+        def produce() -> Iterator[Event]:
+            try:
+                for piece in model.stream(command.request):
+                    if isinstance(piece, TextPiece):
+                        yield LlmDelta(sigma, piece.text)
+                    else:
+                        yield LlmToolCall(sigma, piece.call_id, piece.name, piece.arguments)
+            except Exception as exc:  # any backend failure becomes the controller's failure path
+                yield LlmFailed(sigma, f"{model.name}: {type(exc).__name__}: {exc}")
+                return
+            yield LlmDone(sigma)
+
+        self._submit(self.components.llm_pool, lambda: stream.run(produce, self._post))
+
+    def _cancel(self, kind: str, sigma: int) -> None:
+        stream = self._streams.pop((kind, sigma), None)
+        if stream is not None:
+            stream.cancelled.set()
+
+    def _run_tool(self, command: RunTool) -> None:
+        tools = self.components.tools
+
+        def call() -> None:
+            self._post(ToolDone(command.response_id, command.call_id, tools.call(command.name, command.arguments)))
+
+        self._submit(self.components.tool_pool, call)
+
+    async def _tts_worker(self) -> None:
+        synthesizer = self.components.synthesizer
+        while True:
+            command = await self._tts_queue.get()
+            sigma = command.response_id
+            if sigma in self._cleared_tts:
+                continue
+            stream = self._streams[("tts", sigma)] = Stream()
+
+            def produce(command: Synthesize = command) -> Iterator[Event]:
+                try:
+                    for pcm in synthesizer.synthesize(command.text):
+                        yield TtsAudio(command.response_id, command.segment, pcm, synthesizer.sample_rate_hz)
+                except Exception as exc:
+                    yield TtsFailed(command.response_id, command.segment, f"{type(exc).__name__}: {exc}")
+                    return
+                yield TtsSegmentDone(command.response_id, command.segment)
+
+            await self.loop.run_in_executor(self.components.tts_pool, stream.run, produce, self._post)
+            self._streams.pop(("tts", sigma), None)
+
+    async def _asr_worker(self) -> None:
+        recognizer = self.components.recognizer
+        while True:
+            request = await self._asr_queue.get()
+            if not request.final and any(r.utterance_id == request.utterance_id for r in self._pending_asr()):
+                continue  # a newer view of this utterance is already waiting: skip the stale partial
+            try:
+                text = await self.loop.run_in_executor(
+                    self.components.asr_pool, recognizer.transcribe, request.audio, request.final
+                )
+            except Exception as exc:
+                self._error("asr_failed", f"{recognizer.name}: {type(exc).__name__}: {exc}")
+                text = ""
+                if not request.final:
+                    continue
+            if request.final:
+                estimate = self.affect.estimate(request.audio, text) if self.config.affect.enabled else None
+                affect = estimate.describe() if estimate is not None else None
+                self.handle(TranscriptFinal(request.utterance_id, text, affect))
+            elif text:
+                self.handle(TranscriptPartial(request.utterance_id, text))
+
+    def _pending_asr(self) -> list[Transcribe]:
+        return list(self._asr_queue._queue)  # type: ignore[attr-defined]  # a peek; asyncio.Queue has no API for it
+
+    async def _ticks(self) -> None:
+        period = self.config.cortex.tick_ms / 1000
+        while True:
+            await asyncio.sleep(period)
+            self.execute(self.controller.tick(time.monotonic()))
+
+    # --- downstream ----------------------------------------------------------------------------------
+
+    def _downstream(self, name: str, payload: Payload) -> None:
+        if isinstance(payload, bytes):
+            self.counters[f"{name}_unexpected_binary"] += 1
+            return
+        adapter = {"rosco": FROM_ROSCO, "behavior": FROM_BEHAVIOR, "bridge": FROM_BRIDGE}[name]
+        try:
+            message = parse(adapter, payload)
+        except ProtocolError as exc:
+            self.counters[f"{name}_malformed"] += 1
+            log.warning("%s sent a message CORTEX cannot read: %s", name, exc)
+            return
+        if isinstance(message, ErrorMessage):
+            self.counters[f"{name}_errors"] += 1
+            log.warning("%s refused a message: %s %s", name, message.code, message.message)
+            return
+        if getattr(message, "session_id", None) != self.session_id:
+            self.counters[f"{name}_other_session"] += 1
+            return
+        self.handle(message)
+
+    def _link_state(self, link: Link) -> None:
+        if not link.up:
+            reason = f"{link.name} unreachable at {link.url} ({link.last_error}); speech goes on without it"
+            self._error(f"{link.name}_unavailable", reason)
+
+    def _error(self, code: str, message: str) -> None:
+        self.counters[f"error_{code}"] += 1
+        self.client.send(encode(ErrorMessage(code=code, message=message, session_id=self.session_id)))
+
+
+class SessionEnded(Exception):
+    """The client said bye."""

@@ -1,0 +1,148 @@
+"""A scripted CORTEX client for integration tests: streams microphone audio, plays TTS audio in real time.
+
+Like a real client, it acknowledges what it plays: `playback_progress` every 100 ms of playback and
+`playback_done` once all of σ's audio (announced by `tts_end`) has played, or at once on `tts_stop`.
+A reader thread records every event and audio frame with its arrival time.
+"""
+
+from __future__ import annotations
+
+import json
+import threading
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import websockets.sync.client
+
+from mira_common.protocol.audio_frame import AudioFrame, decode_audio_frame
+
+FRAME_S = 0.02
+
+
+@dataclass
+class Playback:
+    received_s: float = 0.0
+    started: float | None = None
+    played_s: float = 0.0
+    ended: bool = False
+    stopped: bool = False
+    done: bool = False
+
+
+@dataclass
+class CortexClient:
+    url: str
+    capabilities: tuple[str, ...] = ("playback_progress",)
+    token: str | None = None
+    events: list[tuple[float, dict[str, Any]]] = field(default_factory=list)
+    audio: list[tuple[float, AudioFrame]] = field(default_factory=list)
+
+    def __post_init__(self) -> None:
+        self.ws = websockets.sync.client.connect(self.url, max_size=2**22)
+        self.session_id = ""
+        self.playback: dict[int, Playback] = {}
+        self._lock = threading.Lock()
+        self._closed = threading.Event()
+        self._reader = threading.Thread(target=self._read, daemon=True)
+        self._player = threading.Thread(target=self._play, daemon=True)
+
+    def hello(self, **fields: Any) -> dict[str, Any]:
+        self.send({"type": "hello", "client": "pytest", "capabilities": list(self.capabilities),
+                   "token": self.token, **fields})  # fmt: skip
+        self._reader.start()
+        self._player.start()
+        session = self.wait_for("session")
+        self.session_id = session["session_id"]
+        return session
+
+    def send(self, message: dict[str, Any] | str) -> None:
+        self.ws.send(message if isinstance(message, str) else json.dumps(message))
+
+    def send_bytes(self, data: bytes) -> None:
+        self.ws.send(data)
+
+    def stream(self, samples: np.ndarray, rate: int = 16_000, realtime: bool = True) -> None:
+        """Microphone audio in 20 ms frames, paced like a live microphone."""
+        step = round(FRAME_S * rate)
+        start = time.monotonic()
+        for index, offset in enumerate(range(0, len(samples), step)):
+            self.send_bytes(AudioFrame.from_samples(samples[offset : offset + step], rate, 0, index).encode())
+            if realtime:
+                time.sleep(max(0.0, start + (index + 1) * FRAME_S - time.monotonic()))
+
+    def close(self) -> None:
+        self._closed.set()
+        self.ws.close()
+
+    # --- reading ---------------------------------------------------------------------------------
+
+    def of_type(self, kind: str, **match: Any) -> list[dict[str, Any]]:
+        with self._lock:
+            return [e for _, e in self.events if e["type"] == kind and all(e.get(k) == v for k, v in match.items())]
+
+    def wait_for(self, kind: str, timeout: float = 30.0, **match: Any) -> dict[str, Any]:
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            found = self.of_type(kind, **match)
+            if found:
+                return found[0]
+            time.sleep(0.01)
+        raise AssertionError(f"no {kind} {match} within {timeout} s; events: {[e['type'] for _, e in self.events]}")
+
+    def when(self, kind: str, **match: Any) -> float:
+        with self._lock:
+            return next(t for t, e in self.events if e["type"] == kind and all(e.get(k) == v for k, v in match.items()))
+
+    def _read(self) -> None:
+        while not self._closed.is_set():
+            try:
+                data = self.ws.recv(timeout=0.2)
+            except TimeoutError:
+                continue
+            except websockets.exceptions.ConnectionClosed:
+                return
+            now = time.monotonic()
+            if isinstance(data, bytes):
+                frame = decode_audio_frame(data)
+                assert isinstance(frame, AudioFrame), frame
+                with self._lock:
+                    self.audio.append((now, frame))
+                    self.playback.setdefault(frame.response_id, Playback()).received_s += frame.duration_s
+                continue
+            event = json.loads(data)
+            with self._lock:
+                self.events.append((now, event))
+                sigma = event.get("response_id")
+                if event["type"] == "tts_end":
+                    self.playback.setdefault(sigma, Playback()).ended = True
+                elif event["type"] == "tts_stop":
+                    self.playback.setdefault(sigma, Playback()).stopped = True
+
+    def _play(self) -> None:
+        """Real-time playback: each σ's playhead advances while it has audio; reports go back to CORTEX."""
+        last_report = 0.0
+        while not self._closed.is_set():
+            time.sleep(FRAME_S)
+            now = time.monotonic()
+            report = now - last_report >= 0.1
+            with self._lock:
+                states = list(self.playback.items())
+            for sigma, state in states:
+                if state.done:
+                    continue
+                state.started = state.started or now
+                state.played_s = min(state.received_s, state.played_s + FRAME_S)
+                finished = state.ended and state.played_s >= state.received_s
+                ids = {"session_id": self.session_id, "response_id": sigma, "played_ms": state.played_s * 1000}
+                try:
+                    if state.stopped or finished:
+                        state.done = True
+                        self.send({"type": "playback_done", "interrupted": state.stopped, **ids})
+                    elif report:
+                        self.send({"type": "playback_progress", **ids})
+                except websockets.exceptions.ConnectionClosed:
+                    return
+            if report:
+                last_report = now

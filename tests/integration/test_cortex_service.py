@@ -1,0 +1,189 @@
+"""The real CORTEX service on loopback, with fake ASR and LLM peers speaking the OpenAI HTTP protocols.
+
+Speech goes in as microphone audio (espeak-ng's voice, 16 kHz, 20 ms frames in real time) through the
+real silero VAD, listener and controller; TTS is the real espeak backend. ROSCO, the behavior library
+and the bridge are not running here: CORTEX must say so and go on speaking.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from pathlib import Path
+
+import httpx
+import numpy as np
+import pytest
+
+from mira_common.audio import pcm16_to_float, resample
+from mira_common.config import TtsConfig
+from mira_common.protocol.audio_frame import AudioFrame
+from mira_common.tracing import EventName, read_events
+from services.cortex.backends.tts import EspeakSynthesizer
+from tests.fakes.openai_server import FakeOpenAI, ScriptedReply
+from tests.integration.conftest import Deployment, ServiceProcess
+from tests.integration.cortex_client import CortexClient
+
+PROPOSAL = (
+    "<motion:speak> Our proposal is to move the team meeting to Thursday afternoon. We would split the agenda "
+    "into two parts. The first part covers the budget for the spring. The second part covers hiring, and we "
+    "would close with questions from everyone."
+)
+
+CONTINUATION = (
+    "<motion:speak> As I was saying, the second part covers hiring. We want two new engineers by April, and "
+    "we will share the job descriptions with the whole team next week."
+)
+
+
+def chunks(text: str, size: int = 6) -> list[str]:
+    return [text[i : i + size] for i in range(0, len(text), size)]
+
+
+def user_voice(text: str) -> np.ndarray:
+    """`text` spoken by a voice unlike the robot's, at 16 kHz, with silence after it to end the utterance."""
+    synthesizer = EspeakSynthesizer(TtsConfig(voice="en-gb+m3", rate_wpm=160))
+    pcm = b"".join(synthesizer.synthesize(text))
+    speech = resample(pcm16_to_float(pcm), synthesizer.sample_rate_hz, 16_000)
+    return np.concatenate([speech, np.zeros(16_000 * 6 // 10, dtype=np.float32)])
+
+
+@pytest.fixture
+def fake() -> Iterator[FakeOpenAI]:
+    rules = [
+        ("You were interrupted", ScriptedReply(chunks(CONTINUATION))),
+        ("No, that will not work", ScriptedReply(chunks("<motion:apologize> Sorry. What would work better?"))),
+        ("present the plan", ScriptedReply(chunks(PROPOSAL), chunk_delay_s=0.01)),
+    ]
+    with FakeOpenAI(rules=rules) as server:
+        yield server
+
+
+@pytest.fixture
+def cortex(deployment: Deployment, start_service, fake: FakeOpenAI) -> ServiceProcess:
+    return start_service(
+        "cortex",
+        MIRA_ASR__BACKEND="openai",
+        MIRA_ASR__URL=fake.base_url,
+        MIRA_LLM__BACKEND="openai",
+        MIRA_LLM__URL=fake.base_url,
+        MIRA_LLM__MODEL="fake-model",
+        MIRA_CORTEX__LINK_RETRY_S="0.2",
+    )
+
+
+def connect(deployment: Deployment, **options) -> CortexClient:
+    return CortexClient(f"ws://127.0.0.1:{deployment.ports['cortex']}/v1/session", **options)
+
+
+def say(client: CortexClient, fake: FakeOpenAI, text: str, transcript: str | None = None) -> None:
+    fake.transcription = transcript or text
+    client.stream(user_voice(text))
+
+
+def test_turn_barge_ins_filler_and_bystander(deployment: Deployment, cortex: ServiceProcess, fake: FakeOpenAI) -> None:
+    client = connect(deployment)
+    session = client.hello()
+    assert session["output_audio"]["sample_rate_hz"] == 22_050
+
+    # A normal turn: speech → VAD → ASR final → REPLY → σ1 streams text, cue and audio.
+    say(client, fake, "Can you present the plan for next week?")
+    assert client.wait_for("decision")["decision"] == "REPLY"
+    assert client.wait_for("cue", response_id=1)["cue"] == "speak"
+    client.wait_for("tts_end", response_id=1, timeout=30)
+    assert client.playback[1].received_s > 8  # the whole proposal is synthesized ahead of playback
+    assert "<" not in "".join(e["text"] for e in client.of_type("text_delta", response_id=1))
+
+    # A bystander, 2 s into playback: the gate stops σ1, the arbiter ignores it, σ2 continues σ1.
+    say(client, fake, "Just sent the location to them")
+    stop_t = client.when("tts_stop", response_id=1)
+    assert client.wait_for("response_end", response_id=1)["status"] == "aborted"
+    decision = client.wait_for("decision", utterance_id=2)
+    assert (decision["decision"], decision["basis"]) == ("IGNORE", "model")
+    assert client.when("decision", utterance_id=2) > stop_t  # physical preemption came first
+    assert client.wait_for("response_start", response_id=2)["continuation"] is True
+
+    # "Um" over σ2: too short for the gate, a filler to the arbiter; σ2 plays on.
+    client.wait_for("tts_end", response_id=2)
+    say(client, fake, "um")
+    filler = client.wait_for("decision", utterance_id=3)
+    assert (filler["decision"], filler["rule"]) == ("IGNORE", "filler")
+    assert client.of_type("tts_stop", response_id=2) == []
+
+    # An objection: early abort again, then INTERRUPT_AND_REPLY with a fresh σ3.
+    say(client, fake, "No, that will not work")
+    objection = client.wait_for("decision", utterance_id=4)
+    assert objection["decision"] == "INTERRUPT_AND_REPLY"
+    assert client.when("tts_stop", response_id=2) < client.when("decision", utterance_id=4)
+    start = client.wait_for("response_start", response_id=3)
+    assert start["continuation"] is False
+    assert client.wait_for("cue", response_id=3)["cue"] == "apologize"
+    assert client.wait_for("response_end", response_id=3, timeout=30)["status"] == "completed"
+
+    # Nothing of an aborted σ reached the client after its stop.
+    assert all(t <= stop_t + 0.05 for t, frame in client.audio if frame.response_id == 1)
+    # The missing downstream services were reported, and speech went on without them.
+    codes = {e["code"] for e in client.of_type("error")}
+    assert {"rosco_unavailable", "bridge_unavailable"} <= codes
+    client.close()
+
+    events = read_events(Path(deployment.runs_dir) / "traces" / session["session_id"])
+    names = {event.name for event in events}
+    paper = {EventName.SPEECH_STARTED, EventName.SPEECH_END, EventName.USER_TURN, EventName.LLM_FIRST_TOKEN,
+             EventName.TTS_FIRST_AUDIO, EventName.EARLY_BARGE_IN_ABORT, EventName.ABORT_CMD_SENT}  # fmt: skip
+    assert paper <= names, paper - names
+
+
+def test_bad_input_gets_errors_and_never_ends_the_service(deployment: Deployment, cortex: ServiceProcess) -> None:
+    client = connect(deployment)
+    client.send_bytes(AudioFrame(0, 0, 16_000, bytes(640)).encode())  # audio before hello
+    client.send("{not json")
+    client._reader.start()
+    client.wait_for("error", code="hello_required")
+    client.wait_for("error", code="malformed_json")
+    client.send({"type": "hello", "client": "pytest", "capabilities": []})
+    session = client.wait_for("session")
+    client.session_id = session["session_id"]
+
+    client.send("{not json")
+    client.send({"type": "text_input"})  # missing field
+    client.send({"type": "no_such_message"})
+    client.send_bytes(AudioFrame(0, 1, 8_000, bytes(320)).encode())  # not the declared 16 kHz
+    client.send_bytes(b"garbage!" * 10)
+    client.send_bytes(AudioFrame(0, 2, 16_000, bytes(2 * 16_000)).encode())  # a 1 s frame: too long
+    client.send_bytes(bytes(200_000))  # too large
+    client.send({"type": "playback_progress", "session_id": "0" * 32, "response_id": 1, "played_ms": 5})
+    for code in ("malformed_json", "invalid_message", "bad_audio_format", "bad_audio_bad_magic", "frame_too_long",
+                 "too_large", "wrong_session"):  # fmt: skip
+        client.wait_for("error", code=code)
+
+    client.send({"type": "text_input", "text": "hello there"})  # the session still works
+    client.wait_for("response_start", response_id=1)
+    client.close()
+    assert httpx.get(f"{cortex.url}/healthz").status_code == 200
+
+
+def test_a_wrong_token_is_refused(deployment: Deployment, start_service, fake: FakeOpenAI) -> None:
+    start_service("cortex", MIRA_CORTEX__AUTH_TOKEN="s3cret", MIRA_LLM__BACKEND="openai", MIRA_LLM__URL=fake.base_url)
+    wrong = connect(deployment, token="guess")
+    wrong.send({"type": "hello", "token": "guess"})
+    wrong._reader.start()
+    wrong.wait_for("error", code="bad_token")
+    assert wrong.of_type("session") == []
+    wrong.close()
+    right = connect(deployment, token="s3cret")
+    assert right.hello()["session_id"]
+    right.close()
+
+
+def test_audio_frames_carry_sigma_and_sequence(deployment: Deployment, cortex: ServiceProcess) -> None:
+    client = connect(deployment)
+    client.hello()
+    client.send({"type": "text_input", "text": "hello"})
+    client.wait_for("tts_end", response_id=1)
+    frames = [frame for _, frame in client.audio if frame.response_id == 1]
+    assert [frame.seq for frame in frames] == list(range(len(frames)))
+    assert all(frame.sample_rate == 22_050 for frame in frames)
+    total_ms = client.wait_for("tts_end", response_id=1)["audio_ms"]
+    assert sum(frame.duration_s for frame in frames) * 1000 == pytest.approx(total_ms, abs=1)
+    assert np.abs(np.frombuffer(b"".join(f.pcm for f in frames), "<i2")).max() > 1000  # speech, not silence
+    client.close()
