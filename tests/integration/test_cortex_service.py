@@ -15,13 +15,13 @@ import numpy as np
 import pytest
 
 from mira_common.audio import pcm16_to_float, resample
+from mira_common.client import CortexClient
 from mira_common.config import TtsConfig
 from mira_common.protocol.audio_frame import AudioFrame
 from mira_common.tracing import EventName, read_events
 from services.cortex.backends.tts import EspeakSynthesizer
 from tests.fakes.openai_server import FakeOpenAI, ScriptedReply
 from tests.integration.conftest import Deployment, ServiceProcess
-from tests.integration.cortex_client import CortexClient
 
 PROPOSAL = (
     "<motion:speak> Our proposal is to move the team meeting to Thursday afternoon. We would split the agenda "

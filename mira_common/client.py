@@ -1,6 +1,7 @@
-"""A scripted CORTEX client for integration tests: streams microphone audio, plays TTS audio in real time.
+"""A CORTEX client for scripts, benchmarks and tests: streams microphone audio, plays TTS audio in real time.
 
-Like a real client, it acknowledges what it plays: `playback_progress` every 100 ms of playback and
+Playback is simulated on a real-time clock (no sound device needed). Like a real client, it
+acknowledges what it plays: `playback_progress` every 100 ms of playback and
 `playback_done` once all of σ's audio (announced by `tts_end`) has played, or at once on `tts_stop`.
 A reader thread records every event and audio frame with its arrival time.
 """
@@ -40,7 +41,7 @@ class CortexClient:
     audio: list[tuple[float, AudioFrame]] = field(default_factory=list)
 
     def __post_init__(self) -> None:
-        self.ws = websockets.sync.client.connect(self.url, max_size=2**22)
+        self.ws = websockets.sync.client.connect(self.url, max_size=2**22)  # closed by close()
         self.session_id = ""
         self.playback: dict[int, Playback] = {}
         self._lock = threading.Lock()
@@ -49,8 +50,8 @@ class CortexClient:
         self._player = threading.Thread(target=self._play, daemon=True)
 
     def hello(self, **fields: Any) -> dict[str, Any]:
-        self.send({"type": "hello", "client": "pytest", "capabilities": list(self.capabilities),
-                   "token": self.token, **fields})  # fmt: skip
+        hello = {"type": "hello", "client": "mira-client", "capabilities": list(self.capabilities)}
+        self.send({**hello, "token": self.token, **fields})
         self._reader.start()
         self._player.start()
         session = self.wait_for("session")

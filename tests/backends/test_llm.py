@@ -1,0 +1,321 @@
+"""Dialogue-model backends against real peers: the scripted OpenAI-compatible server, and llama.cpp itself."""
+
+from __future__ import annotations
+
+import importlib
+import re
+import socket
+import time
+from collections.abc import Iterator
+from contextlib import closing, contextmanager
+
+import pytest
+
+# mira_common first: it sets the one-thread OpenMP environment before llama.cpp is loaded.
+from mira_common.config import LlmConfig, load_config
+from mira_common.protocol.client import Decision
+from services.cortex.arbiter import Turn, TurnArbiter, TurnContext
+from services.cortex.backends import build_arbiter
+from services.cortex.backends.arbiter_llm import LABELS, LlmArbiter, parse_label, query
+from services.cortex.backends.base import LlmPiece, TextPiece, ToolCallPiece
+from services.cortex.backends.llm import (
+    DialogueModelError,
+    LlamaCppModel,
+    OpenAiChatModel,
+    cue_grammar,
+    plain_messages,
+)
+from services.cortex.cues import parse_reply
+from services.cortex.dialogue import ChatMessage, DialogueHistory, GenerationRequest, PromptBuilder, ToolCallRequest
+from tests.fakes.openai_server import FakeOpenAI, ScriptedReply
+
+CONFIG = load_config()
+CUES = CONFIG.cues.names()
+TIME_TOOL = {
+    "type": "function",
+    "function": {"name": "get_time", "description": "The time now", "parameters": {"type": "object"}},
+}
+
+
+def openai_config(base_url: str, **extra: object) -> LlmConfig:
+    return load_config(llm={"backend": "openai", "url": base_url, "model": "fake-model", **extra}).llm
+
+
+@contextmanager
+def openai_model(base_url: str, **extra: object) -> Iterator[OpenAiChatModel]:
+    with closing(OpenAiChatModel(openai_config(base_url, **extra))) as model:
+        yield model
+
+
+def turn(text: str, tools: tuple[dict[str, object], ...] = ()) -> GenerationRequest:
+    """The real prompt of a first turn: persona, task and cue instruction, then the user's words."""
+    history = DialogueHistory(CONFIG.dialogue.history_turns)
+    history.add(ChatMessage("user", text))
+    return PromptBuilder(CONFIG.dialogue, CUES).build(history, tools)
+
+
+def free_port() -> int:
+    with socket.socket() as sock:
+        sock.bind(("127.0.0.1", 0))
+        return sock.getsockname()[1]
+
+
+# --- OpenAiChatModel ---------------------------------------------------------------------------
+
+
+def test_streamed_text_arrives_in_order_as_separate_pieces_then_the_tool_calls() -> None:
+    chunks = ["<motion:speak> ", "It is ", "ten o'clock."]
+    reply = ScriptedReply(chunks, tool_calls=[("get_time", {"timezone": "UTC"})], chunk_delay_s=0.15)
+    arrivals: list[tuple[float, LlmPiece]] = []
+    with FakeOpenAI(default=reply) as fake, openai_model(fake.base_url) as model:
+        for piece in model.stream(turn("What time is it?", (TIME_TOOL,))):
+            arrivals.append((time.perf_counter(), piece))
+    pieces = [piece for _, piece in arrivals]
+    assert pieces == [*(TextPiece(text) for text in chunks), ToolCallPiece("call_0", "get_time", {"timezone": "UTC"})]
+    assert arrivals[2][0] - arrivals[0][0] >= 0.25  # as the server sent them, not buffered to the end
+
+
+def test_tool_calls_are_assembled_from_their_fragments_by_index() -> None:
+    calls = [("get_time", {"timezone": "Europe/Berlin"}), ("set_timer", {"seconds": 90, "label": "tea"})]
+    with FakeOpenAI(default=ScriptedReply([], tool_calls=calls)) as fake, openai_model(fake.base_url) as model:
+        pieces = list(model.stream(turn("Time, and a tea timer")))
+    assert pieces == [ToolCallPiece(f"call_{i}", name, arguments) for i, (name, arguments) in enumerate(calls)]
+
+
+def test_the_request_carries_model_messages_tools_and_stream_and_no_key_unless_set() -> None:
+    request = turn("What time is it?", (TIME_TOOL,))
+    with FakeOpenAI() as fake:
+        with openai_model(fake.base_url) as model:
+            list(model.stream(request))
+        with openai_model(fake.base_url, api_key="sk-test") as model:
+            list(model.stream(turn("Hi")))
+    plain, keyed = fake.requests
+    body = plain["body"]
+    assert body["model"] == "fake-model"
+    assert body["stream"] is True
+    assert body["messages"] == [message.to_openai() for message in request.messages]
+    assert body["tools"] == [TIME_TOOL]
+    assert (body["temperature"], body["max_tokens"]) == (CONFIG.llm.temperature, CONFIG.llm.max_tokens)
+    assert "authorization" not in plain["headers"]
+    assert "tools" not in keyed["body"]
+    assert keyed["headers"]["authorization"] == "Bearer sk-test"
+
+
+def test_http_failure_is_a_dialogue_model_error_with_status_and_message() -> None:
+    with FakeOpenAI(default=ScriptedReply(status=500)) as fake, openai_model(fake.base_url) as model:
+        with pytest.raises(DialogueModelError, match="HTTP 500: scripted failure"):
+            list(model.stream(turn("Hi")))
+        with pytest.raises(DialogueModelError, match="HTTP 500: scripted failure"):
+            model.complete(turn("Hi"), 8)
+
+
+def test_a_malformed_event_is_a_dialogue_model_error_after_the_good_pieces() -> None:
+    reply = ScriptedReply(["<motion:speak> ", "Hello"], broken=True)
+    with FakeOpenAI(default=reply) as fake, openai_model(fake.base_url) as model:
+        stream = model.stream(turn("Hi"))
+        assert [next(stream), next(stream)] == [TextPiece("<motion:speak> "), TextPiece("Hello")]
+        with pytest.raises(DialogueModelError, match="malformed event"):
+            next(stream)
+
+
+def test_an_unreachable_server_is_a_dialogue_model_error() -> None:
+    with openai_model(f"http://127.0.0.1:{free_port()}/v1", timeout_s=2) as model:
+        with pytest.raises(DialogueModelError, match="ConnectError"):
+            list(model.stream(turn("Hi")))
+        with pytest.raises(DialogueModelError, match="ConnectError"):
+            model.complete(turn("Hi"), 8)
+
+
+def test_a_server_slower_than_the_timeout_is_a_dialogue_model_error() -> None:
+    with (
+        FakeOpenAI(default=ScriptedReply(["late"], chunk_delay_s=2.0)) as fake,
+        openai_model(fake.base_url, timeout_s=0.5) as model,
+        pytest.raises(DialogueModelError, match="ReadTimeout"),
+    ):
+        list(model.stream(turn("Hi")))
+
+
+def test_closing_the_stream_after_the_first_piece_stops_it_at_once() -> None:
+    reply = ScriptedReply(["<motion:speak> ", *["word "] * 20], chunk_delay_s=0.5)
+    again = [("again", ScriptedReply(["<motion:speak> ", "Fine."]))]
+    with FakeOpenAI(default=reply, rules=again) as fake, openai_model(fake.base_url) as model:
+        stream = model.stream(turn("Talk for a while"))
+        assert next(stream) == TextPiece("<motion:speak> ")
+        start = time.perf_counter()
+        stream.close()  # the HTTP response is closed, not drained (that would take 10 s)
+        assert time.perf_counter() - start < 0.4
+        assert list(model.stream(turn("Say it again"))) == [TextPiece("<motion:speak> "), TextPiece("Fine.")]
+
+
+def test_complete_returns_the_text_of_a_plain_greedy_request() -> None:
+    with FakeOpenAI(default=ScriptedReply(["REPLY"])) as fake, openai_model(fake.base_url) as model:
+        assert model.complete(turn("Hi"), 8) == "REPLY"
+    body = fake.requests[0]["body"]
+    assert (body["stream"], body["max_tokens"], body["temperature"]) == (False, 8, 0.0)
+
+
+# --- LlmArbiter ----------------------------------------------------------------------------------
+
+PLAYING = TurnContext(
+    transcript="no, I meant the weather tomorrow",
+    playback_active=True,
+    robot_utterance="Today it will be sunny in Berlin.",
+    history=(Turn("user", "What's the weather?"), Turn("assistant", "Today it will be sunny in Berlin.")),
+    affect="tense",
+)
+
+
+def test_the_llm_arbiter_asks_with_the_whole_case_and_takes_the_models_label() -> None:
+    rules = [("weather tomorrow", ScriptedReply(["INTERRUPT_AND_REPLY"]))]
+    with FakeOpenAI(rules=rules, default=ScriptedReply(["IGNORE"])) as fake, openai_model(fake.base_url) as model:
+        arbiter = LlmArbiter(model, CONFIG.arbiter)
+        decided = arbiter.classify(PLAYING, Decision.INTERRUPT_AND_REPLY)
+    assert decided == (Decision.INTERRUPT_AND_REPLY, "llm: INTERRUPT_AND_REPLY")
+    system, user = fake.requests[0]["body"]["messages"]
+    assert "IGNORE" in system["content"] and "MIRA" in system["content"]
+    prompt = user["content"]
+    for part in (PLAYING.transcript, PLAYING.robot_utterance, "What's the weather?", "tense", "INTERRUPT_AND_REPLY"):
+        assert part in prompt
+    assert prompt == query(PLAYING, Decision.INTERRUPT_AND_REPLY)
+
+
+def test_an_llm_arbiter_configured_by_name_decides_through_the_turn_arbiter() -> None:
+    with FakeOpenAI(default=ScriptedReply(["Label: IGNORE"])) as fake:
+        config = load_config(arbiter={"backend": "llm"}, llm={"backend": "openai", "url": fake.base_url})
+        arbiter = build_arbiter(config)
+        assert isinstance(arbiter.backend, LlmArbiter)
+        result = arbiter.decide(PLAYING)
+    assert (result.decision, result.basis, result.reason) == (Decision.IGNORE, "model", "llm: IGNORE")
+
+
+@pytest.mark.parametrize(("playing", "safe"), [(True, Decision.IGNORE), (False, Decision.REPLY)])
+def test_a_garbage_answer_becomes_the_turn_arbiters_safe_fallback(playing: bool, safe: Decision) -> None:
+    reply = ScriptedReply(["I am not sure what you mean."])
+    with FakeOpenAI(default=reply) as fake, openai_model(fake.base_url) as model:
+        backend = LlmArbiter(model, CONFIG.arbiter)
+        result = TurnArbiter(CONFIG.arbiter, backend).decide(TurnContext("what about tomorrow then", playing))
+    assert (result.decision, result.basis) == (safe, "fallback")
+    assert "no decision label" in result.reason
+
+
+def test_the_first_label_in_an_answer_counts() -> None:
+    assert parse_label("INTERRUPT_AND_REPLY") is Decision.INTERRUPT_AND_REPLY
+    assert parse_label("I would interrupt and reply.") is Decision.INTERRUPT_AND_REPLY
+    assert parse_label("Reply, not IGNORE") is Decision.REPLY
+    with pytest.raises(ValueError, match="no decision label"):
+        parse_label("REPLYING")
+
+
+# --- what the embedded model is given ------------------------------------------------------------
+
+
+def test_tool_messages_are_flattened_into_plain_text_for_the_embedded_model() -> None:
+    call = ToolCallRequest("call_7", "get_time", {"timezone": "UTC"})
+    request = GenerationRequest(
+        (
+            ChatMessage("system", "Be brief."),
+            ChatMessage("user", "What time is it?"),
+            ChatMessage("assistant", tool_calls=(call,)),
+            ChatMessage("tool", '{"time": "10:00"}', tool_call_id="call_7"),
+            ChatMessage("assistant", "It is ten", interrupted=True),
+        ),
+        tools=(TIME_TOOL,),
+    )
+    assert plain_messages(request) == [
+        {"role": "system", "content": "Be brief."},
+        {"role": "user", "content": "What time is it?"},
+        {"role": "system", "content": 'Tool get_time returned {"time": "10:00"}'},
+        {"role": "assistant", "content": "It is ten […interrupted]"},
+    ]
+
+
+def test_the_cue_grammar_lists_the_vocabulary() -> None:
+    grammar = cue_grammar(["speak", "wave"])
+    assert 'root ::= "<motion:" cue "> " text' in grammar
+    assert 'cue ::= "speak" | "wave"' in grammar
+
+
+# --- the embedded llama.cpp model ------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def llama() -> LlamaCppModel:
+    try:
+        importlib.import_module("llama_cpp")
+    except ImportError as exc:
+        pytest.skip(f"llama_cpp cannot be imported ({exc}); the Makefile builds llama-cpp-python")
+    config = load_config(llm={"backend": "llama_cpp", "model": "bundled", "grammar": True}).llm
+    start = time.perf_counter()
+    model = LlamaCppModel(config, CUES)
+    elapsed = time.perf_counter() - start
+    print(f"\nllama.cpp: {model.path.name} loaded in {elapsed:.2f} s (n_threads={config.n_threads})")
+    return model
+
+
+def timed_stream(model: LlamaCppModel, request: GenerationRequest) -> list[str]:
+    """The reply's text pieces, with time to first token and decode speed printed."""
+    start = time.perf_counter()
+    texts: list[str] = []
+    first = 0.0
+    for piece in model.stream(request):
+        assert isinstance(piece, TextPiece)  # the embedded model never calls tools
+        first = first or time.perf_counter() - start
+        texts.append(piece.text)
+    decoding = time.perf_counter() - start - first
+    rate = (len(texts) - 1) / decoding if decoding > 0 else float("nan")
+    print(f"ttft {first * 1e3:.0f} ms, {len(texts)} tokens, {rate:.1f} tokens/s: {''.join(texts)!r}")
+    return texts
+
+
+def test_the_embedded_model_answers_a_turn_with_a_valid_cue(llama: LlamaCppModel) -> None:
+    texts = timed_stream(llama, turn("Hello, who are you?", (TIME_TOOL,)))
+    decision, spoken = parse_reply(texts, CUES, "speak", "idle")
+    assert decision.fallback is False, decision.reason
+    assert decision.cue in CUES
+    assert spoken.strip()
+
+
+@pytest.mark.parametrize("said", ["What's the weather like today?", "Tell me a joke.", "I feel a bit sad."])
+def test_the_grammar_holds_every_reply_to_cue_then_one_line(llama: LlamaCppModel, said: str) -> None:
+    reply = "".join(timed_stream(llama, turn(said)))
+    assert re.fullmatch(rf"<motion:({'|'.join(CUES)})> [^<\n]+\n?", reply), reply
+
+
+def test_a_history_with_a_tool_round_is_answered_as_text(llama: LlamaCppModel) -> None:
+    call = ToolCallRequest("call_0", "get_time", {"timezone": "UTC"})
+    history = DialogueHistory(CONFIG.dialogue.history_turns)
+    for message in (
+        ChatMessage("user", "What time is it?"),
+        ChatMessage("assistant", tool_calls=(call,)),
+        ChatMessage("tool", '{"time": "10:00", "timezone": "UTC"}', tool_call_id="call_0"),
+    ):
+        history.add(message)
+    request = PromptBuilder(CONFIG.dialogue, CUES).build(history, (TIME_TOOL,))
+    decision, spoken = parse_reply(timed_stream(llama, request), CUES, "speak", "idle")
+    assert decision.fallback is False and spoken.strip()
+
+
+def test_closing_the_embedded_stream_frees_the_model(llama: LlamaCppModel) -> None:
+    stream = llama.stream(turn("Tell me a long story about the sea."))
+    assert isinstance(next(stream), TextPiece)
+    stream.close()
+    assert llama.complete(turn("Say hi."), 4)  # not blocked behind the abandoned generation
+
+
+def test_the_llm_arbiter_on_the_embedded_model_answers_one_of_the_three(llama: LlamaCppModel) -> None:
+    arbiter = LlmArbiter(llama, CONFIG.arbiter)
+    idle = TurnContext("what should I cook tonight", playback_active=False)
+    for context, preliminary in [(PLAYING, Decision.INTERRUPT_AND_REPLY), (idle, Decision.REPLY)]:
+        start = time.perf_counter()
+        decision, reason = arbiter.classify(context, preliminary)
+        print(f"arbiter: {decision.value} in {(time.perf_counter() - start) * 1e3:.0f} ms for {context.transcript!r}")
+        assert decision in LABELS
+        assert reason == f"llm: {decision.value}"
+
+
+def test_an_llm_arbiter_configured_by_name_runs_on_its_own_embedded_model(llama: LlamaCppModel) -> None:
+    arbiter = build_arbiter(load_config(arbiter={"backend": "llm"}, llm={"backend": "llama_cpp", "model": "bundled"}))
+    assert isinstance(arbiter.backend, LlmArbiter)
+    assert isinstance(arbiter.backend.model, LlamaCppModel) and arbiter.backend.model.llama is not llama.llama
+    context = TurnContext("can you say that again", playback_active=True, robot_utterance="It is ten.")
+    assert arbiter.backend.classify(context, Decision.INTERRUPT_AND_REPLY)[0] in LABELS
