@@ -41,7 +41,7 @@ class CortexClient:
     audio: list[tuple[float, AudioFrame]] = field(default_factory=list)
 
     def __post_init__(self) -> None:
-        self.ws = websockets.sync.client.connect(self.url, max_size=2**22)  # closed by close()
+        self.ws = websockets.sync.client.connect(self.url, max_size=2**22, legacy=True)  # closed by close()
         self.session_id = ""
         self.playback: dict[int, Playback] = {}
         self._lock = threading.Lock()
