@@ -83,6 +83,9 @@ def test_dev_key_refused_beyond_loopback(monkeypatch: pytest.MonkeyPatch) -> Non
     with pytest.raises(ValidationError, match="development key"):
         load_config()
     monkeypatch.setenv("MIRA_UDP__KEY", "a-real-deployment-secret")
+    with pytest.raises(ValidationError, match="MIRA_CORTEX__AUTH_TOKEN"):
+        load_config()  # a client endpoint beyond loopback needs a token too
+    monkeypatch.setenv("MIRA_CORTEX__AUTH_TOKEN", "a-client-token")
     assert load_config().services.cortex.host == "0.0.0.0"
 
 
