@@ -213,6 +213,24 @@ def cmd_protocol_schema(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_data_retarget(args: argparse.Namespace) -> int:
+    from models.data.retarget import command
+
+    return command(args)
+
+
+def cmd_data_synth(args: argparse.Namespace) -> int:
+    from models.data.synth import command
+
+    return command(args)
+
+
+def cmd_eval_motion(args: argparse.Namespace) -> int:
+    from models.rosco.metrics import command
+
+    return command(args)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="mira", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
@@ -247,6 +265,26 @@ def build_parser() -> argparse.ArgumentParser:
     bench_bridge.add_argument("--aborts", type=int, default=10, help="abort cycles per load level")
     bench_bridge.add_argument("--json", action="store_true", help="print one JSON object as the last line")
     bench_bridge.set_defaults(func=cmd_bench_bridge)
+
+    data = sub.add_parser("data", help="motion data").add_subparsers(dest="data_command", required=True)
+    retarget = data.add_parser("retarget", help="retarget a BEAT/CMU BVH take to the S1 (mira-motion/1 clip)")
+    retarget.add_argument("--bvh", required=True, help="BVH file (BEAT: 75 joints, cm, Y-up)")
+    retarget.add_argument("--wav", help="its speech; embedded in the clip")
+    retarget.add_argument("--out", required=True, help="output folder")
+    retarget.add_argument("--preview", action="store_true", help="also render a contact-sheet PNG")
+    retarget.set_defaults(func=cmd_data_retarget)
+    synth = data.add_parser("synth", help="deterministic synthetic co-speech corpus (TTS speech + S1 gestures)")
+    synth.add_argument("--hours", type=float, required=True)
+    synth.add_argument("--seed", type=int, default=0)
+    synth.add_argument("--out", required=True, help="output folder of mira-motion/1 clips")
+    synth.set_defaults(func=cmd_data_synth)
+
+    evaluate = sub.add_parser("eval", help="evaluations that print tables").add_subparsers(dest="eval", required=True)
+    eval_motion = evaluate.add_parser("motion", help="BC, BeatAlign, FID-G, collisions (paper Table 2)")
+    eval_motion.add_argument("--pred", required=True, help="a mira-motion/1 clip or folder")
+    eval_motion.add_argument("--ref", help="reference clips for FID-G")
+    eval_motion.add_argument("--json", action="store_true", help="print one JSON object as the last line")
+    eval_motion.set_defaults(func=cmd_eval_motion)
 
     arbitrate = sub.add_parser("arbitrate", help="run the turn arbiter over cases (JSON lines)")
     arbitrate.add_argument("file", help="cases like ../shared/eval/arbitration_dev.jsonl")

@@ -2,7 +2,7 @@
 # Install the Debian packages MIRA needs (idempotent: does nothing when all are present).
 # As root it installs them; otherwise it prints the exact command to run.
 set -euo pipefail
-PACKAGES=(espeak-ng sox libosmesa6 docker-compose pocketsphinx-testdata)
+PACKAGES=(espeak-ng sox libosmesa6 docker-compose pocketsphinx-testdata assimp-testmodels)
 
 missing=()
 for package in "${PACKAGES[@]}"; do
