@@ -181,6 +181,19 @@ def cmd_bench_bridge(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_bench_cortex(args: argparse.Namespace) -> int:
+    import asyncio
+
+    from mira_common.config import get_config
+    from services.cortex.bench import format_report, run_bench
+
+    report = asyncio.run(run_bench(get_config(), args.turns, args.timeout))
+    print(format_report(report))
+    if args.json:
+        print(json.dumps(report))
+    return 0
+
+
 def cmd_doctor(args: argparse.Namespace) -> int:
     from mira_common.doctor import format_results, results_json, run_checks
 
@@ -285,6 +298,12 @@ def build_parser() -> argparse.ArgumentParser:
     eval_motion.add_argument("--ref", help="reference clips for FID-G")
     eval_motion.add_argument("--json", action="store_true", help="print one JSON object as the last line")
     eval_motion.set_defaults(func=cmd_eval_motion)
+
+    bench_cortex = bench.add_parser("cortex", help="speech_end → user_turn, → first token, → first audio")
+    bench_cortex.add_argument("--turns", type=int, default=6, help="spoken turns")
+    bench_cortex.add_argument("--timeout", type=float, default=60.0, help="seconds to wait for each reply")
+    bench_cortex.add_argument("--json", action="store_true", help="print one JSON object as the last line")
+    bench_cortex.set_defaults(func=cmd_bench_cortex)
 
     arbitrate = sub.add_parser("arbitrate", help="run the turn arbiter over cases (JSON lines)")
     arbitrate.add_argument("file", help="cases like ../shared/eval/arbitration_dev.jsonl")

@@ -4,8 +4,10 @@ Sans-I/O with the VAD model injected (silero runs in well under a millisecond pe
 called inline). Input PCM is cut into `vad.chunk_samples` chunks; a chunk the echo guard attributes
 to the robot's own playback counts as silence; the segmenter turns probabilities into utterances.
 An open utterance's audio (from `pre_roll_ms` before its speech) is re-transcribed every
-`partial_interval_ms` of audio and once more, final, when it closes — audio keeps flowing to ASR
-whatever the gate does. Utterance ids count VAD segments and typed input alike.
+`partial_interval_ms` of audio, and at once when the voice pauses: if the pause turns out to end the
+utterance, that transcript already covers every voiced chunk and serves as the final one (the shell
+matches them by `voiced_until_s`), so endpointing does not wait for a fresh decode. Audio keeps flowing
+to ASR whatever the gate does. Utterance ids count VAD segments and typed input alike.
 """
 
 from __future__ import annotations
@@ -27,6 +29,7 @@ class Transcribe:
     utterance_id: int
     audio: np.ndarray  # 16 kHz float32, the utterance so far
     final: bool
+    voiced_until_s: float  # input-audio time of the utterance's last voiced chunk so far
 
 
 ListenerOutput = SpeechStarted | SpeechContinues | SpeechEnded | Transcribe
@@ -48,6 +51,8 @@ class Listener:
         self._utterance: list[np.ndarray] | None = None
         self._utterance_id = 0
         self._since_partial = 0
+        self._voiced_until_s = 0.0
+        self._was_voiced = False
 
     def next_utterance_id(self) -> int:
         self._utterance_id += 1
@@ -89,6 +94,7 @@ class Listener:
         speech_samples = round((self.samples_in / self.rate - event.speech_from_s) * self.rate)
         self._utterance = [history[-min(len(history), speech_samples + self.pre_roll) :]]
         self._since_partial = 0
+        self._voiced_until_s, self._was_voiced = self.samples_in / self.rate, True
         return [SpeechStarted(self._utterance_id, event.speech_from_s * 1e3)]
 
     def _continue(self, chunk: np.ndarray, voiced: bool) -> list[ListenerOutput]:
@@ -96,16 +102,20 @@ class Listener:
         self._utterance.append(chunk)
         self._since_partial += len(chunk)
         outputs: list[ListenerOutput] = [SpeechContinues(self._utterance_id)] if voiced else []
-        if self._since_partial >= self.partial_every:
+        if voiced:
+            self._voiced_until_s = self.samples_in / self.rate
+        pause_began = self._was_voiced and not voiced
+        self._was_voiced = voiced
+        if self._since_partial >= self.partial_every or pause_began:
             self._since_partial = 0
-            outputs.append(Transcribe(self._utterance_id, np.concatenate(self._utterance), final=False))
+            outputs.append(self._transcribe(final=False))
         return outputs
 
-    def _close(self, event: Closed) -> list[ListenerOutput]:
+    def _transcribe(self, final: bool) -> Transcribe:
         assert self._utterance is not None
-        audio = np.concatenate(self._utterance)
+        return Transcribe(self._utterance_id, np.concatenate(self._utterance), final, self._voiced_until_s)
+
+    def _close(self, event: Closed) -> list[ListenerOutput]:
+        final = self._transcribe(final=True)
         self._utterance = None
-        return [
-            SpeechEnded(self._utterance_id, event.speech_until_s * 1e3),
-            Transcribe(self._utterance_id, audio, True),
-        ]
+        return [SpeechEnded(self._utterance_id, event.speech_until_s * 1e3), final]

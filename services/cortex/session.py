@@ -354,20 +354,28 @@ class Session:
 
     async def _asr_worker(self) -> None:
         recognizer = self.components.recognizer
+        latest: dict[int, tuple[float, str]] = {}  # utterance → (voiced_until_s, transcript) of its last decode
         while True:
             request = await self._asr_queue.get()
             if not request.final and any(r.utterance_id == request.utterance_id for r in self._pending_asr()):
                 continue  # a newer view of this utterance is already waiting: skip the stale partial
-            try:
-                text = await self.loop.run_in_executor(
-                    self.components.asr_pool, recognizer.transcribe, request.audio, request.final
-                )
-            except Exception as exc:
-                self._error("asr_failed", f"{recognizer.name}: {type(exc).__name__}: {exc}")
-                text = ""
-                if not request.final:
-                    continue
+            known = latest.get(request.utterance_id)
+            if request.final and known is not None and known[0] == request.voiced_until_s:
+                text = known[1]  # decoded when the voice paused; only silence came since
+                self.counters["asr_final_from_pause"] += 1
+            else:
+                try:
+                    text = await self.loop.run_in_executor(
+                        self.components.asr_pool, recognizer.transcribe, request.audio, request.final
+                    )
+                except Exception as exc:
+                    self._error("asr_failed", f"{recognizer.name}: {type(exc).__name__}: {exc}")
+                    if not request.final:
+                        continue
+                    text = ""
+                latest[request.utterance_id] = (request.voiced_until_s, text)
             if request.final:
+                latest.pop(request.utterance_id, None)
                 estimate = self.affect.estimate(request.audio, text) if self.config.affect.enabled else None
                 affect = estimate.describe() if estimate is not None else None
                 self.handle(TranscriptFinal(request.utterance_id, text, affect))

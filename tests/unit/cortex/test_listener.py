@@ -72,7 +72,10 @@ def test_an_utterance_goes_to_asr_with_pre_roll_partials_and_a_final() -> None:
     start = next(o for o in outputs if isinstance(o, SpeechStarted))
     assert start.audio_ms == pytest.approx(1000, abs=40)
     transcripts = [o for o in outputs if isinstance(o, Transcribe)]
-    assert [t.final for t in transcripts] == [False, False, False, True]  # every 500 ms of audio, then final
+    # Every 500 ms of audio, once more when the voice pauses, then the final one.
+    assert [t.final for t in transcripts] == [False, False, False, False, True]
+    assert transcripts[-2].voiced_until_s == transcripts[-1].voiced_until_s  # the pause's decode can be final
+    assert transcripts[-1].voiced_until_s == pytest.approx(1.0 + 1.6, abs=0.04)
     final = transcripts[-1].audio
     expected_s = CONFIG.vad.pre_roll_ms / 1000 + 1.6 + CONFIG.vad.min_silence_ms / 1000  # pre-roll, speech, silence
     assert len(final) / RATE == pytest.approx(expected_s, abs=0.05)
