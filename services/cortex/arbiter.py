@@ -133,7 +133,11 @@ REQUESTS = {"tell", "show", "play", "set", "make", "give", "read", "explain", "s
 PHONE = ("call you back", "talk later", "talk to you later", "bye", "see you")
 GREETINGS = {"hello", "hi", "hey", "good morning", "good evening", "good afternoon"}
 # Openers that are discourse markers, not a vocative naming a person ("No, …", "Sorry, …").
-DISCOURSE_MARKERS = {"no", "wait", "actually", "sorry", "yes", "okay", "ok", "well", "hey", "so", "thanks", "please"}
+DISCOURSE_MARKERS = {
+    "no", "wait", "actually", "sorry", "yes", "yeah", "yep", "nope", "okay", "ok", "well", "so", "thanks",
+    "please", "hello", "hi", "hey", "oh", "ah", "wow", "great", "sure", "right", "alright", "cool", "nice",
+    "good", "fine", "perfect", "listen", "look", "anyway", "honestly", "seriously", "now", "then", "also",
+}  # fmt: skip
 STOP_WORDS = {"the", "a", "an", "to", "of", "and", "is", "it", "that", "this", "so", "for", "in", "on", "with"}
 
 

@@ -187,3 +187,21 @@ def test_audio_frames_carry_sigma_and_sequence(deployment: Deployment, cortex: S
     assert sum(frame.duration_s for frame in frames) * 1000 == pytest.approx(total_ms, abs=1)
     assert np.abs(np.frombuffer(b"".join(f.pcm for f in frames), "<i2")).max() > 1000  # speech, not silence
     client.close()
+
+
+def test_the_embedded_stack_answers_a_spoken_turn(deployment: Deployment, start_service) -> None:
+    """Defaults: silero, faster-whisper tiny.en, llama.cpp SmolLM2 with the cue grammar, espeak — all offline."""
+    cortex = start_service("cortex")
+    assert httpx.get(f"{cortex.url}/healthz").json()["llm"] == "llama_cpp"
+    client = connect(deployment)
+    client.hello()
+    client.stream(user_voice("Hello, who are you?"))
+    transcript = client.wait_for("transcript", final=True, timeout=30)
+    assert "who are you" in transcript["text"].lower()
+    assert client.wait_for("decision", timeout=30)["decision"] == "REPLY"
+    cue = client.wait_for("cue", response_id=1, timeout=60)
+    assert cue["fallback"] is False  # the grammar makes the model start with a valid cue
+    assert client.wait_for("response_end", response_id=1, timeout=90)["status"] == "completed"
+    assert "".join(e["text"] for e in client.of_type("text_delta", response_id=1)).strip()
+    assert client.playback[1].received_s > 0.5
+    client.close()

@@ -68,6 +68,8 @@ def test_a_backchannel_when_idle_is_not_a_rule_decision() -> None:
         ("Can you tell it faster?", True, Decision.INTERRUPT_AND_REPLY),
         ("How tall are giraffes?", False, Decision.REPLY),
         ("I had a long day at work.", False, Decision.REPLY),
+        ("Hello, who are you?", False, Decision.REPLY),  # an interjection before the comma is no vocative
+        ("Thanks, that was nice.", False, Decision.REPLY),
     ],
 )
 def test_the_embedded_classifier_on_cases_not_in_the_dev_set(
