@@ -1,0 +1,116 @@
+"""ROSCO's model, diffusion and training configuration (paper sections 4.2–4.3, 5.1), as dataclasses.
+
+Every size is a field. `RoscoConfig.paper()` is the paper's model (d = 256, 8 Prefix-DiT blocks,
+FFN 1024, dropout 0.1); `mid()` and `small()` are the sizes that train in CPU hours (see the README's
+budget). A config round-trips through a plain dict, so it is saved beside each checkpoint.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field, fields, replace
+from typing import Any, Literal, Self
+
+
+@dataclass(frozen=True)
+class DiffusionConfig:
+    train_steps: int = 1000  # DDPM timesteps
+    beta_schedule: Literal["linear", "cosine"] = "cosine"
+    beta_start: float = 1e-4
+    beta_end: float = 0.02
+    sampler: Literal["ddpm", "ddim"] = "ddim"
+    sample_steps: int = 10  # ddim steps at inference (ddpm always uses train_steps)
+    ddim_eta: float = 0.0
+
+
+@dataclass(frozen=True)
+class LossConfig:
+    """L = L_rich + λ_kin L_kin + λ_roll L_roll + λ_con L_con (paper section 4.3); weights here."""
+
+    rich: float = 1.0
+    component_weights: dict[str, float] = field(
+        default_factory=lambda: {"q": 1.0, "dq": 1.0, "p_local": 1.0, "r6d": 0.5}
+    )
+    kinematic_position: float = 0.5  # FK position consistency, on denormalized q
+    clearance: float = 0.5  # hinge on the collision clearance margin
+    clearance_margin_m: float = 0.03
+    rollout: float = 0.5  # two-step autoregressive rollout
+    contrastive: float = 0.1  # audio contrastive (shuffled audio must reconstruct worse)
+    contrastive_margin: float = 0.05
+    separation: float = 0.1  # q predictions under matched vs shuffled audio must differ
+    audio_mask_prob: float = 0.1  # condition corruption: audio features zeroed
+    prefix_drop_prob: float = 0.1  # prefix removed (zeros: the session-start condition)
+    prefix_truncate_prob: float = 0.1  # only the last few prefix frames kept
+    prefix_noise_prob: float = 0.1
+    prefix_noise_std: float = 0.1
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    batch_size: int = 16
+    lr: float = 3e-4
+    weight_decay: float = 0.01
+    warmup_steps: int = 200
+    max_steps: int = 10_000
+    grad_clip: float = 1.0
+    seed: int = 0
+    threads: int = 1
+    val_every: int = 500
+    checkpoint_every: int = 250
+    log_every: int = 20
+    bf16: bool = False  # CPU autocast; attention is explicit math, whose bf16 backward is fast on CPU
+    curriculum_full_after: int = 0  # steps of single-pass training before the shuffled pass and rollout join
+
+
+@dataclass(frozen=True)
+class RoscoConfig:
+    motion_dim: int = 397  # [q, Δq, p_local, R_6D] of the S1 (models/rosco/representation.py)
+    audio_dim: int = 84  # models/rosco/features.py
+    d_model: int = 256
+    n_blocks: int = 8
+    n_heads: int = 4
+    ffn_dim: int = 1024
+    dropout: float = 0.1
+    audio_kernel: int = 3
+    audio_dilations: tuple[int, ...] = (1, 2, 4, 8, 16)
+    prefix_frames: int = 10  # C (RHPC prefix)
+    target_frames: int = 100  # K in training; RHPC samples windows of 50
+    max_frames: int = 512  # longest prefix + target sequence (sinusoidal positions beyond work too)
+    diffusion: DiffusionConfig = field(default_factory=DiffusionConfig)
+    loss: LossConfig = field(default_factory=LossConfig)
+    train: TrainConfig = field(default_factory=TrainConfig)
+
+    @classmethod
+    def paper(cls, **overrides: Any) -> Self:
+        return replace(cls(), **overrides)
+
+    @classmethod
+    def mid(cls, **overrides: Any) -> Self:
+        return replace(cls(d_model=192, n_blocks=6, n_heads=4, ffn_dim=768), **overrides)
+
+    @classmethod
+    def small(cls, **overrides: Any) -> Self:
+        return replace(cls(d_model=128, n_blocks=4, n_heads=4, ffn_dim=512), **overrides)
+
+    def __post_init__(self) -> None:
+        if self.d_model % self.n_heads:
+            raise ValueError(f"d_model {self.d_model} is not divisible by n_heads {self.n_heads}")
+        if not 0 <= self.dropout < 1:
+            raise ValueError("dropout must be in [0, 1)")
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> Self:
+        nested = {"diffusion": DiffusionConfig, "loss": LossConfig, "train": TrainConfig}
+        known = {f.name for f in fields(cls)}
+        unknown = set(data) - known
+        if unknown:
+            raise ValueError(f"unknown RoscoConfig fields: {sorted(unknown)}")
+        values = dict(data)
+        for name, kind in nested.items():
+            if isinstance(values.get(name), dict):
+                values[name] = kind(**values[name])
+        if "audio_dilations" in values:
+            values["audio_dilations"] = tuple(values["audio_dilations"])
+        return cls(**values)

@@ -1,0 +1,89 @@
+"""The DDPM noise schedule and the samplers (DDPM, DDIM) in the streaming form RHPC needs.
+
+ROSCO predicts the clean target x0 (paper section 4.2). Training noises x0 to x_t with
+`q_sample`; sampling starts from Gaussian noise and, at every step, asks the model for x0 given the
+clean prefix and the audio, then moves to the previous timestep (DDPM posterior, or the deterministic
+DDIM update with `eta = 0`). Sampling takes a `torch.Generator`, so a fixed seed gives the same window.
+"""
+
+from __future__ import annotations
+
+import math
+
+import torch
+from torch import Tensor
+
+from models.rosco.configuration import DiffusionConfig
+from models.rosco.modeling import RoscoDiT
+
+
+class NoiseSchedule:
+    def __init__(self, config: DiffusionConfig) -> None:
+        self.config = config
+        steps = config.train_steps
+        if config.beta_schedule == "linear":
+            betas = torch.linspace(config.beta_start, config.beta_end, steps, dtype=torch.float64)
+        else:  # cosine (Nichol & Dhariwal): smoother at the ends
+            s = 0.008
+            t = torch.linspace(0, steps, steps + 1, dtype=torch.float64) / steps
+            alphas_bar = torch.cos((t + s) / (1 + s) * math.pi / 2) ** 2
+            betas = (1 - alphas_bar[1:] / alphas_bar[:-1]).clamp(max=0.999)
+        self.betas = betas.float()
+        self.alphas_bar = torch.cumprod(1 - betas, dim=0).float()
+
+    @property
+    def steps(self) -> int:
+        return self.config.train_steps
+
+    def q_sample(self, x0: Tensor, t: Tensor, noise: Tensor) -> Tensor:
+        """x_t ~ q(x_t | x0) for integer timesteps t [B]."""
+        a = self.alphas_bar.to(x0.device)[t].view(-1, *([1] * (x0.dim() - 1)))
+        return a.sqrt() * x0 + (1 - a).sqrt() * noise
+
+    def timesteps(self, sampler: str, sample_steps: int) -> list[int]:
+        """The descending timesteps a sampler visits."""
+        if sampler == "ddpm":
+            return list(range(self.steps - 1, -1, -1))
+        count = max(1, min(sample_steps, self.steps))
+        return sorted({round(x) for x in torch.linspace(self.steps - 1, 0, count).tolist()}, reverse=True)
+
+
+@torch.no_grad()
+def sample_window(
+    model: RoscoDiT,
+    schedule: NoiseSchedule,
+    prefix: Tensor,
+    audio: Tensor,
+    frames: int,
+    generator: torch.Generator | None = None,
+    sampler: str | None = None,
+    sample_steps: int | None = None,
+    eta: float | None = None,
+) -> Tensor:
+    """Sample `frames` clean target frames after `prefix` [B, C, D], given audio [B, C + frames, A]."""
+    config = schedule.config
+    sampler = sampler or config.sampler
+    steps = schedule.timesteps(sampler, sample_steps or config.sample_steps)
+    eta = config.ddim_eta if eta is None else eta
+    batch, _, dim = prefix.shape
+    x = torch.randn(batch, frames, dim, generator=generator, dtype=prefix.dtype).to(prefix.device)
+    alphas_bar = schedule.alphas_bar.to(prefix.device)
+    for index, t in enumerate(steps):
+        x0 = model(prefix, x, torch.full((batch,), t, dtype=torch.long, device=prefix.device), audio)
+        t_prev = steps[index + 1] if index + 1 < len(steps) else -1
+        a_t = alphas_bar[t]
+        a_prev = alphas_bar[t_prev] if t_prev >= 0 else torch.tensor(1.0, device=prefix.device)
+        if t_prev < 0:
+            x = x0
+            break
+        eps = (x - a_t.sqrt() * x0) / (1 - a_t).sqrt()
+        if sampler == "ddpm":
+            beta = 1 - a_t / a_prev
+            mean = (a_prev.sqrt() * beta * x0 + (1 - beta).sqrt() * (1 - a_prev) * x) / (1 - a_t)
+            sigma = ((1 - a_prev) / (1 - a_t) * beta).sqrt()
+        else:
+            sigma = eta * ((1 - a_prev) / (1 - a_t) * (1 - a_t / a_prev)).sqrt()
+            mean = a_prev.sqrt() * x0 + (1 - a_prev - sigma**2).clamp(min=0).sqrt() * eps
+        noise = torch.randn(x.shape, generator=generator, dtype=x.dtype).to(x.device)
+        x = mean + sigma * noise
+    return x

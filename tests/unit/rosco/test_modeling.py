@@ -1,0 +1,64 @@
+"""ROSCO-DiT: sizes, causality (committed frames never depend on the window's tail), sampling determinism."""
+
+from __future__ import annotations
+
+import pytest
+import torch
+
+from models.rosco.configuration import RoscoConfig
+from models.rosco.diffusion import NoiseSchedule, sample_window
+from models.rosco.modeling import RoscoDiT
+
+torch.set_num_threads(1)
+
+
+def randomized(config: RoscoConfig) -> RoscoDiT:
+    """A model whose zero-initialized AdaLN layers are randomized, so every path carries signal."""
+    model = RoscoDiT(config).eval()
+    generator = torch.Generator().manual_seed(0)
+    with torch.no_grad():
+        for parameter in model.parameters():
+            if not parameter.abs().sum():
+                parameter.copy_(torch.randn(parameter.shape, generator=generator) * 0.02)
+    return model
+
+
+@pytest.mark.parametrize(("preset", "millions"), [("paper", 14.6), ("mid", 6.4), ("small", 2.1)])
+def test_sizes(preset: str, millions: float) -> None:
+    model = RoscoDiT(getattr(RoscoConfig, preset)())
+    assert model.parameter_count() / 1e6 == pytest.approx(millions, abs=0.1)
+
+
+def test_outputs_up_to_frame_t_ignore_motion_noise_and_audio_after_t() -> None:
+    model = randomized(RoscoConfig.small(dropout=0.0))
+    generator = torch.Generator().manual_seed(1)
+    prefix, noisy = torch.randn(2, 10, 397, generator=generator), torch.randn(2, 50, 397, generator=generator)
+    audio = torch.randn(2, 60, 84, generator=generator)
+    t = torch.tensor([3, 700])
+    base = model(prefix, noisy, t, audio)
+    changed_noisy, changed_audio = noisy.clone(), audio.clone()
+    changed_noisy[:, 15:] = torch.randn(2, 35, 397, generator=generator)
+    changed_audio[:, 10 + 15 :] = torch.randn(2, 35, 84, generator=generator)
+    changed = model(prefix, changed_noisy, t, changed_audio)
+    assert torch.equal(base[:, :15], changed[:, :15])  # the 15 committed frames
+    assert (base[:, 15:] - changed[:, 15:]).abs().max() > 1e-3  # the tail does depend on them
+
+
+def test_sampling_is_deterministic_under_a_seed_and_the_committed_frames_need_no_tail() -> None:
+    config = RoscoConfig.small(dropout=0.0)
+    model, schedule = randomized(config), NoiseSchedule(config.diffusion)
+    prefix, audio = torch.zeros(1, 10, 397), torch.randn(1, 60, 84, generator=torch.Generator().manual_seed(2))
+    first = sample_window(model, schedule, prefix, audio, 50, torch.Generator().manual_seed(7))
+    again = sample_window(model, schedule, prefix, audio, 50, torch.Generator().manual_seed(7))
+    assert torch.equal(first, again)
+    assert torch.isfinite(first).all()
+    for sampler in ("ddpm", "ddim"):
+        window = sample_window(model, schedule, prefix, audio, 50, torch.Generator(), sampler, 5)
+        assert window.shape == (1, 50, 397) and torch.isfinite(window).all()
+
+
+def test_config_round_trips_through_a_dict() -> None:
+    config = RoscoConfig.mid(target_frames=80)
+    assert RoscoConfig.from_dict(config.to_dict()) == config
+    with pytest.raises(ValueError, match="unknown"):
+        RoscoConfig.from_dict({"no_such_field": 1})
