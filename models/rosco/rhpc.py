@@ -1,0 +1,144 @@
+"""Receding-Horizon Prefix Commitment (paper section 4.4): streaming windows → committed motion.
+
+The loop, separate from the model (in the manner of diffusion_policy's inference loop):
+
+1. At session start the motion prefix and the prefix audio are zeros (the training-time "no prefix").
+2. Each step samples a window of `window_frames` (50) after the prefix, conditioned on the audio of the
+   prefix frames and the window frames.
+3. Its first `commit_frames` (15) are committed; the last `prefix_frames` (10) of them become the next
+   prefix (the rich prediction itself, not a re-encoding), and the window advances by 15 frames.
+
+Audio lookahead: with causal self- and cross-attention, committed frame t depends on audio only up to
+frame t. A step therefore needs audio features through the last *committed* frame, not the whole
+window: later window frames get zero audio, which changes only the uncommitted tail (a test checks
+that the committed frames are identical either way). So a step runs as soon as TTS has produced 0.5 s
+of audio past the commit start: there is no quality cost and no extra latency for the lookahead.
+
+At the end of the audio, the steps go on over silence until the whole audio is covered, then the
+motion settles to rest (`settle_frames` of minimum-jerk blending to the rest pose, in joint space).
+Everything here is on frame indices; the server maps frames to play times on σ's audio clock.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+
+from mira_common.config import RhpcConfig
+
+# (normalized prefix [C, D], audio features [C + W, A], generator) → normalized window [W, D]
+WindowSampler = Callable[[torch.Tensor, torch.Tensor, torch.Generator], torch.Tensor]
+Decoder = Callable[[torch.Tensor], np.ndarray]  # normalized rich frames [N, D] → joint positions [N, nq]
+
+
+@dataclass(frozen=True)
+class Commit:
+    step: int
+    first_frame: int  # audio-clock frame index of q[0]
+    q: np.ndarray  # [commit_frames, nq] (fewer while settling)
+    window: torch.Tensor | None  # the full normalized window, for look-ahead checks (None while settling)
+    settling: bool = False
+
+
+class RecedingHorizon:
+    def __init__(
+        self,
+        sampler: WindowSampler,
+        decode: Decoder,
+        config: RhpcConfig,
+        motion_dim: int,
+        audio_dim: int,
+        rest_q: np.ndarray,
+        seed: int = 0,
+        settle_frames: int = 30,
+    ) -> None:
+        if config.prefix_frames > config.commit_frames:
+            raise ValueError("the prefix is taken from the committed frames: prefix_frames <= commit_frames")
+        self.sampler = sampler
+        self.decode = decode
+        self.config = config
+        self.rest_q = np.asarray(rest_q, dtype=np.float64)
+        self.settle_frames = settle_frames
+        self.generator = torch.Generator().manual_seed(seed)
+        self.prefix = torch.zeros(config.prefix_frames, motion_dim)
+        self.audio = np.zeros((0, audio_dim), dtype=np.float32)  # features of frames 0, 1, … (audio clock)
+        self.audio_ended = False
+        self.next_frame = 0
+        self.steps = 0
+        self.settled = False
+        self._last_q: np.ndarray | None = None
+
+    # --- inputs ------------------------------------------------------------------------------------
+
+    def push_features(self, features: np.ndarray) -> None:
+        """Causal audio features of the next frames (models/rosco/features.py streams them)."""
+        if self.audio_ended:
+            raise RuntimeError("audio already ended")
+        self.audio = np.concatenate([self.audio, np.asarray(features, dtype=np.float32)])
+
+    def end_audio(self) -> None:
+        self.audio_ended = True
+
+    # --- the loop --------------------------------------------------------------------------------------
+
+    @property
+    def done(self) -> bool:
+        return self.settled
+
+    def ready(self) -> bool:
+        """Is there audio for every frame the next commit covers (or has the audio ended)?"""
+        if self.settled:
+            return False
+        return self.audio_ended or len(self.audio) >= self.next_frame + self.config.commit_frames
+
+    def step(self) -> Commit:
+        if not self.ready():
+            raise RuntimeError("not enough audio for the next commit")
+        if self.audio_ended and self.next_frame >= len(self.audio):
+            return self._settle()
+        config = self.config
+        window = self.sampler(self.prefix, self._audio_window(), self.generator)
+        committed = window[: config.commit_frames]
+        self.prefix = committed[config.commit_frames - config.prefix_frames :].clone()
+        q = self.decode(committed)
+        commit = Commit(self.steps, self.next_frame, q, window)
+        self._last_q = q[-1]
+        self.next_frame += config.commit_frames
+        self.steps += 1
+        return commit
+
+    def _audio_window(self) -> torch.Tensor:
+        """Audio of the prefix frames and the window frames; zeros before frame 0 and where none exists yet."""
+        config = self.config
+        start = self.next_frame - config.prefix_frames
+        length = config.prefix_frames + config.window_frames
+        window = np.zeros((length, self.audio.shape[1]), dtype=np.float32)
+        lo, hi = max(start, 0), min(start + length, len(self.audio))
+        if lo < hi:
+            window[lo - start : hi - start] = self.audio[lo:hi]
+        return torch.from_numpy(window)
+
+    def _settle(self) -> Commit:
+        """Minimum-jerk blend from the last committed pose to rest."""
+        start = self._last_q if self._last_q is not None else self.rest_q
+        s = np.arange(1, self.settle_frames + 1) / self.settle_frames
+        blend = (10 * s**3 - 15 * s**4 + 6 * s**5)[:, None]
+        q = start + (self.rest_q - start) * blend
+        self.settled = True
+        commit = Commit(self.steps, self.next_frame, q, None, settling=True)
+        self.next_frame += self.settle_frames
+        self.steps += 1
+        return commit
+
+
+def run_offline(horizon: RecedingHorizon, features: np.ndarray) -> list[Commit]:
+    """RHPC over a whole clip's features at once (the offline form; same commits as streaming)."""
+    horizon.push_features(features)
+    horizon.end_audio()
+    commits = []
+    while horizon.ready():
+        commits.append(horizon.step())
+    return commits
