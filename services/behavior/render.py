@@ -2,65 +2,18 @@
 
 from __future__ import annotations
 
-import struct
-import zlib
 from collections.abc import Sequence
 from pathlib import Path
 
 import mujoco
 import numpy as np
 
+from mira_common.render import grid, render_frames, three_quarter_view, write_png
 from mira_common.robot import RobotDescription
 from services.behavior.clip import Clip
 
 _GAP_PX = 2  # dark separator between cells, so the frames of a row read as a sequence
 _GAP_RGB = (40, 40, 40)
-
-
-def write_png(path: Path, image: np.ndarray) -> None:
-    """Write an ``(h, w, 3)`` uint8 RGB image as PNG (zlib + struct: no imaging dependency is installed)."""
-    if image.ndim != 3 or image.shape[2] != 3 or image.dtype != np.uint8:
-        raise ValueError(f"expected an (h, w, 3) uint8 image, got {image.shape} {image.dtype}")
-    height, width, _ = image.shape
-    # Each scanline is prefixed by its filter type; 0 (none) keeps the writer trivial, zlib does the rest.
-    raw = np.concatenate([np.zeros((height, 1), np.uint8), image.reshape(height, width * 3)], axis=1).tobytes()
-
-    def chunk(kind: bytes, data: bytes) -> bytes:
-        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF)
-
-    header = struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)  # 8-bit RGB, no interlace
-    path.write_bytes(
-        b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", header) + chunk(b"IDAT", zlib.compress(raw, 9)) + chunk(b"IEND", b"")
-    )
-
-
-def three_quarter_view() -> mujoco.MjvCamera:
-    """A free camera ahead and to the robot's left, framing the upper body: bows and nods read from here."""
-    camera = mujoco.MjvCamera()
-    camera.type = mujoco.mjtCamera.mjCAMERA_FREE
-    # The robot faces world -x; azimuth 30° puts the camera at -x, -y (its front-left), looking slightly down.
-    camera.azimuth, camera.elevation, camera.distance = 30.0, -8.0, 1.9
-    camera.lookat[:] = (0.0, 0.0, 1.1)
-    return camera
-
-
-def render_frames(
-    model: mujoco.MjModel,
-    poses: Sequence[np.ndarray],
-    camera: str | mujoco.MjvCamera = "front",
-    width: int = 160,
-    height: int = 120,
-) -> list[np.ndarray]:
-    """Render each joint configuration kinematically (qpos set, ``mj_forward``; no dynamics)."""
-    data = mujoco.MjData(model)
-    images = []
-    with mujoco.Renderer(model, height=height, width=width) as renderer:
-        for q in poses:
-            data.qpos[:] = q
-            mujoco.mj_forward(model, data)
-            renderer.update_scene(data, camera=camera)
-            images.append(renderer.render().copy())
-    return images
 
 
 def render_contact_sheet(
@@ -84,15 +37,7 @@ def render_contact_sheet(
         picks = np.linspace(0, len(clip.frames) - 1, frames_per_clip).round().astype(int)
         poses.extend(clip.frames[picks])
     cells = render_frames(model, poses, camera=camera, width=cell_width, height=cell_height)
-    rows, cols = len(clips), frames_per_clip
-    sheet = np.empty(
-        (rows * cell_height + (rows + 1) * _GAP_PX, cols * cell_width + (cols + 1) * _GAP_PX, 3), dtype=np.uint8
-    )
-    sheet[:] = _GAP_RGB
-    for k, cell in enumerate(cells):
-        r, c = divmod(k, cols)
-        y, x = _GAP_PX + r * (cell_height + _GAP_PX), _GAP_PX + c * (cell_width + _GAP_PX)
-        sheet[y : y + cell_height, x : x + cell_width] = cell
+    sheet = grid(cells, frames_per_clip, _GAP_PX, _GAP_RGB)
     out_path.parent.mkdir(parents=True, exist_ok=True)
     write_png(out_path, sheet)
     return sheet

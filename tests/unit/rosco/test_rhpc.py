@@ -7,13 +7,13 @@ import pytest
 import torch
 
 from mira_common.config import load_config
-from models.rosco.configuration import RoscoConfig
+from models.rosco.configuration import DiffusionConfig, RoscoConfig
 from models.rosco.diffusion import NoiseSchedule, sample_window
 from models.rosco.rhpc import RecedingHorizon, run_offline
 from tests.unit.rosco.test_modeling import randomized
 
 RHPC = load_config().rhpc
-CONFIG = RoscoConfig.small(dropout=0.0, diffusion=RoscoConfig().diffusion.__class__(sample_steps=3))
+CONFIG = RoscoConfig.small(dropout=0.0, diffusion=DiffusionConfig(sample_steps=3))
 MODEL, SCHEDULE = randomized(CONFIG), NoiseSchedule(CONFIG.diffusion)
 NQ = 32
 
