@@ -55,18 +55,22 @@ def sample_window(
     prefix: Tensor,
     audio: Tensor,
     frames: int,
-    generator: torch.Generator | None = None,
+    generator: torch.Generator | list[torch.Generator] | None = None,
     sampler: str | None = None,
     sample_steps: int | None = None,
     eta: float | None = None,
 ) -> Tensor:
-    """Sample `frames` clean target frames after `prefix` [B, C, D], given audio [B, C + frames, A]."""
+    """Sample `frames` clean target frames after `prefix` [B, C, D], given audio [B, C + frames, A].
+
+    With one generator per batch row, each row's samples equal what it would get alone: windows of
+    several sessions can be denoised in one batch without changing any session's motion.
+    """
     config = schedule.config
     sampler = sampler or config.sampler
     steps = schedule.timesteps(sampler, sample_steps or config.sample_steps)
     eta = config.ddim_eta if eta is None else eta
     batch, _, dim = prefix.shape
-    x = torch.randn(batch, frames, dim, generator=generator, dtype=prefix.dtype).to(prefix.device)
+    x = _noise((batch, frames, dim), generator, prefix)
     alphas_bar = schedule.alphas_bar.to(prefix.device)
     for index, t in enumerate(steps):
         x0 = model(prefix, x, torch.full((batch,), t, dtype=torch.long, device=prefix.device), audio)
@@ -84,6 +88,14 @@ def sample_window(
         else:
             sigma = eta * ((1 - a_prev) / (1 - a_t) * (1 - a_t / a_prev)).sqrt()
             mean = a_prev.sqrt() * x0 + (1 - a_prev - sigma**2).clamp(min=0).sqrt() * eps
-        noise = torch.randn(x.shape, generator=generator, dtype=x.dtype).to(x.device)
-        x = mean + sigma * noise
+        x = mean + sigma * _noise(x.shape, generator, x)
     return x
+
+
+def _noise(
+    shape: tuple[int, ...] | torch.Size, generator: torch.Generator | list[torch.Generator] | None, like: Tensor
+) -> Tensor:
+    if isinstance(generator, list):
+        rows = [torch.randn(tuple(shape[1:]), generator=g, dtype=like.dtype) for g in generator]
+        return torch.stack(rows).to(like.device)
+    return torch.randn(tuple(shape), generator=generator, dtype=like.dtype).to(like.device)

@@ -35,6 +35,13 @@ Decoder = Callable[[torch.Tensor], np.ndarray]  # normalized rich frames [N, D] 
 
 
 @dataclass(frozen=True)
+class WindowRequest:
+    prefix: torch.Tensor  # [C, D] normalized
+    audio: torch.Tensor  # [C + W, A]
+    generator: torch.Generator  # the session's own: batching never changes a session's samples
+
+
+@dataclass(frozen=True)
 class Commit:
     step: int
     first_frame: int  # audio-clock frame index of q[0]
@@ -95,12 +102,23 @@ class RecedingHorizon:
         return self.audio_ended or len(self.audio) >= self.next_frame + self.config.commit_frames
 
     def step(self) -> Commit:
+        """One RHPC step with this horizon's own sampler (a server may batch `request`/`accept` instead)."""
+        request = self.request()
+        if request is None:
+            return self._settle()
+        return self.accept(self.sampler(request.prefix, request.audio, self.generator))
+
+    def request(self) -> WindowRequest | None:
+        """What the next window is conditioned on; None when the audio is exhausted (the next commit settles)."""
         if not self.ready():
             raise RuntimeError("not enough audio for the next commit")
         if self.audio_ended and self.next_frame >= len(self.audio):
-            return self._settle()
+            return None
+        return WindowRequest(self.prefix, self._audio_window(), self.generator)
+
+    def accept(self, window: torch.Tensor) -> Commit:
+        """Commit the first frames of a sampled window; its last committed frames become the prefix."""
         config = self.config
-        window = self.sampler(self.prefix, self._audio_window(), self.generator)
         committed = window[: config.commit_frames]
         self.prefix = committed[config.commit_frames - config.prefix_frames :].clone()
         q = self.decode(committed)

@@ -62,3 +62,16 @@ def test_config_round_trips_through_a_dict() -> None:
     assert RoscoConfig.from_dict(config.to_dict()) == config
     with pytest.raises(ValueError, match="unknown"):
         RoscoConfig.from_dict({"no_such_field": 1})
+
+
+def test_a_batch_with_one_generator_per_row_samples_what_each_row_would_alone() -> None:
+    config = RoscoConfig.small(dropout=0.0)
+    model, schedule = randomized(config), NoiseSchedule(config.diffusion)
+    generator = torch.Generator().manual_seed(3)
+    prefix, audio = torch.randn(2, 10, 397, generator=generator), torch.randn(2, 60, 84, generator=generator)
+    batched = sample_window(model, schedule, prefix, audio, 50, [torch.Generator().manual_seed(s) for s in (1, 2)])
+    for row, seed in enumerate((1, 2)):
+        alone = sample_window(
+            model, schedule, prefix[row : row + 1], audio[row : row + 1], 50, torch.Generator().manual_seed(seed)
+        )
+        assert torch.allclose(batched[row], alone[0], atol=1e-5)
