@@ -146,3 +146,14 @@ llm:                           # the dialogue model (and the arbiter's when arbi
 affect:
   enabled: true
   min_voiced_ms: 200
+
+rosco:                         # services/rosco: streaming co-speech motion (RHPC sizes are under rhpc)
+  checkpoint: models/checkpoints/rosco-s1
+  sampler: ddim
+  sample_steps: 10
+  seed: 0
+  threads: 1                   # 2 threads collapse when the other core is busy
+  max_batch: 8                 # windows of concurrent sessions denoised together
+  max_lead_s: 1.0              # commit at most this far ahead of playback
+  deadline_margin_s: 0.05
+  settle_frames: 30            # after the audio: 1 s minimum-jerk blend to rest

@@ -31,6 +31,7 @@ from mira_common.config.cortex import (
     TtsConfig,
     VadConfig,
 )
+from mira_common.config.rosco import RoscoServiceConfig
 from mira_common.config.sections import (
     DEV_UDP_KEY,
     AudioConfig,
@@ -98,6 +99,7 @@ class MiraConfig(BaseSettings):
     tts: TtsConfig = TtsConfig()
     llm: LlmConfig = LlmConfig()
     affect: AffectConfig = AffectConfig()
+    rosco: RoscoServiceConfig = RoscoServiceConfig()
 
     @model_validator(mode="after")
     def _no_dev_key_off_loopback(self) -> Self:
@@ -179,6 +181,7 @@ __all__ = [
     "MiraConfig",
     "MotionConfig",
     "RhpcConfig",
+    "RoscoServiceConfig",
     "SafetyConfig",
     "ServicesConfig",
     "SimConfig",

@@ -1,0 +1,27 @@
+"""The ROSCO inference server's tunables (services/rosco); the RHPC sizes are `rhpc` (paper section 4.4)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from pydantic import Field
+
+from mira_common.config.sections import Section
+
+
+class RoscoServiceConfig(Section):
+    checkpoint: Path = Field(Path("models/checkpoints/rosco-s1"), description="checkpoint folder, relative to the repo")
+    sampler: str = Field("ddim", pattern="^(ddim|ddpm)$")
+    sample_steps: int = Field(10, ge=1, description="DDIM steps per window (see `mira bench rosco`)")
+    seed: int = Field(0, description="each co-speech session's sampling seed is derived from this and σ")
+    threads: int = Field(1, ge=1, description="torch intra-op threads (2 collapse when the other core is busy)")
+    max_batch: int = Field(8, ge=1, description="windows of concurrent sessions denoised together")
+    max_lead_s: float = Field(1.0, gt=0, description="commit no further ahead of playback than this")
+    deadline_margin_s: float = Field(
+        0.05,
+        ge=0,
+        description="a commit whose first frame plays sooner than this after it is ready missed its deadline",
+    )
+    settle_frames: int = Field(
+        30, ge=1, description="after the audio: minimum-jerk blend to rest over this many frames"
+    )

@@ -1,0 +1,104 @@
+"""The ROSCO server's core on a virtual clock: pacing, play times, settle and END, abort semantics."""
+
+from __future__ import annotations
+
+import numpy as np
+import torch
+
+from mira_common.config import load_config
+from mira_common.protocol.audio_frame import AudioFrame
+from mira_common.protocol.rosco import CoSpeechAbort, CoSpeechAudioEnd, CoSpeechClock, CoSpeechClosed, CoSpeechOpen
+from mira_common.udp import PacketKind
+from models.rosco.features import StreamingFeatureExtractor
+from models.rosco.rhpc import RecedingHorizon
+from services.rosco.core import Command, RoscoCore, ToBridge, ToCortex
+from tests.unit.rosco.test_rhpc import CONFIG, NQ, decode, sampler
+
+SESSION = "ab" * 16
+RATE = 16_000
+FPS = 30.0
+config = load_config()
+
+
+def new_core() -> RoscoCore:
+    def horizon(session_id: str, sigma: int) -> RecedingHorizon:
+        return RecedingHorizon(sampler, decode, config.rhpc, CONFIG.motion_dim, CONFIG.audio_dim, np.zeros(NQ), sigma)
+
+    return RoscoCore(horizon, StreamingFeatureExtractor, FPS, RATE, max_lead_s=1.0, deadline_margin_s=0.05)
+
+
+def run(core: RoscoCore, now_ns: int) -> list[Command]:
+    """One scheduling round: denoise whatever is due (in one batch), as the shell would."""
+    due, commands = core.due(now_ns)
+    if due:
+        windows = [sampler(d.request.prefix, d.request.audio, d.request.generator) for d in due]
+        commands += core.on_windows(list(zip(due, windows, strict=True)), now_ns, now_ns + 5_000_000)
+    return commands
+
+
+def frames(commands: list[Command], kind: PacketKind = PacketKind.FRAME) -> list:
+    return [c.packet for c in commands if isinstance(c, ToBridge) and c.packet.kind is kind]
+
+
+def open_session(core: RoscoCore, sigma: int, start_ns: int) -> None:
+    ids = {"session_id": SESSION, "response_id": sigma}
+    core.on_control(CoSpeechOpen(**ids, sample_rate_hz=RATE), 1, 0)
+    core.on_control(CoSpeechClock(**ids, audio_start_ns=start_ns), 1, 0)
+
+
+def stream(core: RoscoCore, sigma: int, seconds: float, until_s: float, end: bool = True) -> list[Command]:
+    """σ's audio arrives at once (TTS runs far ahead of playback); the scheduler runs every 20 ms."""
+    audio = np.random.default_rng(sigma).normal(0, 0.1, int(seconds * RATE)).astype(np.float32)
+    commands: list[Command] = []
+    for index, start in enumerate(range(0, len(audio), 1600)):
+        commands += core.on_audio(AudioFrame.from_samples(audio[start : start + 1600], RATE, sigma, index), 1, 0)
+    if end:
+        commands += core.on_control(CoSpeechAudioEnd(session_id=SESSION, response_id=sigma), 1, 0)
+    for tick in range(int(until_s / 0.02)):
+        commands += run(core, tick * 20_000_000)
+    return commands
+
+
+def test_frames_are_contiguous_on_the_audio_clock_paced_ahead_of_playback_then_settle_and_end() -> None:
+    core = new_core()
+    start_ns = 200_000_000
+    open_session(core, 1, start_ns)
+    commands = stream(core, 1, seconds=3.0, until_s=5.0)
+    sent = frames(commands)
+    play = np.array([p.play_ns for p in sent])
+    assert np.allclose(np.diff(play), 1e9 / FPS, atol=1)  # one frame every 1/30 s, no gaps
+    assert play[0] == start_ns
+    commits = -(-91 // 15)  # 3 s of audio = 91 feature frames
+    assert len(sent) == commits * 15 + config.rosco.settle_frames
+    assert len(frames(commands, PacketKind.END)) == 1
+    closed = [c.message for c in commands if isinstance(c, ToCortex) and isinstance(c.message, CoSpeechClosed)]
+    assert [m.status for m in closed] == ["completed"]
+    # Paced: no generated frame was sent more than max_lead_s (+ one commit) ahead of its play time.
+    emit = np.array([p.emit_ns for p in sent])
+    generated = slice(0, commits * 15)
+    assert (play - emit)[generated].max() <= 1.0e9 + 15 / FPS * 1e9
+    assert core.counters["deadline_missed"] == 0
+
+
+def test_abort_discards_windows_in_flight_and_a_new_sigma_starts_from_zero() -> None:
+    core = new_core()
+    open_session(core, 1, 0)
+    stream(core, 1, seconds=2.0, until_s=0.3, end=False)
+    now_ns = 300_000_000
+    while not (due := core.due(now_ns)[0]):
+        now_ns += 20_000_000
+    core.on_control(CoSpeechAbort(session_id=SESSION, response_id=1), 1, now_ns + 1)
+    late = core.on_windows([(d, sampler(d.request.prefix, d.request.audio, d.request.generator)) for d in due], 0, 0)
+    assert frames(late) == [] and core.counters["discarded_after_abort"] == 1
+    assert core.on_audio(AudioFrame.from_samples(np.zeros(1600, np.float32), RATE, 1, 99), 1, 0) == []
+    open_session(core, 2, 1_000_000_000)
+    assert torch.equal(core.sessions[(SESSION, 2)].horizon.prefix, torch.zeros(10, CONFIG.motion_dim))
+
+
+def test_a_newer_sigma_on_the_connection_supersedes_the_older() -> None:
+    core = new_core()
+    open_session(core, 1, 0)
+    commands = core.on_control(CoSpeechOpen(session_id=SESSION, response_id=2, sample_rate_hz=RATE), 1, 0)
+    closed = [c.message for c in commands if isinstance(c, ToCortex) and isinstance(c.message, CoSpeechClosed)]
+    assert [(m.response_id, m.status) for m in closed] == [(1, "aborted")]
+    assert list(core.sessions) == [(SESSION, 2)]
