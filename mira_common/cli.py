@@ -238,6 +238,12 @@ def cmd_data_synth(args: argparse.Namespace) -> int:
     return command(args)
 
 
+def cmd_train_rosco(args: argparse.Namespace) -> int:
+    from models.rosco.train import command
+
+    return command(args)
+
+
 def cmd_eval_motion(args: argparse.Namespace) -> int:
     from models.rosco.metrics import command
 
@@ -291,6 +297,17 @@ def build_parser() -> argparse.ArgumentParser:
     synth.add_argument("--seed", type=int, default=0)
     synth.add_argument("--out", required=True, help="output folder of mira-motion/1 clips")
     synth.set_defaults(func=cmd_data_synth)
+
+    train = sub.add_parser("train", help="training").add_subparsers(dest="train_command", required=True)
+    train_rosco = train.add_parser("rosco", help="train ROSCO-DiT on mira-motion/1 clips (train/ and val/)")
+    train_rosco.add_argument("--config", required=True, help="YAML: preset + overrides, e.g. configs/rosco/small.yaml")
+    train_rosco.add_argument("--data", required=True, help="folder with train/ and val/ clip folders")
+    train_rosco.add_argument("--out", required=True, help="checkpoint folder")
+    train_rosco.add_argument("--resume", action="store_true", help="continue from the checkpoint in --out")
+    train_rosco.add_argument("--max-steps", type=int, help="override train.max_steps")
+    train_rosco.add_argument("--time-budget-min", type=float, help="stop (and checkpoint) after this many minutes")
+    train_rosco.add_argument("--quiet", action="store_true", help="no progress bar")
+    train_rosco.set_defaults(func=cmd_train_rosco)
 
     evaluate = sub.add_parser("eval", help="evaluations that print tables").add_subparsers(dest="eval", required=True)
     eval_motion = evaluate.add_parser("motion", help="BC, BeatAlign, FID-G, collisions (paper Table 2)")

@@ -1,0 +1,137 @@
+"""ROSCO's training objective (paper section 4.3), one function per term, weights from `LossConfig`.
+
+- `rich`: MSE of the predicted clean target per component of the rich vector (q, Δq, p_local, R_6D),
+  in normalized units, weighted per component.
+- `kinematic`: FK of the predicted q against the target's body positions (the L_kin consistency term,
+  through the differentiable S1 kinematics), and a hinge on the self-collision clearance margin.
+- `rollout`: the two-step autoregressive rollout — the first prediction, detached, becomes the next
+  window's prefix (its Δq recomputed from its own q), as RHPC does H frames later.
+- `contrastive`: the same window under cyclically shuffled audio (batch rolled by one) must reconstruct
+  worse by a margin (stop-gradient on the shuffled loss, so the model cannot meet it by getting worse at
+  the shuffled case), and its q predictions must differ from the matched ones.
+- `corrupt`: condition corruption — audio masked, prefix removed, truncated or noised.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import torch
+from torch import Tensor
+
+from models.rosco.configuration import LossConfig
+from models.rosco.dataset import Batch
+from models.rosco.diffusion import NoiseSchedule
+from models.rosco.modeling import RoscoDiT
+from models.rosco.representation import MotionRepresentation
+
+
+@dataclass(frozen=True)
+class Condition:
+    prefix: Tensor
+    audio: Tensor
+
+
+def corrupt(prefix: Tensor, audio: Tensor, config: LossConfig, generator: torch.Generator) -> Condition:
+    """Per sample: audio zeroed; prefix dropped (the start of a response), truncated, or noised."""
+    batch, frames = prefix.shape[:2]
+
+    def chance(p: float) -> Tensor:
+        return torch.rand(batch, generator=generator) < p
+
+    audio = audio * (~chance(config.audio_mask_prob)).float()[:, None, None]
+    keep = torch.ones(batch, frames)
+    keep[chance(config.prefix_drop_prob)] = 0.0
+    truncated = chance(config.prefix_truncate_prob)
+    cut = torch.randint(1, max(2, frames), (batch,), generator=generator)
+    positions = torch.arange(frames)[None]
+    keep = torch.where(truncated[:, None], keep * (positions >= cut[:, None]).float(), keep)
+    noise = torch.randn(prefix.shape, generator=generator) * config.prefix_noise_std
+    noised = chance(config.prefix_noise_prob).float()[:, None, None]
+    return Condition((prefix + noised * noise) * keep[..., None], audio)
+
+
+def rich(prediction: Tensor, target: Tensor, representation: MotionRepresentation, config: LossConfig) -> Tensor:
+    total = prediction.new_zeros(())
+    for component, weight in config.component_weights.items():
+        part = representation.slices[component]
+        total = total + weight * ((prediction[..., part] - target[..., part]) ** 2).mean()
+    return total
+
+
+def kinematic(
+    prediction: Tensor, target: Tensor, representation: MotionRepresentation, config: LossConfig
+) -> tuple[Tensor, Tensor]:
+    """(position consistency in normalized p_local units, clearance hinge in cm)."""
+    q = representation.decode(prediction).to(representation.kinematics.dtype)
+    positions, _ = representation.body_frames(q)
+    stats, part = representation.stats, representation.slices["p_local"]
+    assert stats is not None
+    predicted = (positions.flatten(-2).to(prediction) - stats.mean[part].to(prediction)) / stats.std[part].to(
+        prediction
+    )
+    consistency = ((predicted - target[..., part]) ** 2).mean()
+    clearance = representation.kinematics.clearance(q)
+    hinge = torch.relu(config.clearance_margin_m - clearance).mean() * 100.0
+    return consistency, hinge.to(prediction)
+
+
+def with_recomputed_dq(window: Tensor, start: int, length: int, representation: MotionRepresentation) -> Tensor:
+    """Frames [start, start + length) of `window` as a prefix, Δq recomputed from its own q (normalized)."""
+    stats = representation.stats
+    assert stats is not None and start >= 1
+    dq_part = representation.slices["dq"]
+    q = representation.decode(window[:, start - 1 : start + length])
+    dq = (q[:, 1:] - q[:, :-1] - stats.mean[dq_part].to(q)) / stats.std[dq_part].to(q)
+    prefix = window[:, start : start + length].clone()
+    prefix[..., dq_part] = dq.to(prefix)
+    return prefix
+
+
+@dataclass
+class LossTerms:
+    total: Tensor
+    terms: dict[str, float]
+
+
+def training_loss(
+    model: RoscoDiT,
+    schedule: NoiseSchedule,
+    batch: Batch,
+    representation: MotionRepresentation,
+    config: LossConfig,
+    rollout_offset: int,
+    generator: torch.Generator,
+    full: bool = True,
+) -> LossTerms:
+    """One step's objective; `full` adds the shuffled-audio pass and the rollout (a curriculum may start without)."""
+    b = batch.target.shape[0]
+
+    def denoise(prefix: Tensor, target: Tensor, audio: Tensor) -> tuple[Tensor, Tensor, Tensor]:
+        t = torch.randint(0, schedule.steps, (b,), generator=generator)
+        noise = torch.randn(target.shape, generator=generator)
+        noisy = schedule.q_sample(target, t, noise)
+        return model(prefix, noisy, t, audio), noisy, t
+
+    condition = corrupt(batch.prefix, batch.audio, config, generator)
+    prediction, noisy, t = denoise(condition.prefix, batch.target, condition.audio)
+    rich_loss = rich(prediction, batch.target, representation, config)
+    position, clearance = kinematic(prediction, batch.target, representation, config)
+    total = config.rich * rich_loss + config.kinematic_position * position + config.clearance * clearance
+    terms = {"rich": rich_loss.item(), "kin_position": position.item(), "clearance": clearance.item()}
+    if full:
+        shuffled = model(condition.prefix, noisy, t, condition.audio.roll(1, dims=0))
+        shuffled_loss = rich(shuffled, batch.target, representation, config)
+        contrastive = torch.relu(rich_loss - shuffled_loss.detach() + config.contrastive_margin)
+        q_part = representation.slices["q"]
+        difference = (prediction[..., q_part] - shuffled[..., q_part]).abs().mean()
+        separation = torch.relu(config.contrastive_margin - difference)
+        prefix_frames = model.config.prefix_frames
+        start = rollout_offset - prefix_frames  # RHPC's next prefix: the last committed frames
+        prefix = with_recomputed_dq(prediction.detach(), start, prefix_frames, representation)
+        rolled, _, _ = denoise(prefix, batch.next_target, batch.next_audio)
+        rollout = rich(rolled, batch.next_target, representation, config)
+        total = total + config.contrastive * contrastive + config.separation * separation + config.rollout * rollout
+        terms |= {"contrastive": contrastive.item(), "separation": separation.item(), "rollout": rollout.item()}
+    terms["total"] = total.item()
+    return LossTerms(total, terms)

@@ -1,0 +1,220 @@
+"""`mira train rosco`: train ROSCO-DiT on a folder of `mira-motion/1` clips (train/ and val/ splits).
+
+CPU by default (CUDA when present), seeded, resumable: the checkpoint folder holds the model, the
+normalization statistics of the training split, and — while training — the optimizer, step and RNG
+states. Logs go to `train_log.csv` beside them; a progress bar shows the loss. Validation runs on fixed
+batches (same windows, same noise) so numbers compare across steps.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import math
+import time
+from dataclasses import replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+import yaml
+from tqdm import tqdm
+
+from mira_common.config import load_config
+from models.data.motion_file import load_clips
+from models.rosco.checkpoint import load_checkpoint, save_checkpoint
+from models.rosco.configuration import RoscoConfig
+from models.rosco.dataset import TrainingWindows, clip_features, fit_audio_stats
+from models.rosco.diffusion import NoiseSchedule
+from models.rosco.features import AudioFeatureConfig
+from models.rosco.kinematics import TorchKinematics
+from models.rosco.losses import rich, training_loss
+from models.rosco.modeling import RoscoDiT
+from models.rosco.representation import MotionRepresentation, NormalizationStats
+
+PRESETS = {"paper": RoscoConfig.paper, "mid": RoscoConfig.mid, "small": RoscoConfig.small}
+VAL_BATCHES = 4
+
+
+def read_config(path: Path) -> RoscoConfig:
+    """A YAML file: `preset: small|mid|paper` plus any RoscoConfig fields (nested `train`, `loss`, `diffusion`)."""
+    data: dict[str, Any] = yaml.safe_load(path.read_text()) or {}
+    preset = PRESETS[data.pop("preset", "paper")]()
+    merged = preset.to_dict()
+    for key, value in data.items():
+        merged[key] = (
+            {**merged[key], **value} if isinstance(value, dict) and isinstance(merged.get(key), dict) else value
+        )
+    return RoscoConfig.from_dict(merged)
+
+
+def representation_for(stats: NormalizationStats | None = None) -> MotionRepresentation:
+    return MotionRepresentation(TorchKinematics.from_robot(), stats=stats).to(torch.float32)
+
+
+def prepare(
+    config: RoscoConfig, data: Path
+) -> tuple[TrainingWindows, TrainingWindows, NormalizationStats, NormalizationStats]:
+    """Windows of the train and val splits, with normalization fitted on train only."""
+    features = AudioFeatureConfig()
+    train_clips, val_clips = load_clips(data / "train"), load_clips(data / "val")
+    motion_stats = representation_for().fit_stats([clip.q for clip in train_clips])
+    audio_stats = fit_audio_stats([clip_features(clip, features) for clip in train_clips])
+    representation = representation_for(motion_stats)
+    commit = load_config().rhpc.commit_frames
+
+    def windows(clips: list) -> TrainingWindows:
+        return TrainingWindows(
+            clips, representation, audio_stats, features, config.prefix_frames, config.target_frames, commit
+        )
+
+    return windows(train_clips), windows(val_clips), motion_stats, audio_stats
+
+
+def learning_rate(step: int, config: RoscoConfig) -> float:
+    train = config.train
+    if step < train.warmup_steps:
+        return train.lr * (step + 1) / train.warmup_steps
+    progress = (step - train.warmup_steps) / max(1, train.max_steps - train.warmup_steps)
+    return train.lr * (0.1 + 0.9 * 0.5 * (1 + math.cos(math.pi * min(1.0, progress))))
+
+
+def train(
+    config: RoscoConfig,
+    data: Path,
+    out: Path,
+    resume: bool = False,
+    time_budget_s: float | None = None,
+    progress: bool = True,
+) -> dict[str, Any]:
+    tc = config.train
+    torch.set_num_threads(tc.threads)
+    torch.manual_seed(tc.seed)
+    started = time.monotonic()
+    train_windows, val_windows, motion_stats, audio_stats = prepare(config, data)
+    representation = representation_for(motion_stats)
+    commit = load_config().rhpc.commit_frames
+    model = RoscoDiT(config)
+    schedule = NoiseSchedule(config.diffusion)
+    optimizer = torch.optim.AdamW(model.parameters(), lr=tc.lr, weight_decay=tc.weight_decay)
+    rng, generator = np.random.default_rng(tc.seed), torch.Generator().manual_seed(tc.seed)
+    step, elapsed_before = 0, 0.0
+    if resume and (out / "state.pt").exists():
+        model, motion_stats, audio_stats = load_checkpoint(out)
+        model.train()
+        optimizer = torch.optim.AdamW(model.parameters(), lr=tc.lr, weight_decay=tc.weight_decay)
+        state = torch.load(out / "state.pt", map_location="cpu", weights_only=False)
+        optimizer.load_state_dict(state["optimizer"])
+        step, elapsed_before = state["step"], state["elapsed_s"]
+        rng.bit_generator.state = state["numpy_rng"]
+        generator.set_state(state["torch_rng"])
+    model.train()
+    val_batches = val_windows.fixed_batches(VAL_BATCHES, tc.batch_size, seed=12345)
+    log_path = out / "train_log.csv"
+    out.mkdir(parents=True, exist_ok=True)
+    fresh_log = not (resume and log_path.exists())
+    log_file = log_path.open("w" if fresh_log else "a", newline="")
+    writer: csv.DictWriter[str] | None = None
+    bar = tqdm(total=tc.max_steps, initial=step, disable=not progress, desc="rosco", unit="step")
+    last: dict[str, float] = {}
+
+    def checkpoint() -> None:
+        state = {
+            "optimizer": optimizer.state_dict(),
+            "step": step,
+            "numpy_rng": rng.bit_generator.state,
+            "torch_rng": generator.get_state(),
+            "elapsed_s": elapsed_before + time.monotonic() - started,
+        }
+        save_checkpoint(out, model, motion_stats, audio_stats, state)
+
+    try:
+        while step < tc.max_steps:
+            if time_budget_s is not None and time.monotonic() - started > time_budget_s:
+                break
+            for group in optimizer.param_groups:
+                group["lr"] = learning_rate(step, config)
+            batch = train_windows.batch(tc.batch_size, rng)
+            full = step >= tc.curriculum_full_after
+            with torch.autocast("cpu", dtype=torch.bfloat16, enabled=tc.bf16):
+                loss = training_loss(model, schedule, batch, representation, config.loss, commit, generator, full)
+            optimizer.zero_grad(set_to_none=True)
+            loss.total.backward()
+            torch.nn.utils.clip_grad_norm_(model.parameters(), tc.grad_clip)
+            optimizer.step()
+            step += 1
+            last = loss.terms
+            bar.update(1)
+            bar.set_postfix(loss=f"{loss.terms['total']:.3f}")
+            row: dict[str, float] = {
+                "step": step,
+                "time_s": round(elapsed_before + time.monotonic() - started, 1),
+                "lr": learning_rate(step - 1, config),
+                **loss.terms,
+            }
+            if step % tc.val_every == 0 or step == tc.max_steps:
+                row["val_rich"] = validate(model, schedule, val_batches, representation, config)
+            if step % tc.log_every == 0 or "val_rich" in row:
+                if writer is None:
+                    fields = [
+                        "step",
+                        "time_s",
+                        "lr",
+                        "rich",
+                        "kin_position",
+                        "clearance",
+                        "contrastive",
+                        "separation",
+                        "rollout",
+                        "total",
+                        "val_rich",
+                    ]
+                    writer = csv.DictWriter(log_file, fieldnames=fields, extrasaction="ignore")
+                    if fresh_log:
+                        writer.writeheader()
+                writer.writerow(row)
+                log_file.flush()
+            if step % tc.checkpoint_every == 0:
+                checkpoint()
+    finally:
+        checkpoint()
+        bar.close()
+        log_file.close()
+    return {
+        "steps": step,
+        "elapsed_s": elapsed_before + time.monotonic() - started,
+        "last": last,
+        "val_rich": validate(model, schedule, val_batches, representation, config),
+    }
+
+
+@torch.no_grad()
+def validate(
+    model: RoscoDiT, schedule: NoiseSchedule, batches: list, representation: MotionRepresentation, config: RoscoConfig
+) -> float:
+    """Mean rich reconstruction loss on fixed windows with fixed noise (no corruption, no rollout)."""
+    was_training = model.training
+    model.eval()
+    generator = torch.Generator().manual_seed(0)
+    losses = []
+    for batch in batches:
+        t = torch.randint(0, schedule.steps, (batch.target.shape[0],), generator=generator)
+        noisy = schedule.q_sample(batch.target, t, torch.randn(batch.target.shape, generator=generator))
+        prediction = model(batch.prefix, noisy, t, batch.audio)
+        losses.append(rich(prediction, batch.target, representation, config.loss).item())
+    model.train(was_training)
+    return float(np.mean(losses))
+
+
+def command(args: argparse.Namespace) -> int:
+    config = read_config(Path(args.config))
+    if args.max_steps is not None:
+        config = replace(config, train=replace(config.train, max_steps=args.max_steps))
+    budget = args.time_budget_min * 60 if args.time_budget_min else None
+    summary = train(config, Path(args.data), Path(args.out), args.resume, budget, progress=not args.quiet)
+    print(
+        f"trained {summary['steps']} steps in {summary['elapsed_s'] / 60:.1f} min; "
+        f"val rich loss {summary['val_rich']:.4f}; checkpoint in {args.out}"
+    )
+    return 0
