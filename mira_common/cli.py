@@ -244,6 +244,12 @@ def cmd_train_rosco(args: argparse.Namespace) -> int:
     return command(args)
 
 
+def cmd_rosco_stream(args: argparse.Namespace) -> int:
+    from services.rosco.offline import command
+
+    return command(args)
+
+
 def cmd_eval_motion(args: argparse.Namespace) -> int:
     from models.rosco.metrics import command
 
@@ -266,6 +272,14 @@ def build_parser() -> argparse.ArgumentParser:
             stats = actions.add_parser("stats", help="telemetry of the running simulator")
             stats.add_argument("--json", action="store_true", help="print one JSON object as the last line")
             stats.set_defaults(func=cmd_sim_stats)
+        if name == "rosco":
+            actions = service.add_subparsers(dest="action", metavar="ACTION")
+            offline = actions.add_parser("stream", help="the RHPC loop on a WAV file, without real-time pacing")
+            offline.add_argument("--wav", required=True)
+            offline.add_argument("--out", required=True, help="writes raw/ and projected/ mira-motion/1 clips")
+            offline.add_argument("--seed", type=int, default=0)
+            offline.add_argument("--checkpoint", help="checkpoint folder (default: rosco.checkpoint)")
+            offline.set_defaults(func=cmd_rosco_stream)
         if name == "behavior":
             actions = service.add_subparsers(dest="action", metavar="ACTION")
             validate = actions.add_parser("validate", help="validate every clip; a table per clip")

@@ -61,6 +61,7 @@ class RecedingHorizon:
         rest_q: np.ndarray,
         seed: int = 0,
         settle_frames: int = 30,
+        normalize_audio: Callable[[np.ndarray], np.ndarray] | None = None,
     ) -> None:
         if config.prefix_frames > config.commit_frames:
             raise ValueError("the prefix is taken from the committed frames: prefix_frames <= commit_frames")
@@ -69,6 +70,7 @@ class RecedingHorizon:
         self.config = config
         self.rest_q = np.asarray(rest_q, dtype=np.float64)
         self.settle_frames = settle_frames
+        self.normalize_audio = normalize_audio
         self.generator = torch.Generator().manual_seed(seed)
         self.prefix = torch.zeros(config.prefix_frames, motion_dim)
         self.audio = np.zeros((0, audio_dim), dtype=np.float32)  # features of frames 0, 1, … (audio clock)
@@ -84,7 +86,10 @@ class RecedingHorizon:
         """Causal audio features of the next frames (models/rosco/features.py streams them)."""
         if self.audio_ended:
             raise RuntimeError("audio already ended")
-        self.audio = np.concatenate([self.audio, np.asarray(features, dtype=np.float32)])
+        features = np.asarray(features, dtype=np.float32)
+        if self.normalize_audio is not None and len(features):
+            features = self.normalize_audio(features)
+        self.audio = np.concatenate([self.audio, features])
 
     def end_audio(self) -> None:
         self.audio_ended = True

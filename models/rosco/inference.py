@@ -1,0 +1,81 @@
+"""A loaded ROSCO checkpoint, ready for RHPC: batched window sampling and the exact decode to joint positions.
+
+Audio features are normalized as they enter a horizon (with the training split's statistics), so that
+RHPC's zero padding — before frame 0 and where TTS has not produced audio yet — is the same "zero" the
+model saw in training. Decoded q is clipped to the joint limits; the bridge projects it for safety.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from mira_common.config import RhpcConfig
+from mira_common.robot import RobotDescription, load_robot
+from models.rosco.checkpoint import load_checkpoint
+from models.rosco.diffusion import NoiseSchedule, sample_window
+from models.rosco.kinematics import TorchKinematics
+from models.rosco.representation import MotionRepresentation
+from models.rosco.rhpc import RecedingHorizon, WindowRequest
+
+
+class RoscoModel:
+    def __init__(self, folder: Path, sampler: str, sample_steps: int, robot: RobotDescription | None = None) -> None:
+        self.folder = folder
+        self.model, motion_stats, self.audio_stats = load_checkpoint(folder)
+        self.config = self.model.config
+        self.schedule = NoiseSchedule(self.config.diffusion)
+        self.sampler, self.sample_steps = sampler, sample_steps
+        self.robot = robot or load_robot()
+        self.representation = MotionRepresentation(TorchKinematics.from_robot(self.robot), stats=motion_stats)
+
+    @classmethod
+    def load(cls, folder: Path, sampler: str = "ddim", sample_steps: int = 10) -> RoscoModel:
+        return cls(folder, sampler, sample_steps)
+
+    def describe(self) -> dict[str, object]:
+        c = self.config
+        return {
+            "checkpoint": self.folder.name,
+            "d_model": c.d_model,
+            "blocks": c.n_blocks,
+            "parameters": self.model.parameter_count(),
+            "sampler": self.sampler,
+            "steps": self.sample_steps,
+        }
+
+    def sample(self, requests: list[WindowRequest], frames: int | None = None) -> list[torch.Tensor]:
+        """One batched denoising of several sessions' windows; each row keeps its own generator."""
+        prefix = torch.stack([r.prefix for r in requests])
+        audio = torch.stack([r.audio for r in requests])
+        length = frames if frames is not None else audio.shape[1] - prefix.shape[1]
+        generators = [r.generator for r in requests]
+        windows = sample_window(
+            self.model, self.schedule, prefix, audio, length, generators, self.sampler, self.sample_steps
+        )
+        return list(windows)
+
+    def decode(self, window: torch.Tensor) -> np.ndarray:
+        q = self.representation.decode(window.double()).numpy()
+        return np.clip(q, self.robot.lower, self.robot.upper)
+
+    def normalize_audio(self, features: np.ndarray) -> np.ndarray:
+        return self.audio_stats.normalize(torch.from_numpy(features).double()).float().numpy()
+
+    def horizon(self, rhpc: RhpcConfig, seed: int, settle_frames: int) -> RecedingHorizon:
+        def sampler(prefix: torch.Tensor, audio: torch.Tensor, generator: torch.Generator) -> torch.Tensor:
+            return self.sample([WindowRequest(prefix, audio, generator)], rhpc.window_frames)[0]
+
+        return RecedingHorizon(
+            sampler,
+            self.decode,
+            rhpc,
+            self.config.motion_dim,
+            self.config.audio_dim,
+            self.robot.home,
+            seed,
+            settle_frames,
+            normalize_audio=self.normalize_audio,
+        )

@@ -1,0 +1,175 @@
+"""The rich motion representation: layout, components against MuJoCo, statistics, exact inverses."""
+
+from __future__ import annotations
+
+import itertools
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import pytest
+import torch
+
+from mira_common.robot import RobotDescription
+from models.rosco.kinematics import TorchKinematics
+from models.rosco.representation import MIN_STD, MotionRepresentation, NormalizationStats
+
+torch.set_num_threads(1)
+
+
+@pytest.fixture(scope="module")
+def representation(robot: RobotDescription) -> MotionRepresentation:
+    return MotionRepresentation(TorchKinematics.from_robot(robot))
+
+
+def gesture_clip(robot: RobotDescription, frames: int, seed: int) -> np.ndarray:
+    """A smooth trajectory around home within the limits; the grippers and the head's tilt stay still."""
+    rng = np.random.default_rng(seed)
+    t = np.arange(frames)[:, None] / 30.0
+    amplitude = 0.15 * (robot.upper - robot.lower) * rng.uniform(0.2, 1.0, robot.nq)
+    q = robot.home + amplitude * np.sin(2 * np.pi * rng.uniform(0.2, 1.5, robot.nq) * t + rng.uniform(0, 6, robot.nq))
+    still = [
+        *robot.groups["left_gripper"],
+        *robot.groups["right_gripper"],
+        robot.joint_names.index("astribot_head_joint_2"),
+    ]
+    q[:, still] = robot.home[still]
+    return np.clip(q, robot.lower, robot.upper)
+
+
+@pytest.fixture(scope="module")
+def clips(robot: RobotDescription) -> list[np.ndarray]:
+    return [gesture_clip(robot, frames, seed) for seed, frames in enumerate((90, 61, 150))]
+
+
+@pytest.fixture(scope="module")
+def stats(representation: MotionRepresentation, clips: list[np.ndarray]) -> NormalizationStats:
+    return representation.fit_stats(clips)
+
+
+def test_layout_is_q_dq_positions_rotations_of_the_37_tracked_bodies(
+    representation: MotionRepresentation, robot: RobotDescription
+) -> None:
+    assert representation.dim == 32 + 32 + 37 * 3 + 37 * 6 == 397
+    sizes = {name: part.stop - part.start for name, part in representation.slices.items()}
+    assert sizes == {"q": 32, "dq": 32, "p_local": 111, "r6d": 222}
+    parts = list(representation.slices.values())
+    assert parts[0].start == 0 and parts[-1].stop == 397
+    assert all(a.stop == b.start for a, b in itertools.pairwise(parts))
+    assert representation.bodies == robot.tracked_bodies
+    assert len(set(representation.names)) == len(representation.names) == 397
+    assert representation.names[64:67] == tuple(f"p_local:astribot_torso_link_1.{a}" for a in "xyz")
+
+
+def test_components_equal_mujoco_in_the_chassis_frame(
+    representation: MotionRepresentation, model: mujoco.MjModel, robot: RobotDescription
+) -> None:
+    q = np.random.default_rng(0).uniform(robot.lower, robot.upper, size=(6, robot.nq))
+    x = representation.features(torch.tensor(q)).numpy()
+    assert x.shape == (6, 397)
+    data = mujoco.MjData(model)
+    tracked = [model.body(name).id for name in robot.tracked_bodies]
+    root = model.body("chassis_base").id
+    parts = representation.slices
+    for t, frame in enumerate(q):
+        data.qpos[:] = frame
+        mujoco.mj_kinematics(model, data)
+        to_root = data.xmat[root].reshape(3, 3).T
+        positions = (data.xpos[tracked] - data.xpos[root]) @ to_root.T
+        rotations = to_root @ data.xmat[tracked].reshape(-1, 3, 3)
+        assert np.array_equal(x[t, parts["q"]], frame)
+        assert np.abs(x[t, parts["p_local"]].reshape(-1, 3) - positions).max() < 1e-10
+        six = x[t, parts["r6d"]].reshape(-1, 2, 3)  # per body: column 0, then column 1
+        assert np.abs(six - rotations[:, :, :2].transpose(0, 2, 1)).max() < 1e-10
+
+
+def test_dq_is_the_frame_difference_and_batches_are_independent(
+    representation: MotionRepresentation, clips: list[np.ndarray]
+) -> None:
+    q = torch.tensor(np.stack([clips[0][:40], clips[1][:40]]))
+    x = representation.features(q)
+    dq = x[..., representation.slices["dq"]]
+    assert torch.equal(dq[:, 0], torch.zeros_like(dq[:, 0]))
+    assert torch.allclose(dq[:, 1:], q[:, 1:] - q[:, :-1], atol=1e-15)
+    assert torch.allclose(x[1], representation.features(q[1]), atol=1e-15)
+    # A streaming chunk continues its prefix: its first Δq comes from the prefix's last frame.
+    chunk = representation.features(q[:, 20:], previous=q[:, 19])
+    assert torch.allclose(chunk, x[:, 20:], atol=1e-12)
+
+
+def test_statistics_follow_the_paper(
+    representation: MotionRepresentation, clips: list[np.ndarray], stats: NormalizationStats
+) -> None:
+    frames = np.concatenate(clips)
+    parts = representation.slices
+    mean, std = stats.mean.numpy(), stats.std.numpy()
+    q_std = np.maximum(frames.std(0), MIN_STD)
+    assert np.allclose(mean[parts["q"]], frames.mean(0), atol=1e-12)
+    assert np.allclose(std[parts["q"]], q_std, atol=1e-12)
+    assert np.array_equal(mean[parts["dq"]], np.zeros(32)) and np.allclose(std[parts["dq"]], q_std, atol=1e-12)
+    assert np.array_equal(mean[parts["r6d"]], np.zeros(222)) and np.array_equal(std[parts["r6d"]], np.ones(222))
+    positions = np.concatenate([representation.features(torch.tensor(c)).numpy()[:, parts["p_local"]] for c in clips])
+    assert np.allclose(mean[parts["p_local"]], positions.mean(0), atol=1e-12)
+    assert np.allclose(std[parts["p_local"]], np.maximum(positions.std(0), MIN_STD), atol=1e-12)
+    # Still joints, and bodies whose origin sits on the first joint's axis, get the floor, not ~0.
+    assert std[parts["q"]][representation.joint_names.index("astribot_gripper_left_joint_L1")] == MIN_STD
+    assert (std[parts["p_local"]][:3] == MIN_STD).all()  # torso_link_1's origin does not move
+    with pytest.raises(ValueError, match="no training clips"):
+        representation.fit_stats([])
+
+
+@pytest.mark.parametrize(("dtype", "tolerance"), [(torch.float64, 1e-12), (torch.float32, 1e-5)])
+def test_normalization_and_decode_are_exact_inverses(
+    robot: RobotDescription,
+    clips: list[np.ndarray],
+    stats: NormalizationStats,
+    dtype: torch.dtype,
+    tolerance: float,
+) -> None:
+    representation = MotionRepresentation(TorchKinematics.from_robot(robot), stats=stats).to(dtype)
+    q = torch.tensor(clips[2], dtype=dtype)
+    raw = representation.features(q)
+    assert (stats.denormalize(stats.normalize(raw)) - raw).abs().max() < tolerance
+    x = representation.encode(q)
+    assert x.dtype == dtype
+    assert (representation.decode(x) - q).abs().max() < tolerance
+    # Normalized q and p_local are standardized on the training split.
+    part = representation.slices["q"]
+    moving = stats.std[part] > MIN_STD
+    assert (
+        representation.encode(torch.tensor(np.concatenate(clips), dtype=dtype))[:, part].std(0, correction=0)[moving]
+        - 1
+    ).abs().max() < 1e-3
+
+
+def test_statistics_round_trip_beside_a_checkpoint(
+    representation: MotionRepresentation, stats: NormalizationStats, clips: list[np.ndarray], tmp_path: Path
+) -> None:
+    path = tmp_path / "checkpoint" / "motion.norm.npz"
+    assert stats.save(path) == path and path.is_file()
+    loaded = NormalizationStats.load(path)
+    assert torch.equal(loaded.mean, stats.mean) and torch.equal(loaded.std, stats.std) and loaded.names == stats.names
+    np.savez(tmp_path / "other.npz", format=np.array("something-else/1"), mean=np.zeros(1), std=np.ones(1))
+    with pytest.raises(ValueError, match="expected mira-rosco-norm/1"):
+        NormalizationStats.load(tmp_path / "other.npz")
+    with_loaded = MotionRepresentation(representation.kinematics, stats=loaded)
+    q = torch.tensor(clips[1])
+    assert torch.equal(with_loaded.encode(q), MotionRepresentation(representation.kinematics, stats=stats).encode(q))
+
+
+def test_mismatched_or_missing_statistics_are_refused(
+    representation: MotionRepresentation, stats: NormalizationStats
+) -> None:
+    with pytest.raises(RuntimeError, match="no normalization statistics"):
+        representation.encode(torch.zeros(2, 32, dtype=torch.float64))
+    other = NormalizationStats(mean=stats.mean, std=stats.std, names=(*stats.names[:-1], "r6d:elsewhere.R21"))
+    with pytest.raises(ValueError, match="another layout"):
+        MotionRepresentation(representation.kinematics, stats=other)
+    with pytest.raises(ValueError, match="std must be positive"):
+        NormalizationStats(mean=stats.mean, std=torch.zeros_like(stats.std), names=stats.names)
+
+
+def test_encode_is_differentiable(representation: MotionRepresentation, stats: NormalizationStats) -> None:
+    q = torch.zeros(2, 5, 32, dtype=torch.float64, requires_grad=True)
+    MotionRepresentation(representation.kinematics, stats=stats).encode(q).square().sum().backward()
+    assert q.grad is not None and torch.isfinite(q.grad).all()
