@@ -194,6 +194,18 @@ def cmd_bench_cortex(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_bench_rosco(args: argparse.Namespace) -> int:
+    from mira_common.config import get_config
+    from services.rosco.bench import format_report, run_bench
+
+    steps = tuple(int(s) for s in args.steps.split(","))
+    report = run_bench(get_config(), args.repeats, steps)
+    print(format_report(report))
+    if args.json:
+        print(json.dumps(report))
+    return 0
+
+
 def cmd_doctor(args: argparse.Namespace) -> int:
     from mira_common.doctor import format_results, results_json, run_checks
 
@@ -246,6 +258,12 @@ def cmd_train_rosco(args: argparse.Namespace) -> int:
 
 def cmd_rosco_stream(args: argparse.Namespace) -> int:
     from services.rosco.offline import command
+
+    return command(args)
+
+
+def cmd_eval_rosco(args: argparse.Namespace) -> int:
+    from models.rosco.evaluate import command
 
     return command(args)
 
@@ -329,12 +347,29 @@ def build_parser() -> argparse.ArgumentParser:
     eval_motion.add_argument("--ref", help="reference clips for FID-G")
     eval_motion.add_argument("--json", action="store_true", help="print one JSON object as the last line")
     eval_motion.set_defaults(func=cmd_eval_motion)
+    eval_rosco = evaluate.add_parser("rosco", help="Table 2 for GT, ROSCO and baselines on held-out data")
+    eval_rosco.add_argument("--data", default="runs/data/synth-1h", help="corpus folder (test/ is scored)")
+    eval_rosco.add_argument("--checkpoint", help="default: rosco.checkpoint")
+    eval_rosco.add_argument("--ablation", help="a checkpoint trained without rollout")
+    eval_rosco.add_argument("--beat", help="a retargeted BEAT clip or folder (mira data retarget)")
+    eval_rosco.add_argument("--clips", type=int, default=12, help="held-out clips to score")
+    eval_rosco.add_argument("--steps", type=int, help="DDIM steps (default: rosco.sample_steps)")
+    eval_rosco.add_argument("--seed", type=int, default=0)
+    eval_rosco.add_argument("--card", action="store_true", help="write MODEL_CARD.md into the checkpoint")
+    eval_rosco.add_argument("--json", action="store_true", help="print one JSON object as the last line")
+    eval_rosco.set_defaults(func=cmd_eval_rosco)
 
     bench_cortex = bench.add_parser("cortex", help="speech_end → user_turn, → first token, → first audio")
     bench_cortex.add_argument("--turns", type=int, default=6, help="spoken turns")
     bench_cortex.add_argument("--timeout", type=float, default=60.0, help="seconds to wait for each reply")
     bench_cortex.add_argument("--json", action="store_true", help="print one JSON object as the last line")
     bench_cortex.set_defaults(func=cmd_bench_cortex)
+
+    bench_rosco = bench.add_parser("rosco", help="T_gen and RTF per RHPC step for 1-8 concurrent streams")
+    bench_rosco.add_argument("--repeats", type=int, default=10)
+    bench_rosco.add_argument("--steps", default="5,10", help="DDIM step counts to compare, comma-separated")
+    bench_rosco.add_argument("--json", action="store_true", help="print one JSON object as the last line")
+    bench_rosco.set_defaults(func=cmd_bench_rosco)
 
     arbitrate = sub.add_parser("arbitrate", help="run the turn arbiter over cases (JSON lines)")
     arbitrate.add_argument("file", help="cases like ../shared/eval/arbitration_dev.jsonl")

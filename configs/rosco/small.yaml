@@ -9,4 +9,4 @@ train:
   checkpoint_every: 100
   log_every: 20
   threads: 1
-  curriculum_full_after: 1000   # single-pass steps first; the shuffled pass and the rollout join after
+  curriculum_full_after: 1500   # single-pass steps first (~0.4 of a full step); the shuffled pass and rollout join after

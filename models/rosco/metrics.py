@@ -437,6 +437,24 @@ def _row(method: str, results: list[_ClipResult], fid_g: float) -> MetricsRow:
     )
 
 
+def format_rows(rows: Sequence[MetricsRow]) -> str:
+    """Plain-text table in the paper's Table 2 layout, plus a seam-smoothness column for streaming."""
+
+    def number(value: float, spec: str) -> str:
+        return format(value, spec) if math.isfinite(value) else "--"
+
+    header = ("Method", "BC ↑", "BeatAlign ↑", "FID-G ↓", "Collision Rate (%) ↓", "Seam jerk ratio")
+    lines = [header]
+    for row in rows:
+        collision = number(100.0 * row.collision_self, ".2f") + ("%" if math.isfinite(row.collision_self) else "")
+        scores = (number(row.bc, ".4f"), number(row.beat_align, ".4f"), number(row.fid_g, ".4f"))
+        lines.append((row.method, *scores, collision, number(row.seam["ratio"], ".2f")))
+    widths = [max(len(line[i]) for line in lines) for i in range(len(header))]
+    text = ["  ".join(cell.ljust(width) for cell, width in zip(line, widths, strict=True)) for line in lines]
+    text.insert(1, "-" * len(text[0]))
+    return "\n".join(line.rstrip() for line in text)
+
+
 @dataclass(frozen=True)
 class MetricsTable:
     """Table 2 for one prediction set, with the reference set as the GT row when one was given."""
@@ -448,28 +466,7 @@ class MetricsTable:
         return [self.reference, self.prediction] if self.reference else [self.prediction]
 
     def format(self) -> str:
-        """Plain-text table in the paper's layout, plus a seam-smoothness column for streaming."""
-
-        def number(value: float, spec: str) -> str:
-            return format(value, spec) if math.isfinite(value) else "--"
-
-        header = ("Method", "BC ↑", "BeatAlign ↑", "FID-G ↓", "Collision Rate (%) ↓", "Seam jerk ratio")
-        lines = [header]
-        for row in self.rows():
-            lines.append(
-                (
-                    row.method,
-                    number(row.bc, ".4f"),
-                    number(row.beat_align, ".4f"),
-                    number(row.fid_g, ".4f"),
-                    number(100.0 * row.collision_self, ".2f") + ("%" if math.isfinite(row.collision_self) else ""),
-                    number(row.seam["ratio"], ".2f"),
-                )
-            )
-        widths = [max(len(line[i]) for line in lines) for i in range(len(header))]
-        text = ["  ".join(cell.ljust(width) for cell, width in zip(line, widths, strict=True)) for line in lines]
-        text.insert(1, "-" * len(text[0]))
-        return "\n".join(line.rstrip() for line in text)
+        return format_rows(self.rows())
 
     def as_dict(self) -> dict[str, Any]:
         return {

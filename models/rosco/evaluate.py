@@ -1,0 +1,144 @@
+"""`mira eval rosco`: the paper's Table 2 — BC, BeatAlign, FID-G, collision rate — for GT, ROSCO and baselines.
+
+Every method goes through the same metric code (models/rosco/metrics.py) on the same audio:
+
+- Ground truth: the held-out clips' own motion (FID-G is measured against it).
+- ROSCO: the server's RHPC loop (`mira rosco stream`'s code) on each clip's audio.
+- ROSCO, shuffled audio: motion generated from another clip's speech, scored against this clip's — does
+  the motion follow the audio, or only look like gesture?
+- ROSCO without rollout training: a second checkpoint trained with `loss.rollout: 0`, when given.
+- Procedural generator: the synthetic corpus's own rule-based gestures on the clip's audio.
+- Random clip retrieval: the motion of a random training clip, cut or held to length.
+
+With `--beat CLIP` the same rows are computed on a retargeted BEAT take (GT = its retargeted motion).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+
+from mira_common.config import get_config
+from mira_common.paths import repo_root
+from mira_common.robot import load_robot
+from models.data.gestures import ProceduralGestureGenerator
+from models.data.motion_file import MotionClip, load_clips
+from models.rosco.inference import RoscoModel
+from models.rosco.metrics import MetricsRow, evaluate_clips, format_rows
+from services.rosco.offline import stream_wav
+
+
+def _fit(q: np.ndarray, frames: int) -> np.ndarray:
+    """Cut or hold-last to `frames` frames."""
+    if len(q) >= frames:
+        return q[:frames]
+    return np.concatenate([q, np.repeat(q[-1:], frames - len(q), axis=0)])
+
+
+def _like(clip: MotionClip, q: np.ndarray, source: str) -> MotionClip:
+    audio = clip.load_audio()
+    return MotionClip(_fit(q, len(clip.q)), clip.fps, clip.joint_names, source, audio=audio)
+
+
+def methods(
+    clips: list[MotionClip],
+    retrieval_pool: list[MotionClip],
+    model: RoscoModel,
+    ablation: RoscoModel | None,
+    seed: int,
+) -> dict[str, list[MotionClip]]:
+    config = get_config()
+    robot = load_robot()
+    procedural = ProceduralGestureGenerator(robot, seed)
+    rng = np.random.default_rng(seed)
+    audios = [clip.load_audio() for clip in clips]
+    rosco = [stream_wav(config, model, audio, seed) for audio in audios]
+    rows: dict[str, list[MotionClip]] = {
+        "Ground Truth (GT)": clips,
+        "ROSCO": [_like(c, q, "rosco") for c, q in zip(clips, rosco, strict=True)],
+        "ROSCO, shuffled audio": [
+            _like(c, stream_wav(config, model, audios[(i + 1) % len(clips)], seed), "rosco-shuffled")
+            for i, c in enumerate(clips)
+        ],
+    }
+    pairs = list(zip(clips, audios, strict=True))
+    if ablation is not None:
+        rows["ROSCO w/o rollout"] = [
+            _like(c, stream_wav(config, ablation, a, seed), "rosco-no-rollout") for c, a in pairs
+        ]
+    rows["Procedural generator"] = [_like(c, procedural.generate(a), "procedural") for c, a in pairs]
+    rows["Random clip retrieval"] = [
+        _like(c, retrieval_pool[int(rng.integers(len(retrieval_pool)))].q, "retrieval") for c in clips
+    ]
+    return rows
+
+
+def table(rows: dict[str, list[MotionClip]], commit_frames: int) -> list[MetricsRow]:
+    gt = rows["Ground Truth (GT)"]
+    result = [evaluate_clips(gt, None, commit_frames, method="Ground Truth (GT)").prediction]
+    for name, clips in rows.items():
+        if name != "Ground Truth (GT)":
+            result.append(evaluate_clips(clips, gt, commit_frames, method=name).prediction)
+    return result
+
+
+def command(args: argparse.Namespace) -> int:
+    config = get_config()
+    torch.set_num_threads(config.rosco.threads)
+    checkpoint = Path(args.checkpoint) if args.checkpoint else repo_root() / config.rosco.checkpoint
+    model = RoscoModel.load(checkpoint, config.rosco.sampler, args.steps or config.rosco.sample_steps)
+    ablation = RoscoModel.load(Path(args.ablation), config.rosco.sampler, model.sample_steps) if args.ablation else None
+    data = Path(args.data)
+    started = time.perf_counter()
+    held_out = load_clips(data / "test")[: args.clips]
+    pool = load_clips(data / "train")
+    report: dict[str, Any] = {"checkpoint": str(checkpoint), "sample_steps": model.sample_steps, "sets": {}}
+    sets = {"held-out synthetic": held_out}
+    if args.beat:
+        sets["BEAT take (retargeted GT)"] = load_clips(Path(args.beat))
+    text = []
+    for name, clips in sets.items():
+        rows = table(methods(clips, pool, model, ablation, args.seed), config.rhpc.commit_frames)
+        report["sets"][name] = [row.as_dict() for row in rows]
+        text.append(
+            f"{name} ({len(clips)} clips, {sum(len(c.q) for c in clips) / 30 / 60:.1f} min)\n{format_rows(rows)}"
+        )
+    report["elapsed_s"] = round(time.perf_counter() - started, 1)
+    print("\n\n".join(text))
+    print(f"\n({report['elapsed_s']} s)")
+    if args.card:
+        write_card(checkpoint, "\n\n".join(text), report)
+    if args.json:
+        print(json.dumps(report))
+    return 0
+
+
+def write_card(checkpoint: Path, tables: str, report: dict[str, Any]) -> None:
+    """MODEL_CARD.md: what the model is, what it was trained on, for how long, and how it scores."""
+    config = json.loads((checkpoint / "config.json").read_text())
+    log = (checkpoint / "train_log.csv").read_text().splitlines() if (checkpoint / "train_log.csv").exists() else []
+    last = dict(zip(log[0].split(","), log[-1].split(","), strict=True)) if len(log) > 1 else {}
+    card = f"""# ROSCO-DiT checkpoint `{checkpoint.name}`
+
+- Model: d_model {config["d_model"]}, {config["n_blocks"]} Prefix-DiT blocks, FFN {config["ffn_dim"]},
+  {config["n_heads"]} heads, dropout {config["dropout"]}; prefix C = {config["prefix_frames"]}, target K =
+  {config["target_frames"]}; DDPM {config["diffusion"]["train_steps"]} steps ({config["diffusion"]["beta_schedule"]}),
+  sampled with DDIM {report["sample_steps"]} steps.
+- Training: {last.get("step", "?")} optimizer steps in {float(last.get("time_s", 0)) / 60:.0f} min on a 2-core CPU
+  (1 thread), batch {config["train"]["batch_size"]}; last training loss {last.get("total", "?")}.
+- Data: the synthetic co-speech corpus (`mira data synth`; TTS speech, rule-based gestures), not BEAT —
+  see the README for training on real BEAT.
+
+## Evaluation (`mira eval rosco`)
+
+```
+{tables}
+```
+"""
+    (checkpoint / "MODEL_CARD.md").write_text(card)

@@ -1,0 +1,111 @@
+"""The real ROSCO server on loopback: σ's audio in over WebSocket, paced motion datagrams out over UDP.
+
+The checkpoint is trained here, by the real pipeline (`mira data synth` + `mira train rosco`) at toy
+size, so the test never depends on the shipped weights; a UDP socket plays the bridge.
+"""
+
+from __future__ import annotations
+
+import json
+import socket
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import websockets.sync.client
+
+from mira_common.cli import main
+from mira_common.config import DEV_UDP_KEY
+from mira_common.paths import repo_root
+from mira_common.protocol.audio_frame import AudioFrame
+from mira_common.protocol.base import new_session_id
+from mira_common.robot import load_robot
+from mira_common.udp import Packet, PacketKind, UdpCodec
+from tests.integration.conftest import Deployment
+
+FPS = 30.0
+
+
+@pytest.fixture(scope="module")
+def tiny_checkpoint(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    root = tmp_path_factory.mktemp("rosco")
+    assert main(["data", "synth", "--hours", "0.005", "--seed", "2", "--out", str(root / "data")]) == 0
+    config = repo_root() / "configs" / "rosco" / "tiny.yaml"
+    out = root / "checkpoint"
+    assert main(["train", "rosco", "--config", str(config), "--data", str(root / "data"), "--out", str(out),
+                 "--max-steps", "10", "--quiet"]) == 0  # fmt: skip
+    return out
+
+
+class Bridge:
+    """Receives ROSCO's datagrams where the bridge would."""
+
+    def __init__(self, deployment: Deployment) -> None:
+        self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        self.sock.bind(("127.0.0.1", deployment.ports["bridge_motion_udp"]))
+        self.sock.settimeout(0.05)
+        self.codec = UdpCodec(DEV_UDP_KEY.encode(), load_robot().nq)
+        self.packets: list[tuple[float, Packet]] = []
+
+    def drain(self, seconds: float) -> None:
+        deadline = time.monotonic() + seconds
+        while time.monotonic() < deadline:
+            try:
+                data = self.sock.recv(2048)
+            except TimeoutError:
+                continue
+            packet = self.codec.decode(data)
+            assert isinstance(packet, Packet), packet
+            self.packets.append((time.monotonic(), packet))
+
+    def of(self, sigma: int, kind: PacketKind = PacketKind.FRAME) -> list[Packet]:
+        return [p for _, p in self.packets if p.response_id == sigma and p.kind is kind]
+
+
+def speech(seconds: float) -> np.ndarray:
+    t = np.arange(int(seconds * 16_000)) / 16_000
+    return (0.2 * np.sin(2 * np.pi * 180 * t) * (0.5 + 0.5 * np.sin(2 * np.pi * 3 * t) ** 2)).astype(np.float32)
+
+
+def open_stream(ws, session: str, sigma: int, audio: np.ndarray, start_ns: int, end: bool = True) -> None:
+    ids = {"session_id": session, "response_id": sigma}
+    ws.send(json.dumps({"type": "cospeech_open", "sample_rate_hz": 16_000, **ids}))
+    ws.send(json.dumps({"type": "cospeech_clock", "audio_start_ns": start_ns, **ids}))
+    for index, offset in enumerate(range(0, len(audio), 1600)):
+        ws.send(AudioFrame.from_samples(audio[offset : offset + 1600], 16_000, sigma, index).encode())
+    if end:
+        ws.send(json.dumps({"type": "cospeech_audio_end", **ids}))
+
+
+def test_streamed_audio_becomes_gap_free_paced_frames_and_abort_stops_them(
+    deployment: Deployment, start_service, tiny_checkpoint: Path
+) -> None:
+    bridge = Bridge(deployment)
+    start_service("rosco", MIRA_ROSCO__CHECKPOINT=str(tiny_checkpoint))
+    session = new_session_id()
+    with websockets.sync.client.connect(f"ws://127.0.0.1:{deployment.ports['rosco']}/v1/cospeech") as ws:
+        start_ns = time.monotonic_ns() + 300_000_000
+        open_stream(ws, session, 1, speech(2.0), start_ns)
+        bridge.drain(4.0)
+        frames = bridge.of(1)
+        play = np.array([p.play_ns for p in frames])
+        assert len(frames) == 5 * 15 + 30  # 2 s of audio = 61 frames → 5 commits, then 1 s of settling
+        assert play[0] == start_ns and np.allclose(np.diff(play), 1e9 / FPS, atol=1)
+        assert len(bridge.of(1, PacketKind.END)) == 1
+        messages = [json.loads(ws.recv(timeout=1))]
+        while messages[-1]["type"] != "cospeech_closed":
+            messages.append(json.loads(ws.recv(timeout=1)))
+        assert messages[0]["type"] == "cospeech_opened" and messages[-1]["status"] == "completed"
+        committed = [m for m in messages if m["type"] == "motion_committed"]
+        assert [m["first_frame"] for m in committed] == [0, 15, 30, 45, 60, 75]
+
+        # σ2: long audio, aborted mid-stream: nothing of σ2 arrives after the abort has been processed.
+        open_stream(ws, session, 2, speech(8.0), time.monotonic_ns() + 200_000_000, end=False)
+        bridge.drain(1.0)
+        assert bridge.of(2), "frames of σ2 should be flowing"
+        ws.send(json.dumps({"type": "cospeech_abort", "session_id": session, "response_id": 2}))
+        aborted_at = time.monotonic()
+        bridge.drain(2.0)
+        late = [t for t, p in bridge.packets if p.response_id == 2 and t > aborted_at + 0.2]
+        assert late == []
