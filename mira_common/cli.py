@@ -206,6 +206,12 @@ def cmd_bench_rosco(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_talk(args: argparse.Namespace) -> int:
+    from mira_common.talk import command
+
+    return command(args)
+
+
 def cmd_doctor(args: argparse.Namespace) -> int:
     from mira_common.doctor import format_results, results_json, run_checks
 
@@ -309,6 +315,15 @@ def build_parser() -> argparse.ArgumentParser:
             render.set_defaults(func=cmd_behavior_render)
 
     sub.add_parser("demo", help="start the stack and run the scripted scenario").set_defaults(func=cmd_demo)
+
+    talk = sub.add_parser("talk", help="speak a WAV file (or type) to CORTEX; print events, save reply audio")
+    talk.add_argument("--wav", help="speech to stream as microphone audio, in real time")
+    talk.add_argument("--text", action="append", help="a typed turn (repeatable)")
+    talk.add_argument("--save", help="folder for reply_<σ>.wav files")
+    talk.add_argument("--url", help="default: ws://<services.cortex>/v1/session")
+    talk.add_argument("--token", help="the hello token, when CORTEX requires one")
+    talk.add_argument("--wait", type=float, default=60.0, help="seconds to wait for the reply")
+    talk.set_defaults(func=cmd_talk)
 
     bench = sub.add_parser("bench", help="benchmarks that print tables").add_subparsers(dest="bench", required=True)
     bench_bridge = bench.add_parser("bridge", help="projection latency, tick timing, abort → halted")

@@ -205,3 +205,27 @@ def test_the_embedded_stack_answers_a_spoken_turn(deployment: Deployment, start_
     assert "".join(e["text"] for e in client.of_type("text_delta", response_id=1)).strip()
     assert client.playback[1].received_s > 0.5
     client.close()
+
+
+def test_mira_talk_speaks_a_wav_and_saves_the_reply(
+    deployment: Deployment, cortex: ServiceProcess, fake: FakeOpenAI, tmp_path: Path, capsys
+) -> None:
+    import wave
+
+    from mira_common.audio import float_to_pcm16
+    from mira_common.cli import main
+
+    fake.transcription = "Can you present the plan for next week?"
+    speech = tmp_path / "question.wav"
+    with wave.open(str(speech), "wb") as out:
+        out.setnchannels(1)
+        out.setsampwidth(2)
+        out.setframerate(16_000)
+        out.writeframes(float_to_pcm16(user_voice("Can you present the plan for next week?")))
+    url = f"ws://127.0.0.1:{deployment.ports['cortex']}/v1/session"
+    assert main(["talk", "--wav", str(speech), "--url", url, "--save", str(tmp_path / "out"), "--wait", "60"]) == 0
+    printed = capsys.readouterr().out
+    assert "heard      «Can you present the plan for next week?»" in printed
+    assert "decided    REPLY" in printed and "response   σ1 completed" in printed
+    with wave.open(str(tmp_path / "out" / "reply_1.wav")) as reply:
+        assert reply.getnframes() / reply.getframerate() > 8  # the whole proposal

@@ -9,6 +9,7 @@ from __future__ import annotations
 import json
 import socket
 import time
+import zlib
 from pathlib import Path
 
 import numpy as np
@@ -16,12 +17,14 @@ import pytest
 import websockets.sync.client
 
 from mira_common.cli import main
-from mira_common.config import DEV_UDP_KEY
+from mira_common.config import DEV_UDP_KEY, load_config
 from mira_common.paths import repo_root
 from mira_common.protocol.audio_frame import AudioFrame
 from mira_common.protocol.base import new_session_id
 from mira_common.robot import load_robot
 from mira_common.udp import Packet, PacketKind, UdpCodec
+from models.rosco.inference import RoscoModel
+from services.rosco.offline import stream_wav
 from tests.integration.conftest import Deployment
 
 FPS = 30.0
@@ -33,8 +36,8 @@ def tiny_checkpoint(tmp_path_factory: pytest.TempPathFactory) -> Path:
     assert main(["data", "synth", "--hours", "0.005", "--seed", "2", "--out", str(root / "data")]) == 0
     config = repo_root() / "configs" / "rosco" / "tiny.yaml"
     out = root / "checkpoint"
-    assert main(["train", "rosco", "--config", str(config), "--data", str(root / "data"), "--out", str(out),
-                 "--max-steps", "10", "--quiet"]) == 0  # fmt: skip
+    arguments = ["--config", str(config), "--data", str(root / "data"), "--out", str(out), "--max-steps", "10"]
+    assert main(["train", "rosco", *arguments, "--quiet"]) == 0
     return out
 
 
@@ -100,6 +103,14 @@ def test_streamed_audio_becomes_gap_free_paced_frames_and_abort_stops_them(
         committed = [m for m in messages if m["type"] == "motion_committed"]
         assert [m["first_frame"] for m in committed] == [0, 15, 30, 45, 60, 75]
 
+        # The server's frames are the offline RHPC's for the same audio and seed (the server derives σ's seed).
+        config = load_config(rosco={"checkpoint": tiny_checkpoint})
+        model = RoscoModel.load(tiny_checkpoint, config.rosco.sampler, config.rosco.sample_steps)
+        seed = zlib.crc32(f"{config.rosco.seed}:{session}:1".encode())
+        as_sent = AudioFrame.from_samples(speech(2.0), 16_000, 1, 0).samples()  # the 16-bit audio the server got
+        offline = stream_wav(config, model, as_sent, seed)
+        np.testing.assert_allclose(np.stack([p.joints for p in frames]), offline, atol=1e-5)
+
         # σ2: long audio, aborted mid-stream: nothing of σ2 arrives after the abort has been processed.
         open_stream(ws, session, 2, speech(8.0), time.monotonic_ns() + 200_000_000, end=False)
         bridge.drain(1.0)
@@ -109,3 +120,15 @@ def test_streamed_audio_becomes_gap_free_paced_frames_and_abort_stops_them(
         bridge.drain(2.0)
         late = [t for t, p in bridge.packets if p.response_id == 2 and t > aborted_at + 0.2]
         assert late == []
+
+
+def test_eval_rosco_scores_every_method_through_the_same_metrics(tiny_checkpoint: Path, capsys) -> None:
+    data = tiny_checkpoint.parent / "data"
+    arguments = ["--data", str(data), "--checkpoint", str(tiny_checkpoint), "--clips", "1", "--steps", "2"]
+    assert main(["eval", "rosco", *arguments, "--json"]) == 0
+    report = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+    rows = {row["method"]: row for row in report["sets"]["held-out synthetic"]}
+    baselines = ["ROSCO, shuffled audio", "Procedural generator", "Random clip retrieval"]
+    assert list(rows) == ["Ground Truth (GT)", "ROSCO", *baselines]
+    assert all(row["collision_self"] is not None for row in rows.values())
+    assert rows["ROSCO"]["fid_g"] is not None and rows["Ground Truth (GT)"]["fid_g"] is None
