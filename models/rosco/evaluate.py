@@ -88,6 +88,28 @@ def table(rows: dict[str, list[MotionClip]], commit_frames: int) -> list[Metrics
     return result
 
 
+def long_rollout(model: RoscoModel, clips: list[MotionClip], minutes: float, seed: int) -> dict[str, Any]:
+    """Speech of the held-out clips, looped to `minutes`, through the streaming loop: NaN-free, and still moving?"""
+    config = get_config()
+    rate = config.audio.sample_rate_hz
+    audio = np.concatenate([clip.load_audio() for clip in clips])
+    audio = np.tile(audio, int(np.ceil(minutes * 60 * rate / len(audio))))[: int(minutes * 60 * rate)]
+    started = time.perf_counter()
+    q = stream_wav(config, model, audio, seed)
+    elapsed = time.perf_counter() - started
+    arms = np.concatenate([load_robot().groups["left_arm"], load_robot().groups["right_arm"]])
+    per_minute = int(60 * config.motion.source_rate_hz)
+    speeds = np.abs(np.diff(q[:, arms], axis=0)).mean(axis=1) * config.motion.source_rate_hz
+    minute_speed = [round(float(speeds[i : i + per_minute].mean()), 4) for i in range(0, len(speeds), per_minute)]
+    return {
+        "minutes": minutes,
+        "frames": len(q),
+        "nan_frames": int(np.isnan(q).any(axis=1).sum()),
+        "arm_speed_rad_s_per_minute": minute_speed,  # collapse to a static pose would show as a fall to ~0
+        "rtf": round(elapsed / (len(audio) / rate), 3),
+    }
+
+
 def command(args: argparse.Namespace) -> int:
     config = get_config()
     torch.set_num_threads(config.rosco.threads)
@@ -109,6 +131,9 @@ def command(args: argparse.Namespace) -> int:
         text.append(
             f"{name} ({len(clips)} clips, {sum(len(c.q) for c in clips) / 30 / 60:.1f} min)\n{format_rows(rows)}"
         )
+    if args.long_minutes:
+        report["long_rollout"] = long_rollout(model, held_out, args.long_minutes, args.seed)
+        text.append(f"long rollout: {json.dumps(report['long_rollout'])}")
     report["elapsed_s"] = round(time.perf_counter() - started, 1)
     print("\n\n".join(text))
     print(f"\n({report['elapsed_s']} s)")

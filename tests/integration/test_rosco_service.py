@@ -132,3 +132,19 @@ def test_eval_rosco_scores_every_method_through_the_same_metrics(tiny_checkpoint
     assert list(rows) == ["Ground Truth (GT)", "ROSCO", *baselines]
     assert all(row["collision_self"] is not None for row in rows.values())
     assert rows["ROSCO"]["fid_g"] is not None and rows["Ground Truth (GT)"]["fid_g"] is None
+
+
+def test_the_paper_configuration_builds_trains_a_few_steps_and_samples(tiny_checkpoint: Path) -> None:
+    from dataclasses import replace
+
+    from models.rosco.train import read_config, train
+
+    config = read_config(repo_root() / "configs" / "rosco" / "paper.yaml")
+    assert (config.d_model, config.n_blocks, config.ffn_dim, config.dropout) == (256, 8, 1024, 0.1)
+    config = replace(config, train=replace(config.train, batch_size=2, max_steps=2, threads=1))
+    out = tiny_checkpoint.parent / "paper"
+    summary = train(config, tiny_checkpoint.parent / "data", out, progress=False)
+    assert summary["steps"] == 2 and np.isfinite(summary["val_rich"])
+    model = RoscoModel.load(out, "ddim", 2)
+    q = stream_wav(load_config(), model, speech(1.0), seed=0)
+    assert q.shape[1] == load_robot().nq and np.isfinite(q).all()
