@@ -41,6 +41,7 @@ from mira_common.robot import load_robot
 from models.data import text
 from models.data.gestures import ProceduralGestureGenerator
 from models.data.motion_file import AUDIO_RATE_HZ, MotionClip
+from services.cortex.backends.tts import SynthesizerError, load_piper_voice, piper_voice_files
 
 FPS = 30.0
 SPEECH_S = (3.0, 20.0)  # speech per clip (silence around it not counted)
@@ -55,10 +56,6 @@ ESPEAK_VARIANTS = ("", "+m1", "+m2", "+m3", "+m5", "+m7", "+f1", "+f2", "+f3", "
 ESPEAK_RATE_WPM = (130, 210)
 ESPEAK_PITCH = (30, 70)
 PIPER_LENGTH_SCALE = (0.85, 1.25)
-
-
-class SynthesizerError(RuntimeError):
-    """A TTS engine is missing or failed."""
 
 
 @dataclass(frozen=True)
@@ -103,25 +100,8 @@ class PiperEngine:
     name = "piper"
 
     def __init__(self, model: str = "bundled") -> None:
-        try:
-            import onnxruntime
-            from piper.config import PiperConfig
-            from piper.voice import PiperVoice
-
-            from services.cortex.backends.tts import piper_voice_files
-
-            model_path, config_path = piper_voice_files(model)
-        except ImportError as error:
-            raise SynthesizerError(f"piper is not installed: {error}") from None
-        if not model_path.is_file() or not config_path.is_file():
-            raise SynthesizerError(f"piper voice files missing: {model_path}")
-        options = onnxruntime.SessionOptions()
-        options.intra_op_num_threads = 1
-        options.inter_op_num_threads = 1
-        session = onnxruntime.InferenceSession(
-            str(model_path), sess_options=options, providers=["CPUExecutionProvider"]
-        )
-        self._voice = PiperVoice(session=session, config=PiperConfig.from_dict(json.loads(config_path.read_text())))
+        self._voice = load_piper_voice(model)
+        model_path, _ = piper_voice_files(model)
         self.voice_name = model_path.stem
 
     def speak(self, sentence: str, voice: Voice) -> np.ndarray:

@@ -11,7 +11,7 @@ import shutil
 import subprocess
 from collections.abc import Iterable, Iterator
 from pathlib import Path
-from typing import IO
+from typing import IO, Any
 
 from mira_common.audio import frame_bytes
 from mira_common.config import MiraConfig, TtsConfig
@@ -141,29 +141,33 @@ def piper_voice_files(model: str) -> tuple[Path, Path]:
     return onnx, onnx.with_name(onnx.name + ".json")
 
 
+def load_piper_voice(model: str) -> Any:
+    """A PiperVoice on a one-thread onnxruntime session (PiperVoice.load would start a thread per core)."""
+    # Imported here: espeak-only deployments never load onnxruntime (mira_common has set the thread env).
+    try:
+        import onnxruntime
+        from piper.config import PiperConfig
+        from piper.voice import PiperVoice
+    except ImportError as error:
+        raise SynthesizerError(f"piper is not installed: {error}") from None
+    model_path, config_path = piper_voice_files(model)
+    for path in (model_path, config_path):
+        if not path.is_file():
+            raise SynthesizerError(f"piper voice file {path} does not exist")
+    options = onnxruntime.SessionOptions()
+    options.intra_op_num_threads = 1
+    options.inter_op_num_threads = 1
+    session = onnxruntime.InferenceSession(str(model_path), sess_options=options, providers=["CPUExecutionProvider"])
+    return PiperVoice(session=session, config=PiperConfig.from_dict(json.loads(config_path.read_text())))
+
+
 class PiperSynthesizer:
     """Piper (VITS through onnxruntime, one inference thread): natural speech, a sentence at a time."""
 
     name = "piper"
 
     def __init__(self, config: TtsConfig) -> None:
-        # Imported here: espeak-only deployments never load onnxruntime (mira_common has set the thread env).
-        import onnxruntime
-        from piper.config import PiperConfig
-        from piper.voice import PiperVoice
-
-        model_path, config_path = piper_voice_files(config.piper_model)
-        for path in (model_path, config_path):
-            if not path.is_file():
-                raise SynthesizerError(f"piper voice file {path} does not exist")
-        # PiperVoice.load would use default SessionOptions (a thread per core); build the session ourselves.
-        options = onnxruntime.SessionOptions()
-        options.intra_op_num_threads = 1
-        options.inter_op_num_threads = 1
-        session = onnxruntime.InferenceSession(
-            str(model_path), sess_options=options, providers=["CPUExecutionProvider"]
-        )
-        self._voice = PiperVoice(session=session, config=PiperConfig.from_dict(json.loads(config_path.read_text())))
+        self._voice = load_piper_voice(config.piper_model)
         self.sample_rate_hz: int = self._voice.config.sample_rate
         self._chunk_bytes = frame_bytes(self.sample_rate_hz, config.chunk_ms)
 
