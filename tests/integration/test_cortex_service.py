@@ -7,6 +7,7 @@ and the bridge are not running here: CORTEX must say so and go on speaking.
 
 from __future__ import annotations
 
+import time
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -229,3 +230,23 @@ def test_mira_talk_speaks_a_wav_and_saves_the_reply(
     assert "decided    REPLY" in printed and "response   σ1 completed" in printed
     with wave.open(str(tmp_path / "out" / "reply_1.wav")) as reply:
         assert reply.getnframes() / reply.getframerate() > 8  # the whole proposal
+
+
+def test_links_come_up_when_a_downstream_service_starts_later(
+    deployment: Deployment, cortex: ServiceProcess, start_service
+) -> None:
+    client = connect(deployment)
+    client.hello()
+    client.wait_for("error", code="behavior_unavailable")
+
+    def behavior_link_up() -> bool:
+        sessions = httpx.get(f"{cortex.url}/stats").json()["sessions"]
+        return all(s["links"]["behavior"]["up"] for s in sessions.values()) and bool(sessions)
+
+    assert not behavior_link_up()
+    start_service("behavior")
+    deadline = time.monotonic() + 10
+    while not behavior_link_up() and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert behavior_link_up()
+    client.close()
