@@ -39,6 +39,7 @@ class EventName(StrEnum):
     RESPONSE_START = "response_start"
     RESPONSE_END = "response_end"
     RESPONSE_RESUMED = "response_resumed"
+    MOTION_DELAY = "motion_delay"  # the bridge plays σ's frames this much after their audio-clock times
     CUE_PARSED = "cue_parsed"
     STALE_REJECTED = "stale_rejected"
     DEADLINE_MISSED = "deadline_missed"

@@ -202,6 +202,7 @@ class BridgeCore:
                 timeline.delay_ns = max(0, arrive_ns - wanted_ns)
                 timeline.last_play_ns = arrive_ns
                 commands.append(self._to_sim(PacketKind.MOVE_TO, session, sigma, now_ns, arrive_ns, target))
+                commands.append(self._delay_trace(timeline, sigma, now_ns, "transition"))
             else:
                 # No safe straight transition to this frame: approach it frame by frame, projected.
                 self.counters["transition_refused"] += 1
@@ -212,7 +213,10 @@ class BridgeCore:
             if result.outcome is Outcome.HELD:
                 self.counters[f"held_{result.reason}"] += 1
                 commands.append(ToCortex(self._event("fallback_hold", timeline, sigma, now_ns), broadcast=True))
+            delay_before = timeline.delay_ns
             play_ns = self._play_time(packet, timeline, now_ns)
+            if timeline.delay_ns != delay_before:
+                commands.append(self._delay_trace(timeline, sigma, now_ns, "late frame"))
             timeline.starved = False
             commands.append(self._to_sim(PacketKind.FRAME, session, sigma, now_ns, play_ns, result.q))
         if not timeline.motion_started:
@@ -220,6 +224,13 @@ class BridgeCore:
             commands.append(ToCortex(self._event("motion_started", timeline, sigma, now_ns), broadcast=True))
         self.counters["frames_forwarded"] += 1
         return commands
+
+    @staticmethod
+    def _delay_trace(timeline: ResponseTimeline, sigma: int, now_ns: int, reason: str) -> Trace:
+        delay_ms = round(timeline.delay_ns / 1e6, 1)
+        return Trace(
+            EventName.MOTION_DELAY, now_ns, timeline.session_hex, sigma, {"delay_ms": delay_ms, "reason": reason}
+        )
 
     def _transition_s(self, start: np.ndarray, target: np.ndarray) -> float:
         """`move_to_s`, or longer when the minimum-jerk move's peak speed (1.875 × mean) would exceed a limit."""
