@@ -335,16 +335,14 @@ class InteractionController:
         commands: list[Command] = []
         if self.response is not None and self.response.active:
             commands += self._abort(self.response, now, f"superseded by a new turn ({reason})")
-        self.history.add(ChatMessage("user", utterance.transcript))
-        request = self._request(affect=utterance.affect)
+        self.history.add(ChatMessage("user", utterance.transcript, affect=utterance.affect))
+        request = self._request()
         return commands + self._start_response(now, request, utterance_id=utterance.id)
 
     # --- responses ------------------------------------------------------------------------------
 
-    def _request(
-        self, affect: str | None = None, note: str | None = None, continuation: bool = False
-    ) -> GenerationRequest:
-        return self.prompts.build(self.history, self.tools, affect=affect, note=note, continuation=continuation)
+    def _request(self, note: str | None = None, continuation: bool = False) -> GenerationRequest:
+        return self.prompts.build(self.history, self.tools, note=note, continuation=continuation)
 
     def _start_response(
         self,
@@ -417,7 +415,7 @@ class InteractionController:
             self._trace(EventName.RESPONSE_END, now, sigma, status="aborted", spoken_words=len(spoken.split())),
         ]
         if spoken:
-            self.history.add(ChatMessage("assistant", spoken, interrupted=True))
+            self.history.add(ChatMessage("assistant", spoken, interrupted=True, cue=self._cue(response)))
         self._last_robot_text = spoken
         return commands
 
@@ -460,7 +458,7 @@ class InteractionController:
         status = "failed" if response.failure else "completed"
         new_text = " ".join(s.text for s in response.segments[response.recorded_segments :])
         if new_text:
-            self.history.add(ChatMessage("assistant", new_text))
+            self.history.add(ChatMessage("assistant", new_text, cue=self._cue(response)))
         self._last_robot_text = response.text
         return [
             self._client(ResponseEnd, response.id, status=status, reason=response.failure),
@@ -687,6 +685,10 @@ class InteractionController:
             self.counters[f"stale_{kind}"] += 1
             return None
         return response
+
+    @staticmethod
+    def _cue(response: Response) -> str | None:
+        return response.cue.cue if response.cue is not None else None
 
     def _robot_utterance(self) -> str:
         """What the robot is saying now, or said last."""

@@ -33,9 +33,15 @@ class ChatMessage:
     tool_calls: tuple[ToolCallRequest, ...] = ()
     tool_call_id: str | None = None
     interrupted: bool = False
+    cue: str | None = None  # an assistant turn's embodiment cue, rendered as the model wrote it
+    affect: str | None = None  # a user turn's vocal affect, rendered as a note after the words
 
     def to_openai(self) -> dict[str, Any]:
         content = self.content + (INTERRUPTED_MARK if self.interrupted else "")
+        if self.cue is not None:
+            content = f"<motion:{self.cue}> {content}"
+        if self.affect is not None:
+            content = f"{content} [voice: {self.affect}]"
         message: dict[str, Any] = {"role": self.role, "content": content}
         if self.tool_calls:
             message["tool_calls"] = [
@@ -94,13 +100,13 @@ class PromptBuilder:
         self,
         history: DialogueHistory,
         tools: tuple[dict[str, Any], ...],
-        affect: str | None = None,
         note: str | None = None,
         continuation: bool = False,
     ) -> GenerationRequest:
-        system = self.system + (f"\n\nThe user's voice sounds {affect}." if affect else "")
+        """The system prompt never changes between turns (vocal affect rides on each user turn instead), so a
+        local model's prompt cache keeps it — and every earlier turn — from one turn to the next."""
         tail = (ChatMessage("system", note),) if note else ()
-        return GenerationRequest((ChatMessage("system", system), *history.messages, *tail), tools, continuation)
+        return GenerationRequest((ChatMessage("system", self.system), *history.messages, *tail), tools, continuation)
 
     def continuation_note(self, spoken: str, unspoken: str) -> str:
         return self.config.continuation_instruction.replace("{spoken}", spoken).replace("{unspoken}", unspoken)

@@ -38,3 +38,18 @@ def test_history_keeps_the_last_user_turns_whole() -> None:
         history.add(ChatMessage("assistant", f"answer {turn}"))
     assert [m.content for m in history.messages] == ["question 2", "answer 2", "question 3", "answer 3"]
     assert [t.text for t in history.recent_turns(3)] == ["answer 2", "question 3", "answer 3"]
+
+
+def test_the_system_prompt_stays_the_same_across_turns_so_a_local_prompt_cache_holds() -> None:
+    from services.cortex.dialogue import PromptBuilder
+
+    config = load_config()
+    builder, history = PromptBuilder(config.dialogue, config.cues.names()), DialogueHistory(max_turns=5)
+    history.add(ChatMessage("user", "Hello", affect="calm"))
+    first = builder.build(history, ())
+    history.add(ChatMessage("assistant", "Hi there.", cue="wave"))
+    history.add(ChatMessage("user", "What time is it?", affect="excited"))
+    second = builder.build(history, ())
+    rendered = [m.to_openai()["content"] for m in second.messages]
+    assert rendered[0] == first.messages[0].to_openai()["content"]  # the same system prompt
+    assert rendered[1:] == ["Hello [voice: calm]", "<motion:wave> Hi there.", "What time is it? [voice: excited]"]
