@@ -43,11 +43,22 @@ services:
       interval: 2s
       retries: 30
 
+  rosco:
+    <<: *mira
+    command: ["rosco"]
+    depends_on:
+      behavior:
+        condition: service_healthy
+    healthcheck:
+      test: ["CMD", "python", "-c", "import urllib.request as u; u.urlopen('http://127.0.0.1:8720/healthz')"]
+      interval: 2s
+      retries: 30
+
   cortex:
     <<: *mira
     command: ["cortex"]
     depends_on:
-      behavior:
+      rosco:
         condition: service_healthy
     healthcheck:
       test: ["CMD", "python", "-c", "import urllib.request as u; u.urlopen('http://127.0.0.1:8700/healthz')"]

@@ -1,0 +1,201 @@
+"""ROSCO's shell: the CORTEX WebSocket (`/v1/cospeech`), the scheduler, batched denoising, UDP to the bridge.
+
+One inference thread (torch at `rosco.threads` intra-op threads) denoises the windows of every session
+that is due, in one batch; the event loop keeps receiving audio and sending datagrams meanwhile.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import contextlib
+import itertools
+import logging
+import time
+import zlib
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+from typing import Any
+
+import torch
+from fastapi import FastAPI, WebSocket, WebSocketDisconnect
+from prometheus_client import CollectorRegistry, Counter
+
+from mira_common.config import MiraConfig
+from mira_common.paths import repo_root
+from mira_common.protocol import ProtocolError, encode, parse
+from mira_common.protocol.audio_frame import decode_audio_frame
+from mira_common.protocol.rosco import TO_ROSCO
+from mira_common.rejection import Rejection
+from mira_common.robot import load_robot
+from mira_common.service import cancel_tasks, configure_logging, create_app, serve, udp_sender
+from mira_common.tracing import TraceWriter, make_event
+from mira_common.udp import UdpCodec
+from models.rosco.features import StreamingFeatureExtractor
+from models.rosco.inference import RoscoModel
+from models.rosco.rhpc import RecedingHorizon
+from services.rosco.core import Command, Due, RoscoCore, ToBridge, ToCortex, Trace
+
+log = logging.getLogger("mira.rosco")
+SCHEDULE_S = 0.01  # how often due steps are looked for
+OUTBOX = 256
+
+
+class RoscoService:
+    def __init__(self, config: MiraConfig, registry: CollectorRegistry) -> None:
+        self.config = config
+        self.model: RoscoModel | None = None
+        self.core: RoscoCore | None = None
+        self.codec = UdpCodec(config.udp.key_bytes, load_robot().nq)
+        self.tracer = TraceWriter(Path(config.tracing.runs_dir), "rosco", config.tracing.enabled)
+        self.events = Counter("mira_rosco_events", "ROSCO decisions by kind", ["kind"], registry=registry)
+        self.outboxes: dict[int, asyncio.Queue[str]] = {}
+        self._connections = itertools.count(1)
+        self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="rosco-inference")
+        self._tx: asyncio.DatagramTransport | None = None
+        self._tasks: list[asyncio.Task[None]] = []
+        self.load_error = ""
+
+    async def start(self) -> None:
+        torch.set_num_threads(self.config.rosco.threads)
+        rosco = self.config.rosco
+        try:
+            checkpoint = rosco.checkpoint if rosco.checkpoint.is_absolute() else repo_root() / rosco.checkpoint
+            self.model = await asyncio.to_thread(RoscoModel.load, checkpoint, rosco.sampler, rosco.sample_steps)
+        except Exception as exc:  # reported by /healthz; the service stays up to say why
+            self.load_error = f"{type(exc).__name__}: {exc}"
+            log.exception("ROSCO checkpoint failed to load")
+            return
+        self.core = RoscoCore(
+            self._new_horizon,
+            StreamingFeatureExtractor,
+            self.config.motion.source_rate_hz,
+            self.config.audio.sample_rate_hz,
+            rosco.max_lead_s,
+            rosco.deadline_margin_s,
+        )
+        self._tx = await udp_sender()
+        self._tasks.append(asyncio.create_task(self._schedule(), name="rosco-schedule"))
+        log.info("model %s ready", self.model.describe())
+
+    async def stop(self) -> None:
+        await cancel_tasks(self._tasks)
+        self._pool.shutdown(wait=False, cancel_futures=True)
+        if self._tx is not None:
+            self._tx.close()
+        self.tracer.close()
+
+    def _new_horizon(self, session_id: str, sigma: int) -> RecedingHorizon:
+        assert self.model is not None
+        rosco = self.config.rosco
+        seed = zlib.crc32(f"{rosco.seed}:{session_id}:{sigma}".encode())  # stable across processes
+        return self.model.horizon(self.config.rhpc, seed, rosco.settle_frames)
+
+    def health(self) -> dict[str, Any]:
+        if self.core is None or self.model is None:
+            return {"healthy": False, "error": self.load_error or "loading the checkpoint"}
+        return {"sessions": len(self.core.sessions), "model": self.model.describe()}
+
+    def stats(self) -> dict[str, Any]:
+        return {"counters": dict(self.core.counters) if self.core else {}, "sessions": len(self.outboxes)}
+
+    # --- I/O ---------------------------------------------------------------------------------
+
+    def execute(self, commands: list[Command]) -> None:
+        bridge = self.config.services.bridge_motion_udp
+        for command in commands:
+            if isinstance(command, ToBridge):
+                if self._tx is not None:
+                    self._tx.sendto(self.codec.encode(command.packet), (bridge.host, bridge.port))
+                self.events.labels(kind=f"datagram_{command.packet.kind.name.lower()}").inc()
+            elif isinstance(command, ToCortex):
+                outbox = self.outboxes.get(command.connection)
+                if outbox is not None and not outbox.full():
+                    outbox.put_nowait(encode(command.message))
+                else:
+                    self.events.labels(kind="cortex_message_dropped").inc()
+            elif isinstance(command, Trace):
+                sigma = command.response_id
+                self.tracer.write(
+                    make_event(command.name, command.t_ns, "rosco", command.session_id, sigma, **command.attrs)
+                )
+
+    async def _schedule(self) -> None:
+        assert self.core is not None and self.model is not None
+        loop = asyncio.get_running_loop()
+        while True:
+            await asyncio.sleep(SCHEDULE_S)
+            due, commands = self.core.due(time.monotonic_ns())
+            self.execute(commands)
+            for batch in _batches(due, self.config.rosco.max_batch):
+                started = time.monotonic_ns()
+                windows = await loop.run_in_executor(self._pool, self.model.sample, [d.request for d in batch])
+                self.execute(self.core.on_windows(list(zip(batch, windows, strict=True)), started, time.monotonic_ns()))
+
+    async def serve(self, websocket: WebSocket) -> None:
+        await websocket.accept()
+        if self.core is None:
+            await websocket.close(code=1013, reason=self.load_error or "loading")
+            return
+        connection = next(self._connections)
+        outbox: asyncio.Queue[str] = asyncio.Queue(maxsize=OUTBOX)
+        self.outboxes[connection] = outbox
+        sender = asyncio.create_task(_send(websocket, outbox))
+        try:
+            while True:
+                received = await websocket.receive()
+                if received["type"] == "websocket.disconnect":
+                    break
+                now = time.monotonic_ns()
+                if (data := received.get("bytes")) is not None:
+                    frame = decode_audio_frame(data)
+                    if isinstance(frame, Rejection):
+                        self.events.labels(kind=f"bad_audio_{frame.reason}").inc()
+                        continue
+                    self.execute(self.core.on_audio(frame, connection, now))
+                    continue
+                try:
+                    message = parse(TO_ROSCO, received.get("text") or "")
+                except ProtocolError as exc:
+                    self.events.labels(kind="refused_message").inc()
+                    outbox.put_nowait(encode(exc.to_message()))
+                    continue
+                self.execute(self.core.on_control(message, connection, now))
+        except WebSocketDisconnect:
+            pass
+        finally:
+            self.execute(self.core.on_disconnect(connection, time.monotonic_ns()))
+            self.outboxes.pop(connection, None)
+            sender.cancel()
+            with contextlib.suppress(asyncio.CancelledError):
+                await sender
+
+
+def _batches(due: list[Due], size: int) -> list[list[Due]]:
+    return [due[i : i + size] for i in range(0, len(due), size)]
+
+
+async def _send(websocket: WebSocket, outbox: asyncio.Queue[str]) -> None:
+    with contextlib.suppress(WebSocketDisconnect, RuntimeError):
+        while True:
+            await websocket.send_text(await outbox.get())
+
+
+def build_app(config: MiraConfig) -> FastAPI:
+    registry = CollectorRegistry()
+    service = RoscoService(config, registry)
+    app = create_app("rosco", registry, health=service.health, on_start=service.start, on_stop=service.stop)
+
+    @app.websocket("/v1/cospeech")
+    async def cospeech(websocket: WebSocket) -> None:
+        await service.serve(websocket)
+
+    @app.get("/stats")
+    def stats() -> dict[str, Any]:
+        return service.stats()
+
+    return app
+
+
+def main(config: MiraConfig) -> None:
+    configure_logging()
+    serve(build_app(config), config.services.rosco)
