@@ -1,11 +1,11 @@
 """A ROSCO checkpoint folder: everything inference needs, and everything training needs to resume.
 
-    config.json      RoscoConfig (model, diffusion, loss, train) as a dict
-    model.pt         the model's state dict (fp32)
-    motion.norm.npz  normalization of the rich motion vector (training split)
-    audio.norm.npz   normalization of the audio features (training split)
-    state.pt         optimizer, step and RNG states (training only; never shipped)
-    MODEL_CARD.md    data, steps, training time and the evaluation table
+config.json      RoscoConfig (model, diffusion, loss, train) as a dict
+model.pt         the model's state dict (fp32)
+motion.norm.npz  normalization of the rich motion vector (training split)
+audio.norm.npz   normalization of the audio features (training split)
+state.pt         optimizer, step and RNG states (training only; never shipped)
+MODEL_CARD.md    data, steps, training time and the evaluation table
 """
 
 from __future__ import annotations
