@@ -58,6 +58,7 @@ sim:                           # services/sim: simulated 250 Hz S1 joint-positio
 bridge:                        # services/bridge: robot-side execution bridge
   move_to_s: 0.3               # minimum-jerk transition to the first frame of a speak session
   jitter_buffer_s: 0.1         # play-time lead for frames that carry none
+  sync_catch_up: 0.2           # behind the audio clock (first transition, late frames): play 1.25x until on time
   min_lead_s: 0.02             # frames due sooner are late: moved later and counted
   halted_speed_rad_s: 0.05     # after abort, motion_halted when every joint is slower than this
   max_control_message_bytes: 16384

@@ -30,6 +30,13 @@ class SafetyConfig(Section):
 class BridgeConfig(Section):
     move_to_s: float = Field(0.3, gt=0, le=2, description="transition to the first frame of a speak session")
     jitter_buffer_s: float = Field(0.1, ge=0, le=1, description="lead given to frames that carry no play time")
+    sync_catch_up: float = Field(
+        0.2,
+        ge=0,
+        lt=0.5,
+        description="behind its audio clock (after the first transition or late frames), motion plays this much "
+        "faster until it is back on time (0.2: 1.25x speed, so velocities stay within 1.25x the projected budget)",
+    )
     min_lead_s: float = Field(0.02, ge=0, description="a frame due sooner than this is late and is moved later")
     halted_speed_rad_s: float = Field(0.05, gt=0, description="abort: motion_halted once every joint is slower")
     max_control_message_bytes: int = Field(16_384, gt=0)

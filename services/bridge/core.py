@@ -8,8 +8,9 @@ Pure and synchronous with the time passed in (host-monotonic seconds). Policy:
   last safe frame; what reaches the controller is always the projector's output. A frame the
   projector holds is replaced by the last safe pose, so the controller never interpolates through it.
 - The first frame of a response (and the first after a resume) is reached by a minimum-jerk
-  `move_to` from the controller's measured pose, lasting `move_to_s`; later frames of that response
-  are delayed by the same amount, so the motion keeps its timing relative to itself. The transition
+  `move_to` from the controller's measured pose, lasting `move_to_s`; the frames after it start out
+  delayed by the same amount and then play `sync_catch_up` faster until they are back on σ's audio
+  clock, so co-speech motion rejoins its speech within a couple of seconds. The transition
   path is checked for self-collision before it is sent.
 - Frames carry their intended play time; a frame without one gets `jitter_buffer_s` of lead, a late
   frame is moved to `min_lead_s` from now and counted. When frames run dry the controller holds.
@@ -76,7 +77,8 @@ class ResponseTimeline:
 
     session_hex: str
     needs_transition: bool = True
-    delay_ns: int = 0
+    delay_ns: int = 0  # how far behind its audio clock the response plays, as of audio-clock time `delay_at_ns`
+    delay_at_ns: int = 0
     motion_started: bool = False
     last_play_ns: int = 0
     starved: bool = False
@@ -199,7 +201,7 @@ class BridgeCore:
                 self.projector.reset(target)
                 arrive_ns = now_ns + int(self._transition_s(start, target) * 1e9)
                 wanted_ns = packet.play_ns if packet.play_ns != NO_PLAY_TIME else arrive_ns
-                timeline.delay_ns = max(0, arrive_ns - wanted_ns)
+                timeline.delay_ns, timeline.delay_at_ns = max(0, arrive_ns - wanted_ns), wanted_ns
                 timeline.last_play_ns = arrive_ns
                 commands.append(self._to_sim(PacketKind.MOVE_TO, session, sigma, now_ns, arrive_ns, target))
                 commands.append(self._delay_trace(timeline, sigma, now_ns, "transition"))
@@ -225,6 +227,11 @@ class BridgeCore:
         self.counters["frames_forwarded"] += 1
         return commands
 
+    def _delay(self, timeline: ResponseTimeline, audio_ns: int) -> int:
+        """The delay at audio-clock time `audio_ns`: it shrinks by `sync_catch_up` per unit of audio time."""
+        caught_up = int(self.config.sync_catch_up * max(0, audio_ns - timeline.delay_at_ns))
+        return max(0, timeline.delay_ns - caught_up)
+
     @staticmethod
     def _delay_trace(timeline: ResponseTimeline, sigma: int, now_ns: int, reason: str) -> Trace:
         delay_ms = round(timeline.delay_ns / 1e6, 1)
@@ -244,12 +251,12 @@ class BridgeCore:
         if packet.play_ns == NO_PLAY_TIME:
             play_ns = max(now_ns + int(self.config.jitter_buffer_s * 1e9), timeline.last_play_ns + self._source_ns)
         else:
-            play_ns = packet.play_ns + timeline.delay_ns
+            play_ns = packet.play_ns + self._delay(timeline, packet.play_ns)
         earliest = max(now_ns + int(self.config.min_lead_s * 1e9), timeline.last_play_ns + 1)
         if play_ns < earliest:
             self.counters["late_frames"] += 1
             if packet.play_ns != NO_PLAY_TIME:
-                timeline.delay_ns += earliest - play_ns
+                timeline.delay_ns, timeline.delay_at_ns = earliest - packet.play_ns, packet.play_ns
             play_ns = earliest
         timeline.last_play_ns = play_ns
         return play_ns

@@ -57,7 +57,9 @@ def nudged(robot: RobotDescription, delta: float) -> np.ndarray:
     return q
 
 
-def test_first_frame_is_reached_by_a_move_to_and_later_frames_keep_their_timing(robot: RobotDescription) -> None:
+def test_first_frame_is_reached_by_a_move_to_then_motion_catches_up_with_its_audio_clock(
+    robot: RobotDescription,
+) -> None:
     rig = Rig(robot)
     acks = [c.message for c in rig.open() if isinstance(c, ToCortex)]
     assert isinstance(acks[0], BridgeAck) and acks[0].ok
@@ -70,8 +72,18 @@ def test_first_frame_is_reached_by_a_move_to_and_later_frames_keep_their_timing(
     rig.now += SOURCE_NS
     [frame] = to_sim(rig.frame(nudged(robot, 0.06), play_ns=play0 + SOURCE_NS))
     assert frame.kind is PacketKind.FRAME
-    assert frame.play_ns == play0 + SOURCE_NS + (move.play_ns - play0)  # delayed by the transition
+    delay = move.play_ns - play0
+    catch_up = rig.core.config.sync_catch_up
+    assert frame.play_ns == play0 + SOURCE_NS + delay - int(catch_up * SOURCE_NS)  # behind, catching up
     assert np.allclose(frame.joints, nudged(robot, 0.06), atol=1e-6)
+    plays = [frame.play_ns]
+    for k in range(2, 120):  # 4 s of frames
+        rig.now += SOURCE_NS
+        [later] = to_sim(rig.frame(nudged(robot, 0.06), play_ns=play0 + k * SOURCE_NS))
+        plays.append(later.play_ns)
+    spacing = np.diff(plays)
+    assert spacing.min() >= (1 - catch_up) * SOURCE_NS - 1  # never faster than the catch-up rate
+    assert plays[-1] == play0 + 119 * SOURCE_NS  # back on the audio clock
 
 
 def test_only_the_open_response_reaches_the_controller(robot: RobotDescription) -> None:
@@ -141,7 +153,8 @@ def test_late_frames_are_moved_later_and_starvation_and_finish_are_reported(robo
     assert rig.core.counters["late_frames"] == 1
     rig.now += SOURCE_NS
     [next_frame] = to_sim(rig.frame(nudged(robot, 0.012), play_ns=rig.now - 500 * MS))
-    assert next_frame.play_ns == late.play_ns + SOURCE_NS  # the lateness stretched the response: spacing kept
+    catch_up = int(rig.core.config.sync_catch_up * SOURCE_NS)
+    assert next_frame.play_ns == late.play_ns + SOURCE_NS - catch_up  # delayed, then catching up with the clock
     rig.now = next_frame.play_ns + 2 * SOURCE_NS
     rig.core.on_tick(rig.now)
     assert rig.core.counters["starved"] == 1
