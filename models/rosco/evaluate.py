@@ -25,7 +25,6 @@ import numpy as np
 import torch
 
 from mira_common.config import get_config
-from mira_common.paths import repo_root
 from mira_common.robot import load_robot
 from models.data.gestures import ProceduralGestureGenerator
 from models.data.motion_file import MotionClip, load_clips
@@ -113,8 +112,8 @@ def long_rollout(model: RoscoModel, clips: list[MotionClip], minutes: float, see
 def command(args: argparse.Namespace) -> int:
     config = get_config()
     torch.set_num_threads(config.rosco.threads)
-    checkpoint = Path(args.checkpoint) if args.checkpoint else repo_root() / config.rosco.checkpoint
-    model = RoscoModel.load(checkpoint, config.rosco.sampler, args.steps or config.rosco.sample_steps)
+    model = RoscoModel.from_config(config.rosco, Path(args.checkpoint) if args.checkpoint else None, args.steps)
+    checkpoint = model.folder
     ablation = RoscoModel.load(Path(args.ablation), config.rosco.sampler, model.sample_steps) if args.ablation else None
     data = Path(args.data)
     started = time.perf_counter()

@@ -12,7 +12,8 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from mira_common.config import RhpcConfig
+from mira_common.config import RhpcConfig, RoscoServiceConfig
+from mira_common.paths import repo_root
 from mira_common.robot import RobotDescription, load_robot
 from models.rosco.checkpoint import load_checkpoint
 from models.rosco.diffusion import NoiseSchedule, sample_window
@@ -34,6 +35,14 @@ class RoscoModel:
     @classmethod
     def load(cls, folder: Path, sampler: str = "ddim", sample_steps: int = 10) -> RoscoModel:
         return cls(folder, sampler, sample_steps)
+
+    @classmethod
+    def from_config(
+        cls, config: RoscoServiceConfig, checkpoint: Path | None = None, sample_steps: int | None = None
+    ) -> RoscoModel:
+        """The configured checkpoint (relative paths are the repository's), sampler and step count."""
+        folder = repo_root() / (checkpoint or config.checkpoint)
+        return cls(folder, config.sampler, sample_steps or config.sample_steps)
 
     def describe(self) -> dict[str, object]:
         c = self.config

@@ -145,6 +145,7 @@ class Session:
         self._streams: dict[tuple[str, int], Stream] = {}  # ("llm" | "tts", σ) → running stream
         self._tts_queue: asyncio.Queue[Synthesize] = asyncio.Queue()
         self._asr_queue: asyncio.Queue[Transcribe] = asyncio.Queue()
+        self._asr_waiting: Counter[int] = Counter()  # queued requests per utterance
         self._cleared_tts: set[int] = set()
         self._tasks: list[asyncio.Task[None]] = []
         self.links = {
@@ -227,6 +228,7 @@ class Session:
         audio = resample(frame.samples(), frame.sample_rate, self.config.audio.sample_rate_hz)
         for output in self.listener.feed(audio, time.monotonic()):
             if isinstance(output, Transcribe):
+                self._asr_waiting[output.utterance_id] += 1
                 self._asr_queue.put_nowait(output)
             else:
                 self.handle(output)
@@ -357,7 +359,8 @@ class Session:
         latest: dict[int, tuple[float, str]] = {}  # utterance → (voiced_until_s, transcript) of its last decode
         while True:
             request = await self._asr_queue.get()
-            if not request.final and any(r.utterance_id == request.utterance_id for r in self._pending_asr()):
+            self._asr_waiting[request.utterance_id] -= 1
+            if not request.final and self._asr_waiting[request.utterance_id] > 0:
                 continue  # a newer view of this utterance is already waiting: skip the stale partial
             known = latest.get(request.utterance_id)
             if request.final and known is not None and known[0] == request.voiced_until_s:
@@ -376,14 +379,12 @@ class Session:
                 latest[request.utterance_id] = (request.voiced_until_s, text)
             if request.final:
                 latest.pop(request.utterance_id, None)
+                self._asr_waiting.pop(request.utterance_id, None)  # the final is an utterance's last request
                 estimate = self.affect.estimate(request.audio, text) if self.config.affect.enabled else None
                 affect = estimate.describe() if estimate is not None else None
                 self.handle(TranscriptFinal(request.utterance_id, text, affect))
             elif text:
                 self.handle(TranscriptPartial(request.utterance_id, text))
-
-    def _pending_asr(self) -> list[Transcribe]:
-        return list(self._asr_queue._queue)  # type: ignore[attr-defined]  # a peek; asyncio.Queue has no API for it
 
     async def _ticks(self) -> None:
         period = self.config.cortex.tick_ms / 1000

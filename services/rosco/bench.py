@@ -16,7 +16,6 @@ import numpy as np
 import torch
 
 from mira_common.config import MiraConfig
-from mira_common.paths import repo_root
 from models.rosco.inference import RoscoModel
 from models.rosco.rhpc import WindowRequest
 from services.bridge.bench import cpu_load
@@ -47,13 +46,12 @@ def time_steps(model: RoscoModel, streams: int, repeats: int, window: int) -> li
 def run_bench(config: MiraConfig, repeats: int, steps: tuple[int, ...]) -> dict[str, Any]:
     torch.set_num_threads(config.rosco.threads)
     rosco = config.rosco
-    checkpoint = rosco.checkpoint if rosco.checkpoint.is_absolute() else repo_root() / rosco.checkpoint
     t_motion_ms = 1e3 * config.rhpc.commit_frames / config.motion.source_rate_hz
     rows: dict[str, Any] = {}
     for busy in (False, True):
         with cpu_load(busy):
             for sample_steps in steps:
-                model = RoscoModel.load(Path(checkpoint), rosco.sampler, sample_steps)
+                model = RoscoModel.from_config(rosco, sample_steps=sample_steps)
                 for streams in STREAMS:
                     t = np.array(time_steps(model, streams, repeats, config.rhpc.window_frames))
                     p50, p90 = np.percentile(t, [50, 90])
@@ -63,7 +61,7 @@ def run_bench(config: MiraConfig, repeats: int, steps: tuple[int, ...]) -> dict[
                         "t_gen_p90_ms": round(float(p90), 1),
                         "rtf_p50": round(float(p50) / t_motion_ms, 3),
                     }
-    return {"checkpoint": str(checkpoint), "threads": rosco.threads, "t_motion_ms": t_motion_ms, "rows": rows}
+    return {"checkpoint": str(model.folder), "threads": rosco.threads, "t_motion_ms": t_motion_ms, "rows": rows}
 
 
 def format_report(report: dict[str, Any]) -> str:

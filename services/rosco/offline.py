@@ -17,7 +17,6 @@ import torch
 
 from mira_common.audio import read_wav, resample
 from mira_common.config import MiraConfig, get_config
-from mira_common.paths import repo_root
 from mira_common.robot import load_robot
 from models.data.motion_file import MotionClip
 from models.rosco.features import StreamingFeatureExtractor
@@ -51,8 +50,7 @@ def project(config: MiraConfig, q: np.ndarray) -> np.ndarray:
 def command(args: argparse.Namespace) -> int:
     config = get_config()
     torch.set_num_threads(config.rosco.threads)
-    checkpoint = Path(args.checkpoint) if args.checkpoint else repo_root() / config.rosco.checkpoint
-    model = RoscoModel.load(checkpoint, config.rosco.sampler, config.rosco.sample_steps)
+    model = RoscoModel.from_config(config.rosco, Path(args.checkpoint) if args.checkpoint else None)
     samples, rate = read_wav(Path(args.wav))
     audio = resample(samples, rate, config.audio.sample_rate_hz)
     started = time.perf_counter()
@@ -61,7 +59,7 @@ def command(args: argparse.Namespace) -> int:
     names = load_robot().joint_names
     name = Path(args.wav).stem
     out = Path(args.out)
-    meta = {"checkpoint": str(checkpoint), "seed": args.seed, "wav": str(args.wav)}
+    meta = {"checkpoint": str(model.folder), "seed": args.seed, "wav": str(args.wav)}
     fps = config.motion.source_rate_hz
     MotionClip(q, fps, names, f"rosco:{name}", audio=audio, meta=meta).save(out / "raw" / name)
     MotionClip(project(config, q), fps, names, f"rosco+bridge:{name}", audio=audio, meta=meta).save(

@@ -21,7 +21,6 @@ from fastapi import FastAPI, WebSocket, WebSocketDisconnect
 from prometheus_client import CollectorRegistry, Counter
 
 from mira_common.config import MiraConfig
-from mira_common.paths import repo_root
 from mira_common.protocol import ProtocolError, encode, parse
 from mira_common.protocol.audio_frame import decode_audio_frame
 from mira_common.protocol.rosco import TO_ROSCO
@@ -59,8 +58,7 @@ class RoscoService:
         torch.set_num_threads(self.config.rosco.threads)
         rosco = self.config.rosco
         try:
-            checkpoint = rosco.checkpoint if rosco.checkpoint.is_absolute() else repo_root() / rosco.checkpoint
-            self.model = await asyncio.to_thread(RoscoModel.load, checkpoint, rosco.sampler, rosco.sample_steps)
+            self.model = await asyncio.to_thread(RoscoModel.from_config, rosco)
         except Exception as exc:  # reported by /healthz; the service stays up to say why
             self.load_error = f"{type(exc).__name__}: {exc}"
             log.exception("ROSCO checkpoint failed to load")
