@@ -352,6 +352,9 @@ def build_parser() -> argparse.ArgumentParser:
     train_rosco.add_argument("--out", required=True, help="checkpoint folder")
     train_rosco.add_argument("--resume", action="store_true", help="continue from the checkpoint in --out")
     train_rosco.add_argument("--max-steps", type=int, help="override train.max_steps")
+    train_rosco.add_argument(
+        "--set", action="append", default=[], metavar="KEY=VALUE", help="override a config field, e.g. loss.rollout=0"
+    )
     train_rosco.add_argument("--time-budget-min", type=float, help="stop (and checkpoint) after this many minutes")
     train_rosco.add_argument("--quiet", action="store_true", help="no progress bar")
     train_rosco.set_defaults(func=cmd_train_rosco)

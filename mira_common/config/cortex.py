@@ -105,6 +105,20 @@ class ToolsConfig(Section):
     )
     music: tuple[Track, ...] = ()
     max_timer_s: float = Field(24 * 3600.0, gt=0)
+    routing: Literal["auto", "model", "keywords"] = Field(
+        "auto",
+        description="who calls tools: the dialogue model, or keyword routing before it (auto: keywords for the "
+        "embedded llama_cpp model, which cannot call tools)",
+    )
+    keywords: dict[str, tuple[str, ...]] = Field(
+        default_factory=lambda: {
+            "get_weather": ("weather", "forecast", "raining", "rain today", "temperature outside"),
+            "get_time": ("what time", "the time", "what day"),
+            "play_music": ("play music", "play some", "play a song", "play something"),
+            "set_timer": ("set a timer", "timer for"),
+        },
+        description="keyword routing: a turn containing one of a tool's phrases calls that tool",
+    )
 
     @field_validator("climate")
     @classmethod

@@ -4,6 +4,9 @@
   in normalized units, weighted per component.
 - `kinematic`: FK of the predicted q against the target's body positions (the L_kin consistency term,
   through the differentiable S1 kinematics), and a hinge on the self-collision clearance margin.
+- `velocity` (not in the paper; weight 0 there): frame-to-frame differences of the predicted q, in
+  normalized units, against the target's. Per-frame MSE alone leaves the frames' errors independent,
+  which reads as jitter (the first shipped checkpoint moved with ~18x the corpus's acceleration).
 - `rollout`: the two-step autoregressive rollout — the first prediction, detached, becomes the next
   window's prefix (its Δq recomputed from its own q), as RHPC does H frames later.
 - `contrastive`: the same window under cyclically shuffled audio (batch rolled by one) must reconstruct
@@ -76,6 +79,11 @@ def kinematic(
     return consistency, hinge.to(prediction)
 
 
+def velocity(prediction: Tensor, target: Tensor, representation: MotionRepresentation) -> Tensor:
+    part = representation.slices["q"]
+    return ((prediction[..., part].diff(dim=1) - target[..., part].diff(dim=1)) ** 2).mean()
+
+
 def with_recomputed_dq(window: Tensor, start: int, length: int, representation: MotionRepresentation) -> Tensor:
     """Frames [start, start + length) of `window` as a prefix, Δq recomputed from its own q (normalized)."""
     stats = representation.stats
@@ -117,8 +125,19 @@ def training_loss(
     prediction, noisy, t = denoise(condition.prefix, batch.target, condition.audio)
     rich_loss = rich(prediction, batch.target, representation, config)
     position, clearance = kinematic(prediction, batch.target, representation, config)
-    total = config.rich * rich_loss + config.kinematic_position * position + config.clearance * clearance
-    terms = {"rich": rich_loss.item(), "kin_position": position.item(), "clearance": clearance.item()}
+    smoothness = velocity(prediction, batch.target, representation)
+    total = (
+        config.rich * rich_loss
+        + config.kinematic_position * position
+        + config.clearance * clearance
+        + config.velocity * smoothness
+    )
+    terms = {
+        "rich": rich_loss.item(),
+        "kin_position": position.item(),
+        "clearance": clearance.item(),
+        "velocity": smoothness.item(),
+    }
     if full:
         shuffled = model(condition.prefix, noisy, t, condition.audio.roll(1, dims=0))
         shuffled_loss = rich(shuffled, batch.target, representation, config)

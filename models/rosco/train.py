@@ -12,6 +12,7 @@ import argparse
 import csv
 import math
 import time
+from collections.abc import Sequence
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
@@ -37,9 +38,19 @@ PRESETS = {"paper": RoscoConfig.paper, "mid": RoscoConfig.mid, "small": RoscoCon
 VAL_BATCHES = 4
 
 
-def read_config(path: Path) -> RoscoConfig:
-    """A YAML file: `preset: small|mid|paper` plus any RoscoConfig fields (nested `train`, `loss`, `diffusion`)."""
+def read_config(path: Path, overrides: Sequence[str] = ()) -> RoscoConfig:
+    """A YAML file: `preset: small|mid|paper` plus any RoscoConfig fields (nested `train`, `loss`, `diffusion`),
+    then `section.field=value` overrides (values parsed as YAML)."""
     data: dict[str, Any] = yaml.safe_load(path.read_text()) or {}
+    for override in overrides:
+        key, separator, value = override.partition("=")
+        if not separator:
+            raise ValueError(f"override {override!r} is not KEY=VALUE")
+        *sections, field_name = key.strip().split(".")
+        target = data
+        for section in sections:
+            target = target.setdefault(section, {})
+        target[field_name] = yaml.safe_load(value)
     preset = PRESETS[data.pop("preset", "paper")]()
     merged = preset.to_dict()
     for key, value in data.items():
@@ -101,8 +112,8 @@ def train(
     rng, generator = np.random.default_rng(tc.seed), torch.Generator().manual_seed(tc.seed)
     step, elapsed_before = 0, 0.0
     if resume and (out / "state.pt").exists():
-        model, motion_stats, audio_stats = load_checkpoint(out)
-        model.train()
+        trained, motion_stats, audio_stats = load_checkpoint(out)
+        model.load_state_dict(trained.state_dict())  # the run's config (losses may change on resume); same shapes
         optimizer = torch.optim.AdamW(model.parameters(), lr=tc.lr, weight_decay=tc.weight_decay)
         state = torch.load(out / "state.pt", map_location="cpu", weights_only=False)
         optimizer.load_state_dict(state["optimizer"])
@@ -164,6 +175,7 @@ def train(
                         "rich",
                         "kin_position",
                         "clearance",
+                        "velocity",
                         "contrastive",
                         "separation",
                         "rollout",
@@ -208,7 +220,7 @@ def validate(
 
 
 def command(args: argparse.Namespace) -> int:
-    config = read_config(Path(args.config))
+    config = read_config(Path(args.config), args.set)
     if args.max_steps is not None:
         config = replace(config, train=replace(config.train, max_steps=args.max_steps))
     budget = args.time_budget_min * 60 if args.time_budget_min else None

@@ -21,6 +21,7 @@ from services.cortex.backends.base import DialogueModel, SpeechRecognizer, Speec
 from services.cortex.backends.llm import build_dialogue_model
 from services.cortex.backends.tts import build_synthesizer
 from services.cortex.backends.vad import SileroVad
+from services.cortex.tool_router import ToolRouter, uses_keyword_routing
 from services.cortex.tools import ToolRegistry
 
 
@@ -36,6 +37,7 @@ class Components:
     model: DialogueModel
     arbiter: TurnArbiter
     tools: ToolRegistry
+    router: ToolRouter | None = None  # keyword tool routing (tools.routing)
     asr_pool: ThreadPoolExecutor = field(default_factory=lambda: _pool("asr"))
     llm_pool: ThreadPoolExecutor = field(default_factory=lambda: _pool("llm"))
     tts_pool: ThreadPoolExecutor = field(default_factory=lambda: _pool("tts"))
@@ -52,6 +54,8 @@ class Components:
             arbiter=build_arbiter(config),
             tools=ToolRegistry(config.tools, lambda: datetime.now(UTC)),
         )
+        if uses_keyword_routing(config):
+            components.router = ToolRouter(config.tools, set(components.tools.tools))
         if config.arbiter.backend == "llm":
             components.arbiter_pool.shutdown()
             components.arbiter_pool = components.llm_pool
@@ -69,6 +73,7 @@ class Components:
             "tts": self.synthesizer.name,
             "llm": self.model.name,
             "arbiter": self.arbiter.backend.name,
+            "tool_calls": "keyword routing" if self.router is not None else "by the model",
         }
 
     def shutdown(self) -> None:

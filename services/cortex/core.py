@@ -105,6 +105,7 @@ from services.cortex.events import (
 from services.cortex.gate import EarlyAbort, InterruptionGate
 from services.cortex.response import Response, Segment, Status
 from services.cortex.sentences import SentenceSplitter
+from services.cortex.tool_router import ToolRouter
 
 KEPT_RESPONSES = 16  # finished responses remembered, to close their motion and recognise their stragglers
 
@@ -133,10 +134,12 @@ class InteractionController:
         config: MiraConfig,
         tools: tuple[dict[str, Any], ...] = (),
         client_reports_playback: bool = False,
+        router: ToolRouter | None = None,
     ) -> None:
         self.session_id = session_id
         self.config = config
         self.tools = tools  # JSON schemas offered to the dialogue model
+        self.router = router  # keyword tool routing, for a model that cannot call tools
         self.client_reports_playback = client_reports_playback
         self.gate = InterruptionGate(config.interruption.threshold_ms / 1000)
         self.prompts = PromptBuilder(config.dialogue, config.cues.names())
@@ -336,8 +339,16 @@ class InteractionController:
         if self.response is not None and self.response.active:
             commands += self._abort(self.response, now, f"superseded by a new turn ({reason})")
         self.history.add(ChatMessage("user", utterance.transcript, affect=utterance.affect))
-        request = self._request()
-        return commands + self._start_response(now, request, utterance_id=utterance.id)
+        routed = self.router.route(utterance.transcript) if self.router is not None else None
+        commands += self._start_response(now, self._request(), utterance_id=utterance.id, generate=routed is None)
+        if routed is None:
+            return commands
+        assert self.response is not None
+        call = ToolCallRequest(f"routed-{self.response.id}", *routed)
+        self.counters["tool_calls_routed"] += 1
+        self.response.round_tool_calls.append(call)
+        announce = self._client(ToolCall, self.response.id, name=call.name, arguments=call.arguments)
+        return [*commands, announce, *self._run_round_tools(self.response)]
 
     # --- responses ------------------------------------------------------------------------------
 
@@ -350,7 +361,9 @@ class InteractionController:
         request: GenerationRequest,
         utterance_id: int | None = None,
         continuation_of: int | None = None,
+        generate: bool = True,
     ) -> list[Command]:
+        """σ + 1 begins; `generate=False` when a routed tool call runs before the model's first round."""
         commands = self._release_hold(now)
         self._last_sigma += 1
         cues = self.config.cues
@@ -372,7 +385,7 @@ class InteractionController:
             self._trace(
                 EventName.RESPONSE_START, now, response.id, utterance_id=utterance_id, continuation_of=continuation_of
             ),
-            Generate(response.id, request),
+            *([Generate(response.id, request)] if generate else []),
         ]
 
     def _release_hold(self, now: float) -> list[Command]:
@@ -528,12 +541,16 @@ class InteractionController:
         response = self._current(event.response_id, "llm_done")
         if response is None:
             return []
-        calls, response.round_tool_calls = response.round_tool_calls, []
-        if not calls:
+        if not response.round_tool_calls:
             return self._finish_text(response, now)
         if response.rounds >= self.config.dialogue.max_tool_rounds:
+            response.round_tool_calls = []
             self.counters["tool_rounds_exhausted"] += 1
             return self._finish_text(response, now)
+        return self._run_round_tools(response)
+
+    def _run_round_tools(self, response: Response) -> list[Command]:
+        calls, response.round_tool_calls = response.round_tool_calls, []
         # One assistant message with the round's words and calls, as chat-completions expects.
         round_text = " ".join(s.text for s in response.segments[response.recorded_segments :])
         response.recorded_segments = len(response.segments)

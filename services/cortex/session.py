@@ -136,7 +136,11 @@ class Session:
         self.tracer = tracer
         self.counters = counters
         self.controller = InteractionController(
-            session_id, config, components.tools.schemas(), client_reports_playback="playback_progress" in capabilities
+            session_id,
+            config,
+            components.tools.schemas(),
+            client_reports_playback="playback_progress" in capabilities,
+            router=components.router,
         )
         self.echo = EchoGuard(config.echo, config.audio.sample_rate_hz)
         self.listener = Listener(config, components.new_vad(), self.echo)

@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import torch
 import websockets.sync.client
 
 from mira_common.cli import main
@@ -148,3 +149,20 @@ def test_the_paper_configuration_builds_trains_a_few_steps_and_samples(tiny_chec
     model = RoscoModel.load(out, "ddim", 2)
     q = stream_wav(load_config(), model, speech(1.0), seed=0)
     assert q.shape[1] == load_robot().nq and np.isfinite(q).all()
+
+
+def test_training_resumes_with_overridden_losses(tiny_checkpoint: Path) -> None:
+    import json
+    import shutil
+
+    out = tiny_checkpoint.parent / "resumed"
+    shutil.copytree(tiny_checkpoint, out)
+    config = repo_root() / "configs" / "rosco" / "tiny.yaml"
+    overrides = ["--set", "loss.rollout=0", "--set", "loss.velocity=3.5"]
+    arguments = ["--config", str(config), "--data", str(tiny_checkpoint.parent / "data"), "--out", str(out)]
+    assert main(["train", "rosco", *arguments, "--resume", "--max-steps", "12", *overrides, "--quiet"]) == 0
+    saved = json.loads((out / "config.json").read_text())["loss"]
+    assert (saved["rollout"], saved["velocity"]) == (0, 3.5)
+    log = (out / "train_log.csv").read_text().splitlines()
+    assert "velocity" in log[0].split(",")
+    assert torch.load(out / "state.pt", weights_only=False)["step"] == 12

@@ -58,6 +58,7 @@ from services.cortex.events import (
     TtsSegmentDone,
     UserText,
 )
+from services.cortex.tool_router import ToolRouter
 from services.cortex.tools import ToolRegistry
 
 SESSION = "0123456789abcdef0123456789abcdef"
@@ -129,14 +130,16 @@ class Harness:
     straggle_s: float = 0.05
     playout_delay_s: float = 0.1
     report_interval_s: float = 0.1
+    keyword_tools: bool = False  # keyword tool routing, as for the embedded model
     now: float = 0.0
     log: list[tuple[float, Command]] = field(default_factory=list)
 
     def __post_init__(self) -> None:
         self.arbiter: TurnArbiter = build_arbiter(self.config)
         self.registry = ToolRegistry(self.config.tools, lambda: datetime(2026, 12, 14, 12, 0, tzinfo=UTC))
+        router = ToolRouter(self.config.tools, set(self.registry.tools)) if self.keyword_tools else None
         self.controller = InteractionController(
-            SESSION, self.config, self.registry.schemas(), client_reports_playback=self.reports_playback
+            SESSION, self.config, self.registry.schemas(), client_reports_playback=self.reports_playback, router=router
         )
         self._queue: list[tuple[float, int, Event, tuple[str, int] | None]] = []
         self._order = itertools.count()

@@ -336,3 +336,28 @@ def test_a_client_leaving_stops_the_response_and_its_motion() -> None:
     harness._execute(harness.controller.close(harness.now))
     assert harness.first(BridgeAbort, 1)[0] == harness.now
     assert end_status(harness, 1) == "aborted"
+
+
+def test_keyword_routing_runs_the_tool_before_the_model_speaks() -> None:
+    model = ScriptedModel([chunked("<motion:speak> It is usually cloudy in London in December.")])
+    harness = Harness(model=model, keyword_tools=True)
+    harness.type(0.0, "What's the weather like in London tomorrow?")
+    harness.run(8.0)
+    run_t, run = harness.first(RunTool, 1)
+    generate_t, _ = harness.first(Generate, 1)
+    assert (run.name, run.arguments) == ("get_weather", {"city": "London", "day": "tomorrow"})
+    assert run_t < generate_t  # one generation, after the result
+    assert len(harness.commands(Generate, 1)) == 1
+    roles = [m.role for m in harness.controller.history.messages]
+    assert roles[:4] == ["user", "assistant", "tool", "assistant"]
+    assert "London" in harness.model.requests[0].messages[-1].content
+    result = harness.commands(ToolCall, 1)[-1][1].result
+    assert result["city"] == "London" and "not a live forecast" in result["source"]
+    assert end_status(harness, 1) == "completed"
+
+
+def test_keyword_routing_leaves_other_turns_to_the_model() -> None:
+    harness = Harness(model=ScriptedModel([chunked("<motion:greet> Hello there!")]), keyword_tools=True)
+    harness.type(0.0, "Hello, who are you?")
+    harness.run(5.0)
+    assert not harness.commands(RunTool) and len(harness.commands(Generate, 1)) == 1

@@ -173,3 +173,18 @@ def test_encode_is_differentiable(representation: MotionRepresentation, stats: N
     q = torch.zeros(2, 5, 32, dtype=torch.float64, requires_grad=True)
     MotionRepresentation(representation.kinematics, stats=stats).encode(q).square().sum().backward()
     assert q.grad is not None and torch.isfinite(q.grad).all()
+
+
+def test_the_velocity_loss_sees_jitter_that_per_frame_error_hides() -> None:
+    from mira_common.robot import load_robot
+    from models.rosco.losses import velocity
+    from models.rosco.train import representation_for
+
+    nq = load_robot().nq
+    representation = representation_for(representation_for().fit_stats([np.zeros((4, nq)), np.ones((4, nq))]))
+    target = torch.zeros(1, 20, representation.dim)
+    alternating = torch.tensor([(-1.0) ** t for t in range(20)])[None, :, None] * 0.1
+    jitter, offset = target + alternating, target + 0.1  # the same per-frame error, 0.1
+    assert velocity(target, target, representation) == 0.0
+    assert velocity(offset, target, representation) == 0.0
+    assert velocity(jitter, target, representation) > 0.01
