@@ -16,3 +16,10 @@ cues:
   # Deterministic fallbacks when the cue is missing or malformed (paper section 3.3).
   fallback_nonempty: speak
   fallback_empty: idle
+  # Dialogue-act cue prior (services/cortex/cue_prior.py): the cues a reply to each act may open with.
+  prior: auto                  # on for the embedded llama_cpp model
+  prior_acts:
+    greeting: [greeting, wave]
+    thanks: [celebrate, nod, speak]
+    objection: [apologize, confused, speak]
+    question: [speak]

@@ -92,6 +92,19 @@ class CuesConfig(Section):
     )
     fallback_nonempty: str = "speak"
     fallback_empty: str = "idle"
+    prior: Literal["auto", "on", "off"] = Field(
+        "auto",
+        description="dialogue-act cue prior: a greeting may only be answered with greeting cues, a question "
+        "with speak, … (auto: on for the embedded llama_cpp model, too small to choose well on its own)",
+    )
+    prior_acts: dict[Literal["greeting", "thanks", "objection", "question"], tuple[str, ...]] = Field(
+        default_factory=lambda: {
+            "greeting": ("greeting", "wave"),
+            "objection": ("apologize", "confused", "speak"),
+            "question": ("speak",),
+        },
+        description="dialogue act → the cues allowed for its reply (acts in services/cortex/cue_prior.py)",
+    )
 
     @model_validator(mode="after")
     def _consistent(self) -> Self:
@@ -101,6 +114,9 @@ class CuesConfig(Section):
         for fallback in (self.fallback_nonempty, self.fallback_empty):
             if fallback not in names:
                 raise ValueError(f"fallback cue {fallback!r} is not in the vocabulary")
+        for act, cues in self.prior_acts.items():
+            if not cues or set(cues) - set(names):
+                raise ValueError(f"cues.prior_acts.{act}: {list(cues)} must be a non-empty subset of {names}")
         return self
 
     def names(self) -> tuple[str, ...]:

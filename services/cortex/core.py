@@ -82,6 +82,7 @@ from services.cortex.commands import (
     ToRosco,
     Trace,
 )
+from services.cortex.cue_prior import CuePrior, uses_cue_prior
 from services.cortex.cues import CueDecision, CueParser, ParseEvent
 from services.cortex.dialogue import ChatMessage, DialogueHistory, GenerationRequest, PromptBuilder, ToolCallRequest
 from services.cortex.events import (
@@ -140,6 +141,7 @@ class InteractionController:
         self.config = config
         self.tools = tools  # JSON schemas offered to the dialogue model
         self.router = router  # keyword tool routing, for a model that cannot call tools
+        self.cue_prior = CuePrior(config.cues) if uses_cue_prior(config) else None
         self.client_reports_playback = client_reports_playback
         self.gate = InterruptionGate(config.interruption.threshold_ms / 1000)
         self.prompts = PromptBuilder(config.dialogue, config.cues.names())
@@ -340,7 +342,9 @@ class InteractionController:
             commands += self._abort(self.response, now, f"superseded by a new turn ({reason})")
         self.history.add(ChatMessage("user", utterance.transcript, affect=utterance.affect))
         routed = self.router.route(utterance.transcript) if self.router is not None else None
-        commands += self._start_response(now, self._request(), utterance_id=utterance.id, generate=routed is None)
+        cues = self.cue_prior.allowed(utterance.transcript) if self.cue_prior is not None else ()
+        request = self._request(cues=cues)
+        commands += self._start_response(now, request, utterance_id=utterance.id, generate=routed is None)
         if routed is None:
             return commands
         assert self.response is not None
@@ -352,8 +356,10 @@ class InteractionController:
 
     # --- responses ------------------------------------------------------------------------------
 
-    def _request(self, note: str | None = None, continuation: bool = False) -> GenerationRequest:
-        return self.prompts.build(self.history, self.tools, note=note, continuation=continuation)
+    def _request(
+        self, note: str | None = None, continuation: bool = False, cues: tuple[str, ...] = ()
+    ) -> GenerationRequest:
+        return self.prompts.build(self.history, self.tools, note=note, continuation=continuation, cues=cues)
 
     def _start_response(
         self,
@@ -574,7 +580,8 @@ class InteractionController:
         if response.pending_tools:
             return commands
         response.rounds += 1
-        return [*commands, Generate(response.id, self._request(continuation=response.request.continuation))]
+        request = self._request(continuation=response.request.continuation, cues=response.request.cues)
+        return [*commands, Generate(response.id, request)]
 
     def _on_llm_failed(self, event: LlmFailed, now: float) -> list[Command]:
         response = self._current(event.response_id, "llm_failed")

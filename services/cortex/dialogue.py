@@ -64,6 +64,7 @@ class GenerationRequest:
     messages: tuple[ChatMessage, ...]
     tools: tuple[dict[str, Any], ...] = ()
     continuation: bool = False
+    cues: tuple[str, ...] = ()  # the cues the reply may open with (the cue prior); () = the whole vocabulary
 
 
 @dataclass
@@ -102,11 +103,13 @@ class PromptBuilder:
         tools: tuple[dict[str, Any], ...],
         note: str | None = None,
         continuation: bool = False,
+        cues: tuple[str, ...] = (),
     ) -> GenerationRequest:
         """The system prompt never changes between turns (vocal affect rides on each user turn instead), so a
         local model's prompt cache keeps it — and every earlier turn — from one turn to the next."""
         tail = (ChatMessage("system", note),) if note else ()
-        return GenerationRequest((ChatMessage("system", self.system), *history.messages, *tail), tools, continuation)
+        messages = (ChatMessage("system", self.system), *history.messages, *tail)
+        return GenerationRequest(messages, tools, continuation, cues)
 
     def continuation_note(self, spoken: str, unspoken: str) -> str:
         return self.config.continuation_instruction.replace("{spoken}", spoken).replace("{unspoken}", unspoken)

@@ -13,7 +13,7 @@ import threading
 from collections.abc import Iterator, Sequence
 from contextlib import closing
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import httpx
 
@@ -21,6 +21,9 @@ import httpx
 from mira_common.config import LlmConfig, MiraConfig
 from services.cortex.backends.base import DialogueModel, LlmPiece, TextPiece, ToolCallPiece
 from services.cortex.dialogue import GenerationRequest
+
+if TYPE_CHECKING:
+    import llama_cpp
 
 
 class DialogueModelError(RuntimeError):
@@ -221,7 +224,8 @@ class LlamaCppModel:
             n_threads_batch=config.n_threads,
             verbose=False,
         )
-        self._cue_grammar = llama_cpp.LlamaGrammar.from_string(cue_grammar(cues)) if config.grammar else None
+        self.cues = tuple(cues)
+        self._grammars: dict[tuple[str, ...], llama_cpp.LlamaGrammar] = {}  # by allowed cue set
         self._lock = threading.Lock()
 
     def stream(self, request: GenerationRequest) -> Iterator[LlmPiece]:
@@ -234,7 +238,7 @@ class LlamaCppModel:
                 temperature=self.config.temperature,
                 max_tokens=self.config.max_tokens,
                 repeat_penalty=REPEAT_PENALTY,
-                grammar=self._cue_grammar,
+                grammar=self._grammar(request.cues or self.cues),
             )
             with closing(chunks):
                 for chunk in chunks:
@@ -245,6 +249,15 @@ class LlamaCppModel:
             raise DialogueModelError(f"llama.cpp: {exc}") from exc
         finally:
             self._lock.release()
+
+    def _grammar(self, cues: tuple[str, ...]) -> llama_cpp.LlamaGrammar | None:
+        if not self.config.grammar:
+            return None
+        if cues not in self._grammars:
+            from llama_cpp import LlamaGrammar
+
+            self._grammars[cues] = LlamaGrammar.from_string(cue_grammar(cues))
+        return self._grammars[cues]
 
     def complete(self, request: GenerationRequest, max_tokens: int, grammar: str | None = None) -> str:
         """A greedy completion, optionally constrained by a GBNF `grammar` (the arbiter's labels)."""
