@@ -40,6 +40,8 @@ class EventName(StrEnum):
     RESPONSE_END = "response_end"
     RESPONSE_RESUMED = "response_resumed"
     MOTION_DELAY = "motion_delay"  # the bridge plays σ's frames this much after their audio-clock times
+    MOTION_SYNC = "motion_sync"  # a frame's audio-clock time and its play time at the controller (1 per s)
+    AUDIO_CLOCK = "audio_clock"  # CORTEX (re)anchors σ's audio clock: host time of σ's sample 0
     CUE_PARSED = "cue_parsed"
     STALE_REJECTED = "stale_rejected"
     DEADLINE_MISSED = "deadline_missed"

@@ -46,6 +46,7 @@ from services.bridge.safety import Outcome, SafetyProjector
 from services.bridge.session_gate import SessionGate
 
 MIN_JERK_PEAK = 1.875  # peak / mean speed of a minimum-jerk move
+SYNC_TRACE_EVERY = 30  # forwarded frames between motion_sync traces (1 s at 30 Hz)
 
 
 @dataclass(frozen=True)
@@ -80,6 +81,7 @@ class ResponseTimeline:
     delay_ns: int = 0  # how far behind its audio clock the response plays, as of audio-clock time `delay_at_ns`
     delay_at_ns: int = 0
     motion_started: bool = False
+    frames: int = 0  # frames forwarded to the controller
     last_play_ns: int = 0
     starved: bool = False
     ended: bool = False
@@ -221,6 +223,10 @@ class BridgeCore:
                 commands.append(self._delay_trace(timeline, sigma, now_ns, "late frame"))
             timeline.starved = False
             commands.append(self._to_sim(PacketKind.FRAME, session, sigma, now_ns, play_ns, result.q))
+            if packet.play_ns != NO_PLAY_TIME and timeline.frames % SYNC_TRACE_EVERY == 0:
+                sync = {"audio_ns": packet.play_ns, "play_ns": play_ns}
+                commands.append(Trace(EventName.MOTION_SYNC, now_ns, timeline.session_hex, sigma, sync))
+            timeline.frames += 1
         if not timeline.motion_started:
             timeline.motion_started = True
             commands.append(ToCortex(self._event("motion_started", timeline, sigma, now_ns), broadcast=True))

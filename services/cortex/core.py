@@ -108,6 +108,7 @@ from services.cortex.response import Response, Segment, Status
 from services.cortex.sentences import SentenceSplitter
 from services.cortex.tool_router import ToolRouter
 
+STOP_RULE = "stop_command"  # the arbiter's rule for an explicit "stop": abort, no reply
 KEPT_RESPONSES = 16  # finished responses remembered, to close their motion and recognise their stragglers
 
 
@@ -323,6 +324,8 @@ class InteractionController:
             return commands
         if result.decision is Decision.IGNORE:
             return commands + self._ignored(utterance, now)
+        if result.rule == STOP_RULE:
+            return commands + self._stopped(utterance, now)
         return commands + self._admit(utterance, result.reason, now)
 
     def _ignored(self, utterance: Utterance, now: float) -> list[Command]:
@@ -335,6 +338,13 @@ class InteractionController:
         if response.status is Status.ABORTED:
             return self._continue(response, now)
         return []
+
+    def _stopped(self, utterance: Utterance, now: float) -> list[Command]:
+        """"Stop": speech and motion stop and the robot stays quiet; the words stay in the history."""
+        active = self.response is not None and self.response.active
+        commands = self._abort(self.response, now, "stop command") if self.response is not None and active else []
+        self.history.add(ChatMessage("user", utterance.transcript, affect=utterance.affect))
+        return commands
 
     def _admit(self, utterance: Utterance, reason: str, now: float) -> list[Command]:
         commands: list[Command] = []
@@ -654,7 +664,11 @@ class InteractionController:
     def _clock(self, response: Response) -> list[Command]:
         if response.route is not CueRoute.ROSCO or response.audio_start is None:
             return []
-        return [ToRosco(self._scoped(CoSpeechClock, response.id, audio_start_ns=round(response.audio_start * 1e9)))]
+        start_ns = round(response.audio_start * 1e9)
+        return [
+            ToRosco(self._scoped(CoSpeechClock, response.id, audio_start_ns=start_ns)),
+            self._trace(EventName.AUDIO_CLOCK, response.audio_start, response.id, audio_start_ns=start_ns),
+        ]
 
     def _on_playback(self, event: PlaybackProgress | PlaybackDone, now: float) -> list[Command]:
         response = self._current(event.response_id, event.type)

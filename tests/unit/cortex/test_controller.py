@@ -361,3 +361,14 @@ def test_keyword_routing_leaves_other_turns_to_the_model() -> None:
     harness.type(0.0, "Hello, who are you?")
     harness.run(5.0)
     assert not harness.commands(RunTool) and len(harness.commands(Generate, 1)) == 1
+
+
+def test_a_stop_command_stops_speech_and_motion_and_starts_no_reply() -> None:
+    harness = presenting()
+    harness.say(3.0, 0.3, "Stop.")
+    harness.run(8.0)
+    assert decision(harness, 2).rule == "stop_command"
+    assert end_status(harness, 1) == "aborted"
+    assert harness.commands(TtsStop, 1) and harness.commands(BridgeAbort, 1)
+    assert not harness.commands(ResponseStart, 2)
+    assert harness.controller.history.messages[-1].content == "Stop."
