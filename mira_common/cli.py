@@ -206,6 +206,16 @@ def cmd_bench_rosco(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_bench_e2e(args: argparse.Namespace) -> int:
+    import asyncio
+
+    from mira_common.config import get_config
+    from mira_common.e2e import print_bench, run_bench
+
+    print_bench(asyncio.run(run_bench(get_config(), args.sessions, args.fake_llm_ms)), args.json)
+    return 0
+
+
 def cmd_talk(args: argparse.Namespace) -> int:
     from mira_common.talk import command
 
@@ -383,6 +393,14 @@ def build_parser() -> argparse.ArgumentParser:
     bench_cortex.add_argument("--timeout", type=float, default=60.0, help="seconds to wait for each reply")
     bench_cortex.add_argument("--json", action="store_true", help="print one JSON object as the last line")
     bench_cortex.set_defaults(func=cmd_bench_cortex)
+
+    bench_e2e = bench.add_parser("e2e", help="the paper's runtime table from scripted sessions on the whole stack")
+    bench_e2e.add_argument("--sessions", type=int, default=1, help="scripted sessions, one after another")
+    bench_e2e.add_argument(
+        "--fake-llm-ms", type=float, help="a loopback OpenAI-compatible LLM with this fixed time to first token"
+    )
+    bench_e2e.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
+    bench_e2e.set_defaults(func=cmd_bench_e2e)
 
     bench_rosco = bench.add_parser("rosco", help="T_gen and RTF per RHPC step for 1-8 concurrent streams")
     bench_rosco.add_argument("--repeats", type=int, default=10)

@@ -184,7 +184,10 @@ class LexicalClassifier:
         return Decision.REPLY, "a statement in an open conversation"
 
     def _addresses_someone_else(self, text: str, tokens: list[str]) -> str | None:
-        lead = re.match(r"^\s*([A-Z][a-z]+),", text)
+        # "John, …" or, after an interjection, "Hey John, …" / "Oh Anna, …".
+        lead = re.match(r"^\s*(?:(?:hey|hi|hello|oh|okay|ok|so)\s+)?([A-Z][a-z]+),", text, re.IGNORECASE)
+        if lead and not lead.group(1)[0].isupper():
+            lead = None
         if lead and lead.group(1).lower() not in {self._robot, *DISCOURSE_MARKERS}:
             return f"addressed to {lead.group(1)}"
         if tokens and tokens[-1] in ENDEARMENTS and re.search(r",\s*\w+[?.!]*\s*$", text):

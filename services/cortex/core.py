@@ -340,7 +340,7 @@ class InteractionController:
         return []
 
     def _stopped(self, utterance: Utterance, now: float) -> list[Command]:
-        """"Stop": speech and motion stop and the robot stays quiet; the words stay in the history."""
+        """ "Stop": speech and motion stop and the robot stays quiet; the words stay in the history."""
         active = self.response is not None and self.response.active
         commands = self._abort(self.response, now, "stop command") if self.response is not None and active else []
         self.history.add(ChatMessage("user", utterance.transcript, affect=utterance.affect))

@@ -26,6 +26,7 @@ class ScriptedReply:
     tool_calls: list[tuple[str, dict[str, Any]]] = field(default_factory=list)  # (name, arguments)
     status: int = 200
     chunk_delay_s: float = 0.0
+    first_delay_s: float = 0.0  # before the first content chunk: a fixed time to first token
     broken: bool = False  # end the stream with a malformed event
 
 
@@ -103,6 +104,7 @@ class FakeOpenAI:
             return f"data: {json.dumps(chunk)}\n\n"
 
         yield event({"role": "assistant", "content": ""})
+        await asyncio.sleep(reply.first_delay_s)
         for text in reply.chunks:
             await asyncio.sleep(reply.chunk_delay_s)
             yield event({"content": text})

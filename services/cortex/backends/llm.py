@@ -169,12 +169,15 @@ def bundled_gguf() -> Path:
 def cue_grammar(cues: Sequence[str]) -> str:
     """GBNF: a reply is `<motion:CUE> ` with CUE from the vocabulary, then one line of speech without markup.
 
+    No `[` either: the history's annotations ("[voice: …]", "[…interrupted]") are for the model to read,
+    and a small model copies them into its reply.
+
     The line ends the reply (end of stream or a newline), so the small model stops instead of rambling on.
     """
     if not cues:
         raise ValueError("the cue grammar needs at least one cue")
     alternatives = " | ".join(json.dumps(cue) for cue in cues)
-    return f'root ::= "<motion:" cue "> " text\ncue ::= {alternatives}\ntext ::= [^<\\n\\t ] [^<\\n]* "\\n"?\n'
+    return f'root ::= "<motion:" cue "> " text\ncue ::= {alternatives}\ntext ::= [^<[\\n\\t ] [^<[\\n]* "\\n"?\n'
 
 
 def plain_messages(request: GenerationRequest) -> list[dict[str, str]]:

@@ -70,6 +70,9 @@ def test_a_backchannel_when_idle_is_not_a_rule_decision() -> None:
         ("I had a long day at work.", False, Decision.REPLY),
         ("Hello, who are you?", False, Decision.REPLY),  # an interjection before the comma is no vocative
         ("Thanks, that was nice.", False, Decision.REPLY),
+        ("Hey Tom, did you remember to feed the cat?", True, Decision.IGNORE),  # a vocative after "hey"
+        ("Oh Anna, can you open the door?", True, Decision.IGNORE),
+        ("Hey, can you say that again?", True, Decision.INTERRUPT_AND_REPLY),
     ],
 )
 def test_the_embedded_classifier_on_cases_not_in_the_dev_set(

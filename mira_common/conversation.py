@@ -1,0 +1,266 @@
+"""A scripted spoken conversation with the running stack, and what each turn should make the robot do.
+
+The user's lines are synthesized speech (a voice unlike the robot's), streamed in real time by a real
+WebSocket client that plays the replies in real time and reports its playhead. A turn is spoken either
+when the robot is idle or mid-answer (after `MID_ANSWER_S` of the current reply has played). A second
+connection records the simulator's state stream. `mira demo` and `mira bench e2e` both run this; the
+turn records come from what the client saw and from the services' trace files.
+"""
+
+from __future__ import annotations
+
+import json
+import threading
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+import websockets.sync.client
+
+from mira_common.client import CortexClient
+from mira_common.tracing import EventName, TraceEvent, read_events
+from services.cortex.bench import user_speech
+
+MID_ANSWER_S = 1.5  # of the current reply played before a mid-answer turn begins
+IDLE_PAUSE_S = 0.8  # after the robot has finished, before the next idle turn
+
+
+@dataclass(frozen=True)
+class Turn:
+    name: str
+    says: str
+    timing: Literal["idle", "mid_answer"]
+    decision: str | None  # the arbiter's expected verdict
+    early_abort: bool = False  # the gate aborts the reply in progress before any transcript
+    route: Literal["behavior", "rosco"] | None = None  # how the new reply moves
+    tool: str | None = None
+    continuation: bool = False  # the interrupted reply goes on
+    stops: bool = False  # the reply in progress is aborted and nothing new starts
+
+
+DEMO_SCRIPT: tuple[Turn, ...] = (
+    Turn("greeting", "Hi! Nice to meet you.", "idle", "REPLY", route="behavior"),
+    Turn("open question", "Can you tell me something about the moon?", "idle", "REPLY", route="rosco"),
+    Turn(
+        "objection", "No, wait, that is not what I asked about.", "mid_answer", "INTERRUPT_AND_REPLY", early_abort=True
+    ),
+    Turn("second question", "What do you know about the planets of our solar system?", "idle", "REPLY", route="rosco"),
+    Turn("bystander", "Hey Tom, did you remember to feed the cat?", "mid_answer", "IGNORE", True, continuation=True),
+    Turn("filler", "Um.", "mid_answer", "IGNORE"),
+    Turn("tool request", "What is the weather like in Berlin?", "idle", "REPLY", route="rosco", tool="get_weather"),
+    Turn("long answer", "Can you tell me a story about a dragon?", "idle", "REPLY", route="rosco"),
+    Turn("stop command", "Stop.", "mid_answer", "INTERRUPT_AND_REPLY", stops=True),
+)
+
+
+@dataclass
+class Check:
+    what: str
+    ok: bool
+
+
+@dataclass
+class TurnRecord:
+    turn: Turn
+    started_s: float  # monotonic, when the user began speaking
+    heard: str = ""
+    decision: str = ""
+    rule: str | None = None
+    interrupted: int | None = None  # σ that was playing when the turn began
+    responses: list[dict[str, Any]] = field(default_factory=list)
+    checks: list[Check] = field(default_factory=list)
+
+    @property
+    def ok(self) -> bool:
+        return all(check.ok for check in self.checks)
+
+
+class StateRecorder:
+    """The simulator's state stream (`/v1/state`): (time, q) samples, for plots and motion checks."""
+
+    def __init__(self, url: str) -> None:
+        self.ws = websockets.sync.client.connect(url, max_size=2**22)
+        self.joint_names: tuple[str, ...] = ()
+        self.samples: list[tuple[float, list[float]]] = []
+        self._closed = threading.Event()
+        self._thread = threading.Thread(target=self._read, daemon=True)
+        self._thread.start()
+
+    def _read(self) -> None:
+        while not self._closed.is_set():
+            try:
+                message = json.loads(self.ws.recv(timeout=0.2))
+            except TimeoutError:
+                continue
+            except websockets.exceptions.ConnectionClosed:
+                return
+            if message["type"] == "sim_hello":
+                self.joint_names = tuple(message["joint_names"])
+            elif message["type"] == "sim_state":
+                self.samples.append((message["t_ns"] / 1e9, message["q"]))
+
+    def arrays(self) -> tuple[np.ndarray, np.ndarray]:
+        if not self.samples:
+            return np.zeros(0), np.zeros((0, len(self.joint_names)))
+        t, q = zip(*self.samples, strict=True)
+        return np.asarray(t), np.asarray(q)
+
+    def peak_speed(self, start_s: float, end_s: float) -> float:
+        """Largest joint speed (rad/s) the controller measured between two times."""
+        t, q = self.arrays()
+        inside = (t >= start_s) & (t <= end_s)
+        if inside.sum() < 2:
+            return 0.0
+        return float(np.max(np.abs(np.diff(q[inside], axis=0)) / np.diff(t[inside])[:, None]))
+
+    def close(self) -> None:
+        self._closed.set()
+        self.ws.close()
+
+
+class Conversation:
+    def __init__(self, cortex_url: str, sim_url: str, rate_hz: int, turn_timeout_s: float = 40.0) -> None:
+        self.client = CortexClient(cortex_url)
+        self.state = StateRecorder(sim_url)
+        self.rate_hz = rate_hz
+        self.turn_timeout_s = turn_timeout_s
+        self.session_id = ""
+
+    def run(self, script: tuple[Turn, ...]) -> list[TurnRecord]:
+        self.session_id = self.client.hello()["session_id"]
+        records = []
+        try:
+            for turn in script:
+                speech = user_speech(turn.says, self.rate_hz)
+                playing = self._wait_for(turn.timing)
+                decisions, sigma = len(self.client.of_type("decision")), self._latest_sigma()
+                records.append(TurnRecord(turn, time.monotonic(), interrupted=playing))
+                self.client.stream(speech)
+                self._settle(turn, decisions, sigma)
+            self._wait_idle()
+        finally:
+            self.client.close()
+            self.state.close()
+        return records
+
+    # --- pacing ----------------------------------------------------------------------------------
+
+    def _latest_sigma(self) -> int | None:
+        starts = self.client.of_type("response_start")
+        return starts[-1]["response_id"] if starts else None
+
+    def _active(self, sigma: int | None) -> bool:
+        if sigma is None:
+            return False
+        ended = self.client.of_type("response_end", response_id=sigma)
+        playback = self.client.playback.get(sigma)
+        return not ended or (playback is not None and not playback.done)
+
+    def _wait_for(self, timing: str) -> int | None:
+        """Idle: until the robot has finished. Mid-answer: until the current reply has played a while."""
+        deadline = time.monotonic() + self.turn_timeout_s
+        if timing == "idle":
+            self._wait_idle()
+            return None
+        while time.monotonic() < deadline:
+            sigma = self._latest_sigma()
+            playback = self.client.playback.get(sigma) if sigma is not None else None
+            if playback is not None and playback.played_s >= MID_ANSWER_S and not playback.done:
+                return sigma
+            if sigma is not None and not self._active(sigma):
+                return None  # the reply ended before the turn could interrupt it
+            time.sleep(0.02)
+        return None
+
+    def _wait_idle(self) -> None:
+        deadline = time.monotonic() + self.turn_timeout_s
+        while time.monotonic() < deadline and self._active(self._latest_sigma()):
+            time.sleep(0.05)
+        time.sleep(IDLE_PAUSE_S)
+
+    def _settle(self, turn: Turn, decisions: int, sigma: int | None) -> None:
+        """Until the turn's decision is in (a filler may get none) and the reply it asks for has begun."""
+        deadline = time.monotonic() + (4.0 if turn.decision == "IGNORE" and not turn.early_abort else 20.0)
+        while time.monotonic() < deadline and len(self.client.of_type("decision")) <= decisions:
+            time.sleep(0.05)
+        if turn.route is not None or turn.continuation:
+            deadline = time.monotonic() + 10.0
+            while time.monotonic() < deadline and self._latest_sigma() == sigma:
+                time.sleep(0.05)
+
+    # --- what happened -----------------------------------------------------------------------------
+
+    def records(self, records: list[TurnRecord], traces: Path) -> list[TraceEvent]:
+        """Fill in each turn from the client's events and the trace files; returns the traces."""
+        events = read_events(traces / self.session_id) if (traces / self.session_id).exists() else []
+        timed = sorted(self.client.events, key=lambda item: item[0])
+        bounds = [r.started_s for r in records] + [float("inf")]
+        for record, end_s in zip(records, bounds[1:], strict=True):
+            window = [e for t, e in timed if record.started_s <= t < end_s]
+            finals = [e["text"] for e in window if e["type"] == "transcript" and e["final"]]
+            decisions = [e for e in window if e["type"] == "decision"]
+            record.heard = finals[0] if finals else ""
+            if decisions:
+                record.decision, record.rule = decisions[0]["decision"], decisions[0]["rule"]
+            for start in (e for e in window if e["type"] == "response_start"):
+                record.responses.append(self._response(start["response_id"], start["continuation"], events))
+            record.checks = self._checks(record, window, events, end_s)
+        return events
+
+    def _response(self, sigma: int, continuation: bool, events: list[TraceEvent]) -> dict[str, Any]:
+        of = self.client.of_type
+        cue = next(iter(of("cue", response_id=sigma)), {})
+        end = next(iter(of("response_end", response_id=sigma)), {})
+        started = self.client.when("response_start", response_id=sigma)
+        ended = self.client.when("response_end", response_id=sigma) if end else started
+        playback = self.client.playback.get(sigma)
+        return {
+            "sigma": sigma,
+            "continuation": continuation,
+            "cue": cue.get("cue"),
+            "route": cue.get("route"),
+            "said": "".join(e["text"] for e in of("text_delta", response_id=sigma)).strip(),
+            "tools": [{"name": e["name"], "result": e["result"]} for e in of("tool_call", response_id=sigma)],
+            "status": end.get("status", "?"),
+            "audio_s": round(playback.played_s, 2) if playback else 0.0,
+            "motion_steps": sum(1 for e in events if e.name == EventName.MOTION_READY and e.response_id == sigma),
+            "peak_speed": round(self.state.peak_speed(started, ended + 1.0), 3),
+        }
+
+    def _checks(
+        self, record: TurnRecord, window: list[dict[str, Any]], events: list[TraceEvent], end_s: float
+    ) -> list[Check]:
+        turn, checks = record.turn, []
+        new = [r for r in record.responses if not r["continuation"]]
+        in_window = [e for e in events if record.started_s * 1e9 <= e.t_ns < end_s * 1e9]
+        early = any(e.name == EventName.EARLY_BARGE_IN_ABORT for e in in_window)
+        if turn.timing == "mid_answer":
+            checks.append(Check("spoken while the robot was answering", record.interrupted is not None))
+        checks.append(Check(f"heard: {record.heard!r}", bool(record.heard) or turn.decision == "IGNORE"))
+        if turn.decision is not None:
+            ok = record.decision == turn.decision or (turn.decision == "IGNORE" and not record.decision)
+            checks.append(Check(f"decision {turn.decision} (got {record.decision or 'none'})", ok))
+        checks.append(Check("early abort" if turn.early_abort else "no early abort", early == turn.early_abort))
+        if turn.route is not None:
+            routes = [r["route"] for r in new]
+            checks.append(Check(f"a reply moving by {turn.route} (got {routes})", turn.route in routes))
+            moved = any(r["peak_speed"] > 0.05 for r in new)
+            checks.append(Check("the simulated robot moved", moved))
+            if turn.route == "rosco":
+                checks.append(Check("ROSCO committed motion", any(r["motion_steps"] > 0 for r in new)))
+        if turn.tool is not None:
+            called = [t["name"] for r in new for t in r["tools"] if t["result"] is not None]
+            checks.append(Check(f"tool {turn.tool} ran (got {called})", turn.tool in called))
+        if turn.continuation:
+            checks.append(Check("the interrupted reply continued", any(r["continuation"] for r in record.responses)))
+        if turn.timing == "mid_answer":
+            stopped = any(e["type"] == "tts_stop" and e.get("response_id") == record.interrupted for e in window)
+            expected = turn.stops or turn.early_abort
+            checks.append(
+                Check("the reply in progress stopped" if expected else "the answer went on", stopped == expected)
+            )
+        if turn.stops:
+            checks.append(Check("no new reply", not new))
+        return checks

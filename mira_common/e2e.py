@@ -1,0 +1,197 @@
+"""The paper's runtime table (Table 3) from a scripted conversation, plus what the paper leaves out.
+
+Rows from the services' traces (`mira_common.tracing.RUNTIME_WINDOWS`), and three more:
+
+- speech_started → motion halted: the bridge's `motion_halted` (the controller measured the arm at
+  rest after σ's abort), per early abort.
+- speech_started → reply audio stopped at the client: when the client received `tts_stop`.
+- audio–motion sync offset: when the controller plays a frame minus when the client plays the audio of
+  that frame. The bridge traces a frame's audio-clock time and its play time once a second
+  (`motion_sync`); CORTEX traces each anchor of σ's audio clock (`audio_clock`); the client knows
+  when it really began playing σ. Positive: motion late.
+
+`mira bench e2e --sessions N` runs N scripted sessions one after another on the whole stack (one
+simulated robot; concurrent ROSCO streams are `mira bench rosco`'s), with the configured LLM, or with
+`--fake-llm-ms`: a local OpenAI-compatible server that streams a fixed reply after a fixed delay, so
+that the system's own overhead shows without the model's.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import json
+import os
+import time
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from mira_common.client import CortexClient
+from mira_common.config import MiraConfig
+from mira_common.conversation import DEMO_SCRIPT, Conversation, Turn, TurnRecord
+from mira_common.launcher import SERVICE_ORDER, running_stack
+from mira_common.tracing import (
+    EventName,
+    TraceEvent,
+    Window,
+    WindowSummary,
+    format_table,
+    summarize,
+    window_durations_ms,
+)
+
+T_MOTION_MS = 500.0
+PAPER_P50 = {
+    "Streaming ASR endpointing": "10.0 ms",
+    "LLM first-token latency": "1.62 s",
+    "Streaming audio ingress": "493 ms",
+    "ROSCO chunk inference (T_gen)": "195 ms",
+    "Emission RTF": "0.390",
+    "First synthesized speech": "2.20 s",
+    "Co-speech motion sync": "2.36 s",
+    "Interruption preemption": "466 ms",
+}
+HALTED = Window("Motion halted", EventName.SPEECH_STARTED, EventName.MOTION_HALTED, "turn", "Preemption")
+
+
+def audio_stopped_ms(events: Sequence[TraceEvent], client: CortexClient) -> list[float]:
+    """speech_started → the client holds `tts_stop` of the σ that speech aborted."""
+    started = [e for e in events if e.name == EventName.SPEECH_STARTED]
+    durations = []
+    for abort in (e for e in events if e.name == EventName.EARLY_BARGE_IN_ABORT):
+        speech = max((e for e in started if e.t_ns <= abort.t_ns), key=lambda e: e.t_ns, default=None)
+        stops = [t for t, e in client.events if e["type"] == "tts_stop" and e["response_id"] == abort.response_id]
+        if speech is not None and stops:
+            durations.append(stops[0] * 1e3 - speech.t_ns / 1e6)
+    return durations
+
+
+def sync_offsets_ms(events: Sequence[TraceEvent], client: CortexClient) -> list[float]:
+    """Per `motion_sync` sample: controller play time − client play time of the same audio instant."""
+    offsets = []
+    for sample in (e for e in events if e.name == EventName.MOTION_SYNC):
+        anchors = [e for e in events if e.name == EventName.AUDIO_CLOCK and e.response_id == sample.response_id]
+        anchor = max((e for e in anchors if e.t_ns <= sample.t_ns), key=lambda e: e.t_ns, default=None)
+        playback = client.playback.get(sample.response_id or -1)
+        if anchor is None or playback is None or playback.started is None:
+            continue
+        audio_offset_ns = sample.attrs["audio_ns"] - anchor.attrs["audio_start_ns"]
+        client_play_ns = playback.started * 1e9 + audio_offset_ns
+        offsets.append((sample.attrs["play_ns"] - client_play_ns) / 1e6)
+    return offsets
+
+
+def runtime_rows(events: list[TraceEvent], clients: Sequence[CortexClient]) -> list[WindowSummary]:
+    rows = summarize(events, T_MOTION_MS)
+    halted = window_durations_ms(events, HALTED)
+    stopped = [d for client in clients for d in audio_stopped_ms(events, client)]
+    sync = [d for client in clients for d in sync_offsets_ms(events, client)]
+    extra = [
+        (HALTED.label, f"{HALTED.start} → motion_halted (sim)", halted, "ms"),
+        ("Reply audio stopped", "speech_started → tts_stop at the client", stopped, "ms"),
+        ("Audio–motion sync offset", "motion play time − audio play time", sync, "ms"),
+    ]
+    for label, window, values, unit in extra:
+        rows.append(_summary(label, window, values, unit))
+    return rows
+
+
+def _summary(label: str, window: str, values: list[float], unit: str) -> WindowSummary:
+    import numpy as np
+
+    if not values:
+        return WindowSummary(label, window, "Beyond the paper", 0, None, None, unit)
+    p50, p90 = np.percentile(values, [50, 90])
+    return WindowSummary(label, window, "Beyond the paper", len(values), float(p50), float(p90), unit)
+
+
+def format_runtime(rows: list[WindowSummary]) -> str:
+    table = format_table(rows).splitlines()
+    width = max(len(line) for line in table)
+    lines = [f"{table[0].ljust(width)}  paper P50", f"{table[1].ljust(width)}  ---------"]
+    for row, line in zip(rows, table[2:], strict=True):
+        lines.append(f"{line.ljust(width)}  {PAPER_P50.get(row.label, '')}")
+    return "\n".join(lines)
+
+
+# --- the benchmark -------------------------------------------------------------------------------
+
+
+def converse(config: MiraConfig, script: tuple[Turn, ...]) -> tuple[Conversation, list[TurnRecord]]:
+    services = config.services
+    conversation = Conversation(
+        f"{services.cortex.ws_url}/v1/session", f"{services.sim.ws_url}/v1/state", config.audio.sample_rate_hz
+    )
+    return conversation, conversation.run(script)
+
+
+async def run_bench(config: MiraConfig, sessions: int, fake_llm_ms: float | None = None) -> dict[str, Any]:
+    if fake_llm_ms is not None:
+        with fixed_latency_llm(fake_llm_ms) as fake:
+            os.environ.update(MIRA_LLM__BACKEND="openai", MIRA_LLM__URL=fake.base_url, MIRA_LLM__MODEL="fixed")
+            report = await _bench(config, sessions)
+        report["llm"] = f"fake, first token after {fake_llm_ms:.0f} ms"
+        return report
+    report = await _bench(config, sessions)
+    report["llm"] = config.llm.backend
+    return report
+
+
+async def _bench(config: MiraConfig, sessions: int) -> dict[str, Any]:
+    traces = Path(config.tracing.runs_dir) / "traces"
+    events: list[TraceEvent] = []
+    clients = []
+    turns_ok = turns = 0
+    started = time.monotonic()
+    async with running_stack(config, SERVICE_ORDER):
+        for _ in range(sessions):
+            conversation, records = await asyncio.to_thread(converse, config, DEMO_SCRIPT)
+            events += conversation.records(records, traces)
+            clients.append(conversation.client)
+            turns += len(records)
+            turns_ok += sum(record.ok for record in records)
+    rows = runtime_rows(events, clients)
+    return {
+        "sessions": sessions,
+        "turns_behaving": f"{turns_ok}/{turns}",
+        "elapsed_s": round(time.monotonic() - started, 1),
+        "rows": [row.__dict__ for row in rows],
+        "table": format_runtime(rows),
+    }
+
+
+def print_bench(report: dict[str, Any], as_json: bool) -> None:
+    if as_json:
+        print(json.dumps({k: v for k, v in report.items() if k != "table"}))
+        return
+    print(
+        f"{report['sessions']} session(s), LLM {report['llm']}; turns behaving as scripted {report['turns_behaving']}"
+    )
+    print(report["table"])
+
+
+def fixed_latency_llm(first_token_ms: float) -> Any:
+    """The loopback OpenAI-compatible peer of the test suite, scripted for DEMO_SCRIPT's turns.
+
+    A benchmark fixture, not a dialogue model: each reply's first token comes `first_token_ms` after
+    the request, the rest at 20 ms a word; the weather turn calls the tool, as a real model would."""
+    from tests.fakes.openai_server import FakeOpenAI, ScriptedReply
+
+    delay = first_token_ms / 1000
+
+    def reply(text: str) -> ScriptedReply:
+        return ScriptedReply([f"{word} " for word in text.split()], chunk_delay_s=0.02, first_delay_s=delay)
+
+    answer = (
+        "<motion:speak> The moon is about three hundred eighty thousand kilometres away. It turns once on its "
+        "axis for every trip around the Earth, so we always see the same side. Its pull raises the tides, twice "
+        "a day, all around the world. People first walked on it in nineteen sixty nine."
+    )
+    rules = [
+        ('"condition"', reply("<motion:speak> It is usually cloudy in Berlin this month, a little above freezing.")),
+        ("interrupted", reply(answer.replace("<motion:speak> The moon", "<motion:speak> As I was saying, the moon"))),
+        ("weather", ScriptedReply(tool_calls=[("get_weather", {"city": "Berlin"})], first_delay_s=delay)),
+        ("Hello", reply("<motion:wave> Hello! It is lovely to meet you.")),
+        ("No, wait", reply("<motion:apologize> Sorry about that. What would you like to know?")),
+    ]
+    return FakeOpenAI(rules=rules, default=reply(answer))
