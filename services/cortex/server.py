@@ -1,4 +1,4 @@
-"""CORTEX's shell: the client WebSocket (`/v1/session`), health, metrics and `/stats`.
+"""CORTEX's shell: the client WebSocket (`/v1/session`), the web client, health, metrics and `/stats`.
 
 A connection must open with `hello` (and the configured token when one is set, as it must be beyond
 loopback). Then binary frames are microphone audio and text frames are control messages. Anything
@@ -16,7 +16,9 @@ from collections import Counter
 from pathlib import Path
 from typing import Any
 
+import websockets
 from fastapi import FastAPI, WebSocket, WebSocketDisconnect
+from fastapi.staticfiles import StaticFiles
 from prometheus_client import CollectorRegistry, Gauge
 from prometheus_client import Counter as PromCounter
 
@@ -26,12 +28,16 @@ from mira_common.protocol.audio_frame import decode_audio_frame
 from mira_common.protocol.base import ErrorMessage, new_session_id
 from mira_common.protocol.client import CLIENT_MESSAGE, Hello
 from mira_common.rejection import Rejection
+from mira_common.robot import load_robot
 from mira_common.service import configure_logging, create_app, serve
 from mira_common.tracing import TraceWriter
 from services.cortex.components import Components
+from services.cortex.robot_model import robot_model
 from services.cortex.session import ClientChannel, Session, SessionEnded
 
 log = logging.getLogger("mira.cortex")
+WEB_ROOT = Path(__file__).parent / "web"
+THREE_BUILD = WEB_ROOT / "node_modules" / "three" / "build"  # npm install (make setup); never a CDN
 
 
 class CortexService:
@@ -195,8 +201,40 @@ def build_app(config: MiraConfig) -> FastAPI:
     def stats() -> dict[str, Any]:
         return service.stats()
 
+    mount_web_client(app, config)
     app.state.service = service
     return app
+
+
+def mount_web_client(app: FastAPI, config: MiraConfig) -> None:
+    """The browser client at `/`, three.js from npm at `/vendor/three/`, the robot and its live state."""
+    model = robot_model(load_robot())
+
+    @app.get("/v1/robot")
+    def robot() -> dict[str, Any]:
+        return model
+
+    @app.websocket("/v1/robot/state")
+    async def robot_state(websocket: WebSocket) -> None:
+        """The simulator's state stream, relayed: the page needs only CORTEX's address."""
+        await websocket.accept()
+        url = f"{config.services.sim.ws_url}/v1/state"
+        try:
+            async with websockets.connect(url) as sim:
+                async for message in sim:
+                    await websocket.send_text(message)
+        except (OSError, websockets.ConnectionClosed) as exc:
+            log.info("robot state relay from %s ended: %s", url, exc)
+            with contextlib.suppress(RuntimeError, WebSocketDisconnect):
+                await websocket.close(code=1011, reason="simulator unavailable")
+        except WebSocketDisconnect:
+            pass
+
+    if THREE_BUILD.is_dir():
+        app.mount("/vendor/three", StaticFiles(directory=THREE_BUILD), name="three")
+    else:
+        log.warning("three.js is not installed (%s): the web client has no 3D view; run `make setup`", THREE_BUILD)
+    app.mount("/", StaticFiles(directory=WEB_ROOT, html=True), name="web")
 
 
 def main(config: MiraConfig) -> None:

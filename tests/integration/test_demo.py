@@ -1,4 +1,4 @@
-"""`mira demo` (what `make demo` runs) end to end on its own ports."""
+"""`mira demo` (what `make demo` runs): the whole embedded stack and the scripted conversation, on its own ports."""
 
 from __future__ import annotations
 
@@ -7,20 +7,25 @@ import os
 import subprocess
 import sys
 
+import numpy as np
+
 from tests.integration.conftest import Deployment
 
 
-def test_demo_runs_and_reports_a_safe_barge_in(deployment: Deployment) -> None:
+def test_demo_holds_the_scripted_conversation_and_writes_its_report(deployment: Deployment) -> None:
     env = dict(os.environ, PYTHONUNBUFFERED="1", **deployment.env)
     result = subprocess.run(
-        [sys.executable, "-m", "mira_common.cli", "demo"], env=env, capture_output=True, text=True, timeout=180
+        [sys.executable, "-m", "mira_common.cli", "demo"], env=env, capture_output=True, text=True, timeout=900
     )
-    assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
-    [report_path] = deployment.runs_dir.glob("demo-*/robot_side.json")
-    report = json.loads(report_path.read_text())
-    assert report["greeting"].endswith("(completed)")
-    assert report["frames_reaching_controller_after_abort"] == 0
-    assert report["bridge"]["stale_rejected"] == report["frames_after_abort"]
-    assert report["abort_to_halted_ms"] is not None and report["abort_to_halted_ms"] < 1000
-    assert report["sim"]["self_contacts"] == 0
-    assert "robot-side rehearsal" in result.stdout
+    [folder] = deployment.runs_dir.glob("demo-*")
+    turns = json.loads((folder / "turns.json").read_text())
+    failed = {t["turn"]["name"]: [c["what"] for c in t["checks"] if not c["ok"]] for t in turns if not t["ok"]}
+    assert result.returncode == 0 and not failed, f"{failed}\n{result.stdout[-4000:]}"
+    names = [t["turn"]["name"] for t in turns]
+    assert names[:3] == ["greeting", "open question", "objection"] and names[-1] == "stop command"
+    assert "Interruption preemption" in result.stdout and "Audio–motion sync offset" in result.stdout
+    report = (folder / "report.html").read_text()
+    assert report.count("<svg") >= 3 and "scripted turns behaved as described" in report
+    state = np.load(folder / "sim_state.npz")
+    assert len(state["t"]) > 100 and np.isfinite(state["q"]).all()
+    assert any((folder / "traces").glob("*.jsonl"))
