@@ -39,6 +39,7 @@ export class Microphone {
     this.previous = 0;
     this.seq = 0;
     this.level = 0;
+    this.loudest = 0; // largest sample seen: a silent device (e.g. a 24-bit fake capture) shows as 0
   }
 
   async start() {
@@ -58,6 +59,7 @@ export class Microphone {
     let peak = 0;
     for (let i = 0; i < chunk.length; i++) peak = Math.max(peak, Math.abs(chunk[i]));
     this.level = 0.9 * this.level + 0.1 * peak;
+    this.loudest = Math.max(this.loudest, peak);
     // Linear interpolation between input samples; `position` runs over the concatenated input.
     while (this.position < chunk.length) {
       const index = Math.floor(this.position);
