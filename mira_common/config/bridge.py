@@ -28,7 +28,7 @@ class SafetyConfig(Section):
 
 
 class BridgeConfig(Section):
-    move_to_s: float = Field(0.3, gt=0, le=2, description="transition to the first frame of a speak session")
+    move_to_s: float = Field(0.3, gt=0, le=2, description="cross-fade into the first frames of a response")
     jitter_buffer_s: float = Field(0.1, ge=0, le=1, description="lead given to frames that carry no play time")
     sync_catch_up: float = Field(
         0.2,

@@ -45,6 +45,7 @@ import numpy as np
 from scipy.ndimage import maximum_filter1d, uniform_filter1d
 from scipy.signal import argrelextrema, find_peaks
 
+from mira_common.blend import min_jerk
 from mira_common.collision import SelfCollisionChecker
 from mira_common.robot import RobotDescription
 from models.data.motion_file import MotionClip
@@ -315,10 +316,6 @@ class GestureTrack:
 Bow = tuple[np.ndarray, np.ndarray, np.ndarray]  # (arc, loop_u, loop_w) of a segment
 
 
-def _min_jerk(tau: np.ndarray) -> np.ndarray:
-    return tau**3 * (10.0 - 15.0 * tau + 6.0 * tau**2)
-
-
 @dataclass(frozen=True)
 class _Loop:
     """A rolling unit's circles on one arm: one per beat interval, added to the arm's beat-to-beat path.
@@ -343,11 +340,11 @@ class _Loop:
         n = np.clip(np.searchsorted(beats, t, side="right") - 1, 0, len(beats) - 2)
         tau = (t - beats[n]) / (beats[n + 1] - beats[n])
         phase = 2.0 * np.pi * (tau - (1.0 - LOOP_BEAT_RATE) / (2.0 * np.pi) * np.sin(2.0 * np.pi * tau))
-        amplitude = self.amplitudes[n] + (self.amplitudes[n + 1] - self.amplitudes[n]) * _min_jerk(tau)
+        amplitude = self.amplitudes[n] + (self.amplitudes[n + 1] - self.amplitudes[n]) * min_jerk(tau)
         fade = np.ones_like(t)
-        fade[n == 0] = _min_jerk(tau[n == 0])
+        fade[n == 0] = min_jerk(tau[n == 0])
         last = n == len(beats) - 2
-        fade[last] *= _min_jerk(1.0 - tau[last])
+        fade[last] *= min_jerk(1.0 - tau[last])
         scale = (amplitude * fade)[:, None]
         out[inside] = scale * ((1.0 - np.cos(phase))[:, None] * self.up + np.sin(phase)[:, None] * self.side)
         return out

@@ -27,6 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
+from mira_common.blend import min_jerk
 from mira_common.config import RhpcConfig
 
 # (normalized prefix [C, D], audio features [C + W, A], generator) → normalized window [W, D]
@@ -148,7 +149,7 @@ class RecedingHorizon:
         """Minimum-jerk blend from the last committed pose to rest."""
         start = self._last_q if self._last_q is not None else self.rest_q
         s = np.arange(1, self.settle_frames + 1) / self.settle_frames
-        blend = (10 * s**3 - 15 * s**4 + 6 * s**5)[:, None]
+        blend = min_jerk(s)[:, None]
         q = start + (self.rest_q - start) * blend
         self.settled = True
         commit = Commit(self.steps, self.next_frame, q, None, settling=True)

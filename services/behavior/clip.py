@@ -11,6 +11,7 @@ import numpy as np
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
+from mira_common.blend import min_jerk
 from mira_common.robot import RobotDescription
 
 CLIP_FORMAT = "mira-clip/1"
@@ -74,11 +75,6 @@ class Clip:
     duration_s: float
 
 
-def _min_jerk(s: np.ndarray) -> np.ndarray:
-    """Quintic blend 0 → 1 with zero velocity and acceleration at both ends."""
-    return s**3 * (10.0 - 15.0 * s + 6.0 * s**2)
-
-
 def expand(spec: ClipSpec, robot: RobotDescription) -> np.ndarray:
     """Sample the keyframes at ``fps`` (both end frames included), per joint minimum-jerk between keyframes."""
     index = {name: i for i, name in enumerate(robot.joint_names)}
@@ -97,7 +93,7 @@ def expand(spec: ClipSpec, robot: RobotDescription) -> np.ndarray:
     # Segment of each sample; the last sample belongs to the last segment's end.
     seg = np.clip(np.searchsorted(times, t, side="right") - 1, 0, len(times) - 2)
     s = np.clip((t - times[seg]) / (times[seg + 1] - times[seg]), 0.0, 1.0)
-    blend = _min_jerk(s)[:, None]
+    blend = min_jerk(s)[:, None]
     frames = keys[seg] + blend * (keys[seg + 1] - keys[seg])
     frames.setflags(write=False)
     return frames

@@ -7,11 +7,12 @@ Pure and synchronous with the time passed in (host-monotonic seconds). Policy:
 - Every accepted frame goes through the safety projector (limits, velocity, self-collision) from the
   last safe frame; what reaches the controller is always the projector's output. A frame the
   projector holds is replaced by the last safe pose, so the controller never interpolates through it.
-- The first frame of a response (and the first after a resume) is reached by a minimum-jerk
-  `move_to` from the controller's measured pose, lasting `move_to_s`; the frames after it start out
-  delayed by the same amount and then play `sync_catch_up` faster until they are back on σ's audio
-  clock, so co-speech motion rejoins its speech within a couple of seconds. The transition
-  path is checked for self-collision before it is sent.
+- The first frame of a response (and the first after a resume) starts a minimum-jerk cross-fade
+  from the controller's measured pose into σ's frames, lasting `move_to_s` (longer when velocity
+  limits need it), timed on σ's audio clock: motion starts with its speech instead of after a
+  separate move. The straight path to the first frame is checked for self-collision first; every
+  blended frame goes through the projector. Late frames play `sync_catch_up` faster until they
+  are back on σ's audio clock.
 - Frames carry their intended play time; a frame without one gets `jitter_buffer_s` of lead, a late
   frame is moved to `min_lead_s` from now and counted. When frames run dry the controller holds.
 - `abort(σ)`: σ is invalidated at once, the controller is told to decelerate to a hold, and
@@ -25,6 +26,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from mira_common.blend import min_jerk
 from mira_common.config import BridgeConfig
 from mira_common.protocol.base import session_id_bytes
 from mira_common.protocol.bridge import (
@@ -72,12 +74,27 @@ class Trace:
 Command = ToSim | ToCortex | Trace
 
 
+@dataclass(frozen=True)
+class StartBlend:
+    """The start of a response: a minimum-jerk cross-fade from the measured pose into σ's frames."""
+
+    start: np.ndarray
+    begin_ns: int  # σ's clock time at which the fade begins (its first frame's)
+    duration_ns: int
+
+    def at(self, clock_ns: int, frame: np.ndarray) -> tuple[np.ndarray, bool]:
+        """The pose to play for `frame` at `clock_ns`, and whether the fade is over."""
+        weight = float(min_jerk((clock_ns - self.begin_ns) / max(1, self.duration_ns)))
+        return self.start + weight * (frame - self.start), weight >= 1.0
+
+
 @dataclass
 class ResponseTimeline:
     """Per-response execution state the gate does not keep."""
 
     session_hex: str
     needs_transition: bool = True
+    blend: StartBlend | None = None
     delay_ns: int = 0  # how far behind its audio clock the response plays, as of audio-clock time `delay_at_ns`
     delay_at_ns: int = 0
     motion_started: bool = False
@@ -195,24 +212,29 @@ class BridgeCore:
     def _on_frame(self, packet: Packet, timeline: ResponseTimeline, now_ns: int) -> list[Command]:
         commands: list[Command] = []
         session, sigma = packet.session_id, packet.response_id
+        target_q = packet.joints.astype(np.float64)
         if timeline.needs_transition:
             start = self._restart_from_measured()
             timeline.needs_transition = False
-            target = self.projector.validate_pose(packet.joints.astype(np.float64))
+            target = self.projector.validate_pose(target_q)
             if target is not None and self.projector.transition_is_safe(start, target):
-                self.projector.reset(target)
-                arrive_ns = now_ns + int(self._transition_s(start, target) * 1e9)
-                wanted_ns = packet.play_ns if packet.play_ns != NO_PLAY_TIME else arrive_ns
-                timeline.delay_ns, timeline.delay_at_ns = max(0, arrive_ns - wanted_ns), wanted_ns
-                timeline.last_play_ns = arrive_ns
-                commands.append(self._to_sim(PacketKind.MOVE_TO, session, sigma, now_ns, arrive_ns, target))
-                commands.append(self._delay_trace(timeline, sigma, now_ns, "transition"))
+                # Cross-fade from where the robot is into the stream, on σ's own clock: frame 0 plays
+                # with its audio instead of after a separate move (which made motion start late).
+                begin_ns = packet.play_ns if packet.play_ns != NO_PLAY_TIME else now_ns
+                timeline.blend = StartBlend(start, begin_ns, int(self._transition_s(start, target) * 1e9))
             else:
                 # No safe straight transition to this frame: approach it frame by frame, projected.
                 self.counters["transition_refused"] += 1
+        fading = timeline.blend is not None
+        if timeline.blend is not None:
+            audio_ns = packet.play_ns if packet.play_ns != NO_PLAY_TIME else now_ns
+            target_q, finished = timeline.blend.at(audio_ns, target_q)
+            if finished:
+                timeline.blend = None
         if not commands:
-            result = self.projector.project(packet.joints.astype(np.float64))
-            self.counters[f"frames_{result.outcome.value}"] += 1
+            result = self.projector.project(target_q)
+            # Fade frames are the bridge's own blend, counted apart from the stream's own frames.
+            self.counters[f"{'fade_' if fading else ''}frames_{result.outcome.value}"] += 1
             self.projection_s.append(result.elapsed_s)
             if result.outcome is Outcome.HELD:
                 self.counters[f"held_{result.reason}"] += 1
@@ -246,7 +268,7 @@ class BridgeCore:
         )
 
     def _transition_s(self, start: np.ndarray, target: np.ndarray) -> float:
-        """`move_to_s`, or longer when the minimum-jerk move's peak speed (1.875 × mean) would exceed a limit."""
+        """`move_to_s`, or longer when the minimum-jerk fade's peak speed (1.875 × mean) would exceed a limit."""
         limit = self.robot.velocity_limit * self.config.safety.velocity_scale
         needed = MIN_JERK_PEAK * float(np.max(np.abs(target - start) / limit))
         return max(self.config.move_to_s, needed)

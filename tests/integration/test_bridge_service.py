@@ -94,9 +94,10 @@ def test_stream_then_abort_no_frame_of_the_aborted_response_reaches_the_controll
     assert telemetry["max_step_ratio"] <= 1.0 + 1e-9
     bridge.stop()  # flushes the trace file
     trace = (deployment.runs_dir / "traces" / session / "bridge.jsonl").read_text().splitlines()
-    names = [json.loads(line)["name"] for line in trace if json.loads(line)["name"] != "motion_delay"]
+    timing = {"motion_delay", "motion_sync"}  # lateness and play-time samples of the stream
+    names = [json.loads(line)["name"] for line in trace if json.loads(line)["name"] not in timing]
     assert names == ["abort_cmd_received", "hold_started", "motion_halted"]
-    assert "motion_delay" in {json.loads(line)["name"] for line in trace}  # the first frame's transition
+    assert "motion_sync" in {json.loads(line)["name"] for line in trace}
 
 
 def test_ten_thousand_bad_datagrams_are_each_rejected_with_a_counted_reason(

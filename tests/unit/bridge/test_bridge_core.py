@@ -57,33 +57,45 @@ def nudged(robot: RobotDescription, delta: float) -> np.ndarray:
     return q
 
 
-def test_first_frame_is_reached_by_a_move_to_then_motion_catches_up_with_its_audio_clock(
-    robot: RobotDescription,
-) -> None:
+def test_a_response_fades_in_from_the_measured_pose_on_its_audio_clock(robot: RobotDescription) -> None:
     rig = Rig(robot)
     acks = [c.message for c in rig.open() if isinstance(c, ToCortex)]
     assert isinstance(acks[0], BridgeAck) and acks[0].ok
     play0 = rig.now + 40 * MS
-    first = rig.frame(nudged(robot, 0.05), play_ns=play0)
-    [move] = to_sim(first)
-    assert move.kind is PacketKind.MOVE_TO
-    assert move.play_ns == rig.now + 300 * MS  # move_to_s
+    target = nudged(robot, 0.3)
+    first = rig.frame(target, play_ns=play0)
+    [frame0] = to_sim(first)
+    assert frame0.kind is PacketKind.FRAME and frame0.play_ns == play0  # on time: no separate move first
+    assert np.allclose(frame0.joints, robot.home, atol=1e-6)  # the fade starts where the robot is
     assert "motion_started" in events(first)
-    rig.now += SOURCE_NS
-    [frame] = to_sim(rig.frame(nudged(robot, 0.06), play_ns=play0 + SOURCE_NS))
-    assert frame.kind is PacketKind.FRAME
-    delay = move.play_ns - play0
-    catch_up = rig.core.config.sync_catch_up
-    assert frame.play_ns == play0 + SOURCE_NS + delay - int(catch_up * SOURCE_NS)  # behind, catching up
-    assert np.allclose(frame.joints, nudged(robot, 0.06), atol=1e-6)
-    plays = [frame.play_ns]
-    for k in range(2, 120):  # 4 s of frames
+    plays, elbow = [frame0.play_ns], [float(frame0.joints[22])]
+    for k in range(1, 30):  # 1 s of frames; the fade lasts move_to_s (0.3 s)
         rig.now += SOURCE_NS
-        [later] = to_sim(rig.frame(nudged(robot, 0.06), play_ns=play0 + k * SOURCE_NS))
+        [frame] = to_sim(rig.frame(target, play_ns=play0 + k * SOURCE_NS))
+        plays.append(frame.play_ns)
+        elbow.append(float(frame.joints[22]))
+    assert plays == [play0 + k * SOURCE_NS for k in range(30)]  # every frame with its audio
+    assert np.all(np.diff(elbow) >= -1e-6)  # a monotone fade, no jump
+    fade = round(rig.core.config.move_to_s * 30)
+    assert elbow[fade // 2] < target[22] - 0.05 and np.allclose(elbow[fade + 1 :], target[22], atol=1e-5)
+
+
+def test_late_frames_are_delayed_then_catch_up_with_their_audio_clock(robot: RobotDescription) -> None:
+    rig = Rig(robot)
+    rig.open()
+    play0 = rig.now - 200 * MS  # the first frame arrives 200 ms after its audio began
+    [first] = to_sim(rig.frame(robot.home, play_ns=play0))
+    delay = first.play_ns - play0
+    assert delay >= 200 * MS and rig.core.counters["late_frames"] == 1
+    catch_up = rig.core.config.sync_catch_up
+    plays = [first.play_ns]
+    for k in range(1, 150):  # 5 s of frames, committed ahead of time as ROSCO does
+        [later] = to_sim(rig.frame(nudged(robot, 0.01), play_ns=play0 + k * SOURCE_NS))
         plays.append(later.play_ns)
     spacing = np.diff(plays)
+    assert plays[1] == play0 + SOURCE_NS + delay - int(catch_up * SOURCE_NS)  # behind, catching up
     assert spacing.min() >= (1 - catch_up) * SOURCE_NS - 1  # never faster than the catch-up rate
-    assert plays[-1] == play0 + 119 * SOURCE_NS  # back on the audio clock
+    assert plays[-1] == play0 + 149 * SOURCE_NS  # back on the audio clock
 
 
 def test_only_the_open_response_reaches_the_controller(robot: RobotDescription) -> None:
@@ -137,7 +149,7 @@ def test_an_unsafe_first_frame_is_refused_and_nothing_moves(robot: RobotDescript
     commands = rig.frame(crossed)
     moves = to_sim(commands)
     if moves:  # the projector may move the target to a safe pose instead of refusing
-        assert moves[0].kind is PacketKind.MOVE_TO
+        assert moves[0].kind is PacketKind.FRAME and rig.core.projector.transition_is_safe(robot.home, moves[0].joints)
     else:
         assert events(commands) == ["fallback_hold"]
         assert rig.core.counters["transition_refused"] == 1
@@ -149,7 +161,7 @@ def test_late_frames_are_moved_later_and_starvation_and_finish_are_reported(robo
     rig.frame(robot.home)
     rig.now += SOURCE_NS
     [late] = to_sim(rig.frame(nudged(robot, 0.01), play_ns=rig.now - 500 * MS))
-    assert late.play_ns >= rig.now + 300 * MS - SOURCE_NS  # after the move_to transition, not before it
+    assert late.play_ns >= rig.now + int(rig.core.config.min_lead_s * 1e9)  # moved later, never into the past
     assert rig.core.counters["late_frames"] == 1
     rig.now += SOURCE_NS
     [next_frame] = to_sim(rig.frame(nudged(robot, 0.012), play_ns=rig.now - 500 * MS))
