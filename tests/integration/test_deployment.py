@@ -36,3 +36,9 @@ def test_docker_compose_validates_the_file() -> None:
         check=False,
     )
     assert result.returncode == 0, result.stderr
+
+
+def test_the_image_carries_what_the_web_client_serves() -> None:
+    dockerfile = (repo_root() / "Dockerfile").read_text()
+    assert "npm ci" in dockerfile and "services/cortex/web/node_modules" in dockerfile  # three.js, no CDN
+    assert "**/node_modules" in (repo_root() / ".dockerignore").read_text()  # never the host's copy
