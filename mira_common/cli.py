@@ -328,6 +328,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     talk = sub.add_parser("talk", help="speak a WAV file (or type) to CORTEX; print events, save reply audio")
     talk.add_argument("--wav", help="speech to stream as microphone audio, in real time")
+    talk.add_argument("--mic", action="store_true", help="stream the sound card's microphone until Ctrl-C")
     talk.add_argument("--text", action="append", help="a typed turn (repeatable)")
     talk.add_argument("--save", help="folder for reply_<σ>.wav files")
     talk.add_argument("--url", help="default: ws://<services.cortex>/v1/session")

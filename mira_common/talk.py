@@ -1,7 +1,9 @@
 """`mira talk`: a command-line CORTEX client — speak a WAV file (or type) to the robot, hear (save) its replies.
 
 The WAV is streamed as live microphone audio (20 ms frames, real time) followed by silence, so VAD,
-the gate and ASR behave as with a person. Events are printed as they arrive; each reply's audio is
+the gate and ASR behave as with a person. With `--mic` the sound card's microphone is streamed
+instead (ALSA's `arecord`, 16 kHz mono) until Ctrl-C; without a sound device it says so and stops.
+Events are printed as they arrive; each reply's audio is
 written to `--save DIR/reply_<σ>.wav`. Playback is simulated in real time (no sound device needed), with
 the playhead reports a real client sends.
 """
@@ -9,6 +11,8 @@ the playhead reports a real client sends.
 from __future__ import annotations
 
 import argparse
+import shutil
+import subprocess
 import time
 import wave
 from pathlib import Path
@@ -17,8 +21,9 @@ from typing import Any
 import numpy as np
 
 from mira_common.audio import read_wav, resample
-from mira_common.client import CortexClient
+from mira_common.client import FRAME_S, CortexClient
 from mira_common.config import get_config
+from mira_common.protocol.audio_frame import AudioFrame
 
 
 def describe(event: dict[str, Any]) -> str | None:
@@ -59,8 +64,39 @@ def save_replies(client: CortexClient, folder: Path) -> list[Path]:
     return paths
 
 
+def stream_microphone(client: CortexClient, rate: int, show_new: Any) -> None:
+    """Live microphone audio in 20 ms frames until Ctrl-C (the replies print as they come)."""
+    frame_bytes = 2 * round(FRAME_S * rate)
+    command = ["arecord", "-q", "-t", "raw", "-f", "S16_LE", "-c", "1", "-r", str(rate)]
+    with subprocess.Popen(command, stdout=subprocess.PIPE) as recorder:
+        assert recorder.stdout is not None
+        print("listening  (Ctrl-C ends)", flush=True)
+        try:
+            for seq in iter(int, 1):
+                pcm = recorder.stdout.read(frame_bytes)
+                if len(pcm) < frame_bytes:
+                    break
+                client.send_bytes(AudioFrame(0, seq, rate, pcm).encode())
+                show_new()
+        except KeyboardInterrupt:
+            pass
+        finally:
+            recorder.terminate()
+
+
+def microphone_problem() -> str | None:
+    if shutil.which("arecord") is None:
+        return "no `arecord` (Debian: alsa-utils); stream a file with --wav instead"
+    if not Path("/dev/snd").exists():
+        return "no sound device on this machine; stream a file with --wav instead"
+    return None
+
+
 def command(args: argparse.Namespace) -> int:
     config = get_config()
+    if args.mic and (problem := microphone_problem()):
+        print(f"mira talk --mic: {problem}")
+        return 2
     endpoint = config.services.cortex
     client = CortexClient(args.url or f"ws://{endpoint.host}:{endpoint.port}/v1/session", token=args.token)
     session = client.hello()
@@ -76,6 +112,8 @@ def command(args: argparse.Namespace) -> int:
                 print(line, flush=True)
         printed = len(events)
 
+    if args.mic:
+        stream_microphone(client, config.audio.sample_rate_hz, show_new)
     if args.wav:
         samples, rate = read_wav(Path(args.wav))
         audio = resample(samples, rate, config.audio.sample_rate_hz)
