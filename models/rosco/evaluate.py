@@ -4,8 +4,10 @@ Every method goes through the same metric code (models/rosco/metrics.py) on the 
 
 - Ground truth: the held-out clips' own motion (FID-G is measured against it).
 - ROSCO: the server's RHPC loop (`mira rosco stream`'s code) on each clip's audio.
-- ROSCO, shuffled audio: motion generated from another clip's speech, scored against this clip's — does
-  the motion follow the audio, or only look like gesture?
+- GT, shuffled audio: the clips' own motion scored against other speech — can the metrics tell matched
+  audio from mismatched on this data at all? (On the synthetic corpus BC cannot: see the model card.)
+- ROSCO, shuffled audio: motion generated from another clip's speech (a lone clip: its own, rotated by
+  half), scored against this clip's — does the motion follow the audio, or only look like gesture?
 - ROSCO without rollout training: a second checkpoint trained with `loss.rollout: 0`, when given.
 - Procedural generator: the synthetic corpus's own rule-based gestures on the clip's audio.
 - Random clip retrieval: the motion of a random training clip, cut or held to length.
@@ -45,6 +47,13 @@ def _like(clip: MotionClip, q: np.ndarray, source: str) -> MotionClip:
     return MotionClip(_fit(q, len(clip.q)), clip.fps, clip.joint_names, source, audio=audio)
 
 
+def shuffled_audio(audios: list[np.ndarray], index: int) -> np.ndarray:
+    """Another clip's speech, cut or looped to this clip's length; a lone clip gets itself rotated by half."""
+    own = audios[index]
+    other = audios[(index + 1) % len(audios)] if len(audios) > 1 else np.roll(own, len(own) // 2)
+    return np.resize(other, len(own)).astype(own.dtype)
+
+
 def methods(
     clips: list[MotionClip],
     retrieval_pool: list[MotionClip],
@@ -57,13 +66,19 @@ def methods(
     procedural = ProceduralGestureGenerator(robot, seed)
     rng = np.random.default_rng(seed)
     audios = [clip.load_audio() for clip in clips]
+    partners = [shuffled_audio(audios, i) for i in range(len(audios))]
     rosco = [stream_wav(config, model, audio, seed) for audio in audios]
     rows: dict[str, list[MotionClip]] = {
         "Ground Truth (GT)": clips,
+        # The metric check: can BC / BeatAlign tell GT's own audio from another's on this data at all?
+        "GT, shuffled audio": [
+            MotionClip(c.q, c.fps, c.joint_names, "gt-shuffled", audio=partner)
+            for c, partner in zip(clips, partners, strict=True)
+        ],
         "ROSCO": [_like(c, q, "rosco") for c, q in zip(clips, rosco, strict=True)],
         "ROSCO, shuffled audio": [
-            _like(c, stream_wav(config, model, audios[(i + 1) % len(clips)], seed), "rosco-shuffled")
-            for i, c in enumerate(clips)
+            _like(c, stream_wav(config, model, partner, seed), "rosco-shuffled")
+            for c, partner in zip(clips, partners, strict=True)
         ],
     }
     pairs = list(zip(clips, audios, strict=True))

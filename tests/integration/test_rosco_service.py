@@ -130,7 +130,8 @@ def test_eval_rosco_scores_every_method_through_the_same_metrics(tiny_checkpoint
     report = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
     rows = {row["method"]: row for row in report["sets"]["held-out synthetic"]}
     baselines = ["ROSCO, shuffled audio", "Procedural generator", "Random clip retrieval"]
-    assert list(rows) == ["Ground Truth (GT)", "ROSCO", *baselines]
+    assert list(rows) == ["Ground Truth (GT)", "GT, shuffled audio", "ROSCO", *baselines]
+    assert rows["GT, shuffled audio"]["fid_g"] == 0.0  # the same motion, other speech
     assert all(row["collision_self"] is not None for row in rows.values())
     assert rows["ROSCO"]["fid_g"] is not None and rows["Ground Truth (GT)"]["fid_g"] is None
 
