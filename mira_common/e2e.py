@@ -21,6 +21,7 @@ from __future__ import annotations
 import asyncio
 import json
 import os
+import sys
 import time
 from collections.abc import Sequence
 from pathlib import Path
@@ -30,6 +31,7 @@ from mira_common.client import CortexClient
 from mira_common.config import MiraConfig
 from mira_common.conversation import DEMO_SCRIPT, Conversation, Turn, TurnRecord
 from mira_common.launcher import SERVICE_ORDER, running_stack
+from mira_common.paths import repo_root
 from mira_common.tracing import (
     EventName,
     TraceEvent,
@@ -175,6 +177,8 @@ def fixed_latency_llm(first_token_ms: float) -> Any:
 
     A benchmark fixture, not a dialogue model: each reply's first token comes `first_token_ms` after
     the request, the rest at 20 ms a word; the weather turn calls the tool, as a real model would."""
+    if str(repo_root()) not in sys.path:
+        sys.path.insert(0, str(repo_root()))  # the peer lives with the tests, in the repository checkout
     from tests.fakes.openai_server import FakeOpenAI, ScriptedReply
 
     delay = first_token_ms / 1000
