@@ -123,18 +123,22 @@ class CortexClient:
 
     def _play(self) -> None:
         """Real-time playback: each σ's playhead advances while it has audio; reports go back to CORTEX."""
-        last_report = 0.0
+        last_report = last_tick = time.monotonic()
         while not self._closed.is_set():
             time.sleep(FRAME_S)
             now = time.monotonic()
+            elapsed, last_tick = now - last_tick, now  # a late wake-up still plays in real time
             report = now - last_report >= 0.1
             with self._lock:
                 states = list(self.playback.items())
             for sigma, state in states:
                 if state.done:
                     continue
-                state.started = state.started or now
-                state.played_s = min(state.received_s, state.played_s + FRAME_S)
+                if state.started is None:
+                    state.started, elapsed_here = now, 0.0
+                else:
+                    elapsed_here = elapsed
+                state.played_s = min(state.received_s, state.played_s + elapsed_here)
                 finished = state.ended and state.played_s >= state.received_s
                 ids = {"session_id": self.session_id, "response_id": sigma, "played_ms": state.played_s * 1000}
                 try:
