@@ -36,11 +36,12 @@ class ChatMessage:
     cue: str | None = None  # an assistant turn's embodiment cue, rendered as the model wrote it
     affect: str | None = None  # a user turn's vocal affect, rendered as a note after the words
 
-    def to_openai(self) -> dict[str, Any]:
-        content = self.content + (INTERRUPTED_MARK if self.interrupted else "")
+    def to_openai(self, notes: bool = True) -> dict[str, Any]:
+        """The chat-completions message; `notes=False` leaves out the bracketed affect and interruption notes."""
+        content = self.content + (INTERRUPTED_MARK if self.interrupted and notes else "")
         if self.cue is not None:
             content = f"<motion:{self.cue}> {content}"
-        if self.affect is not None:
+        if self.affect is not None and notes:
             content = f"{content} [voice: {self.affect}]"
         message: dict[str, Any] = {"role": self.role, "content": content}
         if self.tool_calls:

@@ -209,7 +209,7 @@ def test_the_first_label_in_an_answer_counts() -> None:
 # --- what the embedded model is given ------------------------------------------------------------
 
 
-def test_tool_messages_are_flattened_into_plain_text_for_the_embedded_model() -> None:
+def test_tool_messages_are_flattened_and_notes_left_out_for_the_embedded_model() -> None:
     call = ToolCallRequest("call_7", "get_time", {"timezone": "UTC"})
     request = GenerationRequest(
         (
@@ -225,7 +225,7 @@ def test_tool_messages_are_flattened_into_plain_text_for_the_embedded_model() ->
         {"role": "system", "content": "Be brief."},
         {"role": "user", "content": "What time is it?"},
         {"role": "system", "content": 'Tool get_time returned {"time": "10:00"}'},
-        {"role": "assistant", "content": "It is ten […interrupted]"},
+        {"role": "assistant", "content": "It is ten"},
     ]
 
 

@@ -169,8 +169,7 @@ def bundled_gguf() -> Path:
 def cue_grammar(cues: Sequence[str]) -> str:
     """GBNF: a reply is `<motion:CUE> ` with CUE from the vocabulary, then one line of speech without markup.
 
-    No `[` either: the history's annotations ("[voice: …]", "[…interrupted]") are for the model to read,
-    and a small model copies them into its reply.
+    No `[` either: a small model copies bracketed notes it has seen into its reply.
 
     The line ends the reply (end of stream or a newline), so the small model stops instead of rambling on.
     """
@@ -184,12 +183,13 @@ def plain_messages(request: GenerationRequest) -> list[dict[str, str]]:
     """The prompt as system/user/assistant text for the chat template: the embedded model has no tool format.
 
     A tool result becomes a system line naming the tool; an assistant turn that only called tools is dropped
-    (its result line says what was called).
+    (its result line says what was called). The bracketed notes (vocal affect, "[…interrupted]") are left
+    out: the 135M model cannot use them and copied them into its replies.
     """
     names = {call.call_id: call.name for message in request.messages for call in message.tool_calls}
     messages = []
     for message in request.messages:
-        content = message.to_openai()["content"]
+        content = message.to_openai(notes=False)["content"]
         if message.role == "tool":
             name = names.get(message.tool_call_id or "", "a tool")
             messages.append({"role": "system", "content": f"Tool {name} returned {content}"})
