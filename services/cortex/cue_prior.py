@@ -14,6 +14,7 @@ import re
 from mira_common.config import CuesConfig, MiraConfig
 from services.cortex.arbiter import GREETINGS, NEGATIONS, OBJECTION_OPENERS, QUESTION_WORDS, REQUESTS
 
+GREETING_PHRASES = ("nice to meet you", "good to see you", "pleased to meet you")
 THANKS = ("thank", "thanks", "great job", "well done", "congratulations", "i passed", "i got the", "i won")
 
 
@@ -34,7 +35,7 @@ def dialogue_act(text: str) -> str | None:
         return "thanks"
     if text.strip().endswith("?") or words[0] in QUESTION_WORDS or words[0] in REQUESTS:
         return "question"
-    if any(said == g or said.startswith(g + " ") for g in GREETINGS):
+    if any(said == g or said.startswith(g + " ") for g in GREETINGS) or any(p in said for p in GREETING_PHRASES):
         return "greeting"
     return None
 

@@ -15,6 +15,7 @@ from tests.unit.cortex.scripted import Harness, ScriptedModel
     [
         ("Hello MIRA, nice to meet you!", "greeting"),
         ("hi", "greeting"),
+        ("Nice to meet you.", "greeting"),
         ("Hello, who are you?", "question"),
         ("Can you tell me about the moon", "question"),
         ("Tell me a story.", "question"),
