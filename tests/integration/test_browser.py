@@ -12,6 +12,7 @@ import wave
 from collections.abc import Iterator
 from pathlib import Path
 
+import httpx
 import numpy as np
 import pytest
 
@@ -71,6 +72,7 @@ def stack(deployment: Deployment, start_service) -> Iterator[str]:
 def test_a_spoken_conversation_in_the_browser(stack: str, tmp_path: Path) -> None:
     from playwright.sync_api import sync_playwright
 
+    served_from_the_repository(stack)
     wav = microphone_wav(tmp_path / "mic.wav")
     flags = [
         "--use-fake-ui-for-media-stream",
@@ -110,11 +112,11 @@ def test_a_spoken_conversation_in_the_browser(stack: str, tmp_path: Path) -> Non
     assert updates > 100  # the simulator's state stream reached the 3D view
 
 
-def test_three_js_is_served_from_the_repository_not_a_cdn(stack: str) -> None:
-    import httpx
-
+def served_from_the_repository(stack: str) -> None:
+    """three.js comes from the checkout's npm install, never a CDN; the robot model is served too."""
     page = httpx.get(f"{stack}/").text
-    assert "./vendor/three/three.module.js" in page and "http" not in page.split("importmap")[1].split("</script>")[0]
+    imports = page.split("importmap")[1].split("</script>")[0]
+    assert "./vendor/three/three.module.js" in imports and "http" not in imports
     module = httpx.get(f"{stack}/vendor/three/three.module.js")
     assert module.status_code == 200 and "three.core.js" in module.text
     assert httpx.get(f"{stack}/vendor/three/three.core.js").status_code == 200
