@@ -144,6 +144,7 @@ async def _bench(config: MiraConfig, sessions: int) -> dict[str, Any]:
     events: list[TraceEvent] = []
     clients = []
     turns_ok = turns = 0
+    all_records: list[TurnRecord] = []
     started = time.monotonic()
     async with running_stack(config, SERVICE_ORDER):
         for _ in range(sessions):
@@ -152,8 +153,11 @@ async def _bench(config: MiraConfig, sessions: int) -> dict[str, Any]:
             clients.append(conversation.client)
             turns += len(records)
             turns_ok += sum(record.ok for record in records)
+            all_records += records
     rows = runtime_rows(events, clients)
+    failures = [f"{r.turn.name}: {c.what}" for r in all_records for c in r.checks if not c.ok]
     return {
+        "misbehaving": failures,
         "sessions": sessions,
         "turns_behaving": f"{turns_ok}/{turns}",
         "elapsed_s": round(time.monotonic() - started, 1),
@@ -169,6 +173,8 @@ def print_bench(report: dict[str, Any], as_json: bool) -> None:
     print(
         f"{report['sessions']} session(s), LLM {report['llm']}; turns behaving as scripted {report['turns_behaving']}"
     )
+    for failure in report["misbehaving"]:
+        print(f"  ✗ {failure}")
     print(report["table"])
 
 
@@ -195,7 +201,8 @@ def fixed_latency_llm(first_token_ms: float) -> Any:
         ('"condition"', reply("<motion:speak> It is usually cloudy in Berlin this month, a little above freezing.")),
         ("interrupted", reply(answer.replace("<motion:speak> The moon", "<motion:speak> As I was saying, the moon"))),
         ("weather", ScriptedReply(tool_calls=[("get_weather", {"city": "Berlin"})], first_delay_s=delay)),
-        ("Hello", reply("<motion:wave> Hello! It is lovely to meet you.")),
-        ("No, wait", reply("<motion:apologize> Sorry about that. What would you like to know?")),
+        ("meet you", reply("<motion:wave> Hello! It is lovely to meet you.")),
+        ("Hi", reply("<motion:wave> Hello there!")),
+        ("not what I", reply("<motion:apologize> Sorry about that. What would you like to know?")),
     ]
     return FakeOpenAI(rules=rules, default=reply(answer))
