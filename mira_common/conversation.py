@@ -23,7 +23,8 @@ from mira_common.client import CortexClient
 from mira_common.tracing import EventName, TraceEvent, read_events
 from services.cortex.bench import user_speech
 
-MID_ANSWER_S = 1.5  # of the current reply played before a mid-answer turn begins
+MID_ANSWER_S = 1.0  # of the current reply played before a mid-answer turn begins
+MIN_LEFT_S = 1.0  # and at least this much of it still to play (or still being synthesized)
 IDLE_PAUSE_S = 0.8  # after the robot has finished, before the next idle turn
 
 
@@ -41,7 +42,7 @@ class Turn:
 
 
 DEMO_SCRIPT: tuple[Turn, ...] = (
-    Turn("greeting", "Hi! Nice to meet you.", "idle", "REPLY", route="behavior"),
+    Turn("greeting", "Hello, nice to meet you!", "idle", "REPLY", route="behavior"),
     Turn("open question", "Can you tell me something about the moon?", "idle", "REPLY", route="rosco"),
     Turn(
         "objection", "No, wait, that is not what I asked about.", "mid_answer", "INTERRUPT_AND_REPLY", early_abort=True
@@ -168,7 +169,9 @@ class Conversation:
             sigma = self._latest_sigma()
             playback = self.client.playback.get(sigma) if sigma is not None else None
             if playback is not None and playback.played_s >= MID_ANSWER_S and not playback.done:
-                return sigma
+                left = playback.received_s - playback.played_s
+                if left >= MIN_LEFT_S or not playback.ended:
+                    return sigma
             if sigma is not None and not self._active(sigma):
                 return None  # the reply ended before the turn could interrupt it
             time.sleep(0.02)

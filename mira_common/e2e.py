@@ -86,8 +86,9 @@ def sync_offsets_ms(events: Sequence[TraceEvent], client: CortexClient) -> list[
 def runtime_rows(events: list[TraceEvent], clients: Sequence[CortexClient]) -> list[WindowSummary]:
     rows = summarize(events, T_MOTION_MS)
     halted = window_durations_ms(events, HALTED)
-    stopped = [d for client in clients for d in audio_stopped_ms(events, client)]
-    sync = [d for client in clients for d in sync_offsets_ms(events, client)]
+    own = {client.session_id: [e for e in events if e.session_id == client.session_id] for client in clients}
+    stopped = [d for client in clients for d in audio_stopped_ms(own[client.session_id], client)]
+    sync = [d for client in clients for d in sync_offsets_ms(own[client.session_id], client)]
     extra = [
         (HALTED.label, f"{HALTED.start} → motion_halted (sim)", halted, "ms"),
         ("Reply audio stopped", "speech_started → tts_stop at the client", stopped, "ms"),

@@ -185,6 +185,7 @@ class LlmConfig(Section):
     n_ctx: int = Field(2048, ge=256)
     n_threads: int = Field(1, ge=1, description="llama.cpp: 2 threads stall on this 2-core machine")
     temperature: float = Field(0.6, ge=0)
+    seed: int = Field(0, ge=-1, description="llama_cpp: sampling seed (-1: a random one per start)")
     max_tokens: int = Field(160, ge=1)
     grammar: bool = Field(True, description="llama_cpp: a GBNF grammar makes every reply start with a valid cue")
     timeout_s: float = Field(30.0, gt=0)

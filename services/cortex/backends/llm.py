@@ -225,6 +225,7 @@ class LlamaCppModel:
             n_ctx=config.n_ctx,
             n_threads=config.n_threads,
             n_threads_batch=config.n_threads,
+            seed=config.seed if config.seed >= 0 else llama_cpp.LLAMA_DEFAULT_SEED,
             verbose=False,
         )
         self.cues = tuple(cues)
