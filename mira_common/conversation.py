@@ -49,9 +49,9 @@ DEMO_SCRIPT: tuple[Turn, ...] = (
     ),
     Turn("second question", "What do you know about the planets of our solar system?", "idle", "REPLY", route="rosco"),
     Turn("bystander", "Hey Tom, did you remember to feed the cat?", "mid_answer", "IGNORE", True, continuation=True),
-    Turn("filler", "Um.", "mid_answer", "IGNORE"),
     Turn("tool request", "What is the weather like in Berlin?", "idle", "REPLY", route="rosco", tool="get_weather"),
     Turn("long answer", "Can you tell me a story about a dragon?", "idle", "REPLY", route="rosco"),
+    Turn("filler", "Um.", "mid_answer", "IGNORE"),
     Turn("stop command", "Stop.", "mid_answer", "INTERRUPT_AND_REPLY", stops=True),
 )
 

@@ -199,7 +199,7 @@ def fixed_latency_llm(first_token_ms: float) -> Any:
         "a day, all around the world. People first walked on it in nineteen sixty nine."
     )
     rules = [
-        ('"condition"', reply("<motion:speak> It is usually cloudy in Berlin this month, a little above freezing.")),
+        ("high_c", reply("<motion:speak> It is usually cloudy in Berlin this month, a little above freezing.")),
         ("interrupted", reply(answer.replace("<motion:speak> The moon", "<motion:speak> As I was saying, the moon"))),
         ("weather", ScriptedReply(tool_calls=[("get_weather", {"city": "Berlin"})], first_delay_s=delay)),
         ("meet you", reply("<motion:wave> Hello! It is lovely to meet you.")),
