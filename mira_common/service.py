@@ -17,6 +17,7 @@ from fastapi.responses import JSONResponse
 from prometheus_client import CONTENT_TYPE_LATEST, CollectorRegistry, generate_latest
 
 from mira_common.config import Endpoint
+from mira_common.udp import Packet, UdpCodec
 
 LOG_FORMAT = "%(asctime)s %(levelname)s %(name)s: %(message)s"
 
@@ -97,6 +98,29 @@ async def udp_sender() -> asyncio.DatagramTransport:
         asyncio.DatagramProtocol, family=socket.AF_INET
     )
     return transport
+
+
+class MotionSender:
+    """Authenticated motion datagrams to the bridge: what ROSCO and the behavior library both send.
+
+    Packets sent before `open()` or after `close()` are dropped (the service is starting or stopping)."""
+
+    def __init__(self, codec: UdpCodec, bridge: Endpoint) -> None:
+        self.codec = codec
+        self.address = (bridge.host, bridge.port)
+        self._tx: asyncio.DatagramTransport | None = None
+
+    async def open(self) -> None:
+        self._tx = await udp_sender()
+
+    def send(self, packet: Packet) -> None:
+        if self._tx is not None:
+            self._tx.sendto(self.codec.encode(packet), self.address)
+
+    def close(self) -> None:
+        if self._tx is not None:
+            self._tx.close()
+            self._tx = None
 
 
 async def cancel_tasks(tasks: list[asyncio.Task[None]]) -> None:

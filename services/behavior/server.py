@@ -14,7 +14,7 @@ from mira_common.connections import Connections, Outbox
 from mira_common.protocol import ProtocolError, encode, parse
 from mira_common.protocol.behavior import TO_BEHAVIOR, BehaviorCatalog, BehaviorList, BehaviorPlay, BehaviorStop
 from mira_common.robot import load_robot
-from mira_common.service import cancel_tasks, configure_logging, create_app, serve, udp_sender
+from mira_common.service import MotionSender, cancel_tasks, configure_logging, create_app, serve
 from mira_common.udp import UdpCodec
 from services.behavior.core import BehaviorCore, Command, ToBridge, ToCortex
 from services.behavior.library import check_library
@@ -30,18 +30,15 @@ class BehaviorService:
         robot = load_robot()
         # An invalid clip refuses the whole service at start, with the clip and the reason.
         self.core = BehaviorCore(check_library(config.behavior, robot).require_valid(), config.behavior)
-        self.codec = UdpCodec(config.udp.key_bytes, robot.nq)
+        self.motion = MotionSender(UdpCodec(config.udp.key_bytes, robot.nq), config.services.bridge_motion_udp)
         self.events = Counter("mira_behavior_events", "behavior decisions by kind", ["kind"], registry=registry)
         self.connections = Connections(OUTBOX, on_overflow=lambda: self.events.labels(kind="outbox_overflow").inc())
-        self._tx: asyncio.DatagramTransport | None = None
         self._tasks: list[asyncio.Task[None]] = []
 
     def execute(self, commands: list[Command], reply: Outbox | None = None) -> None:
-        bridge = self.config.services.bridge_motion_udp
         for command in commands:
             if isinstance(command, ToBridge):
-                if self._tx is not None:
-                    self._tx.sendto(self.codec.encode(command.packet), (bridge.host, bridge.port))
+                self.motion.send(command.packet)
                 self.events.labels(kind=f"datagram_{command.packet.kind.name.lower()}").inc()
             elif isinstance(command, ToCortex):
                 text = encode(command.message)
@@ -51,14 +48,13 @@ class BehaviorService:
                     self.connections.offer(reply, text)
 
     async def start(self) -> None:
-        self._tx = await udp_sender()
+        await self.motion.open()
         self._tasks.append(asyncio.create_task(self._clock(), name="behavior-clock"))
         log.info("%d families, %d clips", len(self.core.library), sum(map(len, self.core.library.values())))
 
     async def stop(self) -> None:
         await cancel_tasks(self._tasks)
-        if self._tx is not None:
-            self._tx.close()
+        self.motion.close()
 
     async def _clock(self) -> None:
         while True:

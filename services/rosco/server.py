@@ -26,7 +26,7 @@ from mira_common.protocol.audio_frame import decode_audio_frame
 from mira_common.protocol.rosco import TO_ROSCO
 from mira_common.rejection import Rejection
 from mira_common.robot import load_robot
-from mira_common.service import cancel_tasks, configure_logging, create_app, serve, udp_sender
+from mira_common.service import MotionSender, cancel_tasks, configure_logging, create_app, serve
 from mira_common.tracing import TraceWriter, make_event
 from mira_common.udp import UdpCodec
 from models.rosco.features import StreamingFeatureExtractor
@@ -44,13 +44,12 @@ class RoscoService:
         self.config = config
         self.model: RoscoModel | None = None
         self.core: RoscoCore | None = None
-        self.codec = UdpCodec(config.udp.key_bytes, load_robot().nq)
+        self.motion = MotionSender(UdpCodec(config.udp.key_bytes, load_robot().nq), config.services.bridge_motion_udp)
         self.tracer = TraceWriter(Path(config.tracing.runs_dir), "rosco", config.tracing.enabled)
         self.events = Counter("mira_rosco_events", "ROSCO decisions by kind", ["kind"], registry=registry)
         self.outboxes: dict[int, asyncio.Queue[str]] = {}
         self._connections = itertools.count(1)
         self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="rosco-inference")
-        self._tx: asyncio.DatagramTransport | None = None
         self._tasks: list[asyncio.Task[None]] = []
         self.load_error = ""
 
@@ -71,15 +70,14 @@ class RoscoService:
             rosco.max_lead_s,
             rosco.deadline_margin_s,
         )
-        self._tx = await udp_sender()
+        await self.motion.open()
         self._tasks.append(asyncio.create_task(self._schedule(), name="rosco-schedule"))
         log.info("model %s ready", self.model.describe())
 
     async def stop(self) -> None:
         await cancel_tasks(self._tasks)
         self._pool.shutdown(wait=False, cancel_futures=True)
-        if self._tx is not None:
-            self._tx.close()
+        self.motion.close()
         self.tracer.close()
 
     def _new_horizon(self, session_id: str, sigma: int) -> RecedingHorizon:
@@ -99,11 +97,9 @@ class RoscoService:
     # --- I/O ---------------------------------------------------------------------------------
 
     def execute(self, commands: list[Command]) -> None:
-        bridge = self.config.services.bridge_motion_udp
         for command in commands:
             if isinstance(command, ToBridge):
-                if self._tx is not None:
-                    self._tx.sendto(self.codec.encode(command.packet), (bridge.host, bridge.port))
+                self.motion.send(command.packet)
                 self.events.labels(kind=f"datagram_{command.packet.kind.name.lower()}").inc()
             elif isinstance(command, ToCortex):
                 outbox = self.outboxes.get(command.connection)
