@@ -39,6 +39,7 @@ from mira_common.tracing import (
     WindowSummary,
     format_table,
     summarize,
+    summary_row,
     window_durations_ms,
 )
 
@@ -95,17 +96,8 @@ def runtime_rows(events: list[TraceEvent], clients: Sequence[CortexClient]) -> l
         ("Audio–motion sync offset", "motion play time − audio play time", sync, "ms"),
     ]
     for label, window, values, unit in extra:
-        rows.append(_summary(label, window, values, unit))
+        rows.append(summary_row(label, window, "Beyond the paper", values, unit))
     return rows
-
-
-def _summary(label: str, window: str, values: list[float], unit: str) -> WindowSummary:
-    import numpy as np
-
-    if not values:
-        return WindowSummary(label, window, "Beyond the paper", 0, None, None, unit)
-    p50, p90 = np.percentile(values, [50, 90])
-    return WindowSummary(label, window, "Beyond the paper", len(values), float(p50), float(p90), unit)
 
 
 def format_runtime(rows: list[WindowSummary]) -> str:

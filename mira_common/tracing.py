@@ -186,14 +186,15 @@ def summarize(events: list[TraceEvent], t_motion_ms: float) -> list[WindowSummar
     rows = []
     for window in RUNTIME_WINDOWS:
         durations = window_durations_ms(events, window)
-        rows.append(_row(window.label, f"{window.start} → {window.end}", window.group, durations, "ms"))
+        rows.append(summary_row(window.label, f"{window.start} → {window.end}", window.group, durations, "ms"))
         if window.label == T_GEN_LABEL:
             rtf = [d / t_motion_ms for d in durations]
-            rows.append(_row("Emission RTF", f"T_gen / T_motion ({t_motion_ms:.0f} ms)", "Motion", rtf, "x"))
+            rows.append(summary_row("Emission RTF", f"T_gen / T_motion ({t_motion_ms:.0f} ms)", "Motion", rtf, "x"))
     return rows
 
 
-def _row(label: str, window: str, group: str, values: list[float], unit: str) -> WindowSummary:
+def summary_row(label: str, window: str, group: str, values: list[float], unit: str) -> WindowSummary:
+    """P50 and P90 of `values` as a row of the runtime table."""
     if not values:
         return WindowSummary(label, window, group, 0, None, None, unit)
     p50, p90 = np.percentile(values, [50, 90])

@@ -213,6 +213,7 @@ class BridgeCore:
         commands: list[Command] = []
         session, sigma = packet.session_id, packet.response_id
         target_q = packet.joints.astype(np.float64)
+        clock_ns = packet.play_ns if packet.play_ns != NO_PLAY_TIME else now_ns  # σ's audio clock, if it has one
         if timeline.needs_transition:
             start = self._restart_from_measured()
             timeline.needs_transition = False
@@ -220,35 +221,32 @@ class BridgeCore:
             if target is not None and self.projector.transition_is_safe(start, target):
                 # Cross-fade from where the robot is into the stream, on σ's own clock: frame 0 plays
                 # with its audio instead of after a separate move (which made motion start late).
-                begin_ns = packet.play_ns if packet.play_ns != NO_PLAY_TIME else now_ns
-                timeline.blend = StartBlend(start, begin_ns, int(self._transition_s(start, target) * 1e9))
+                timeline.blend = StartBlend(start, clock_ns, int(self._transition_s(start, target) * 1e9))
             else:
                 # No safe straight transition to this frame: approach it frame by frame, projected.
                 self.counters["transition_refused"] += 1
         fading = timeline.blend is not None
         if timeline.blend is not None:
-            audio_ns = packet.play_ns if packet.play_ns != NO_PLAY_TIME else now_ns
-            target_q, finished = timeline.blend.at(audio_ns, target_q)
+            target_q, finished = timeline.blend.at(clock_ns, target_q)
             if finished:
                 timeline.blend = None
-        if not commands:
-            result = self.projector.project(target_q)
-            # Fade frames are the bridge's own blend, counted apart from the stream's own frames.
-            self.counters[f"{'fade_' if fading else ''}frames_{result.outcome.value}"] += 1
-            self.projection_s.append(result.elapsed_s)
-            if result.outcome is Outcome.HELD:
-                self.counters[f"held_{result.reason}"] += 1
-                commands.append(ToCortex(self._event("fallback_hold", timeline, sigma, now_ns), broadcast=True))
-            delay_before = timeline.delay_ns
-            play_ns = self._play_time(packet, timeline, now_ns)
-            if timeline.delay_ns != delay_before:
-                commands.append(self._delay_trace(timeline, sigma, now_ns, "late frame"))
-            timeline.starved = False
-            commands.append(self._to_sim(PacketKind.FRAME, session, sigma, now_ns, play_ns, result.q))
-            if packet.play_ns != NO_PLAY_TIME and timeline.frames % SYNC_TRACE_EVERY == 0:
-                sync = {"audio_ns": packet.play_ns, "play_ns": play_ns}
-                commands.append(Trace(EventName.MOTION_SYNC, now_ns, timeline.session_hex, sigma, sync))
-            timeline.frames += 1
+        result = self.projector.project(target_q)
+        # Fade frames are the bridge's own blend, counted apart from the stream's own frames.
+        self.counters[f"{'fade_' if fading else ''}frames_{result.outcome.value}"] += 1
+        self.projection_s.append(result.elapsed_s)
+        if result.outcome is Outcome.HELD:
+            self.counters[f"held_{result.reason}"] += 1
+            commands.append(ToCortex(self._event("fallback_hold", timeline, sigma, now_ns), broadcast=True))
+        delay_before = timeline.delay_ns
+        play_ns = self._play_time(packet, timeline, now_ns)
+        if timeline.delay_ns != delay_before:
+            commands.append(self._delay_trace(timeline, sigma, now_ns, "late frame"))
+        timeline.starved = False
+        commands.append(self._to_sim(PacketKind.FRAME, session, sigma, now_ns, play_ns, result.q))
+        if packet.play_ns != NO_PLAY_TIME and timeline.frames % SYNC_TRACE_EVERY == 0:
+            sync = {"audio_ns": packet.play_ns, "play_ns": play_ns}
+            commands.append(Trace(EventName.MOTION_SYNC, now_ns, timeline.session_hex, sigma, sync))
+        timeline.frames += 1
         if not timeline.motion_started:
             timeline.motion_started = True
             commands.append(ToCortex(self._event("motion_started", timeline, sigma, now_ns), broadcast=True))
