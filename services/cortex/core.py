@@ -340,17 +340,18 @@ class InteractionController:
         return []
 
     def _stopped(self, utterance: Utterance, now: float) -> list[Command]:
-        """ "Stop": speech and motion stop and the robot stays quiet; the words stay in the history."""
-        active = self.response is not None and self.response.active
-        commands = self._abort(self.response, now, "stop command") if self.response is not None and active else []
+        """A stop command: speech and motion stop and the robot stays quiet; the words stay in the history."""
+        return self._take_turn(utterance, now, "stop command")
+
+    def _take_turn(self, utterance: Utterance, now: float, reason: str) -> list[Command]:
+        """The user's turn ends any response still running and enters the history."""
+        running = self.response is not None and self.response.active
+        commands = self._abort(self.response, now, reason) if self.response is not None and running else []
         self.history.add(ChatMessage("user", utterance.transcript, affect=utterance.affect))
         return commands
 
     def _admit(self, utterance: Utterance, reason: str, now: float) -> list[Command]:
-        commands: list[Command] = []
-        if self.response is not None and self.response.active:
-            commands += self._abort(self.response, now, f"superseded by a new turn ({reason})")
-        self.history.add(ChatMessage("user", utterance.transcript, affect=utterance.affect))
+        commands = self._take_turn(utterance, now, f"superseded by a new turn ({reason})")
         routed = self.router.route(utterance.transcript) if self.router is not None else None
         cues = self.cue_prior.allowed(utterance.transcript) if self.cue_prior is not None else ()
         request = self._request(cues=cues)
