@@ -98,16 +98,3 @@ def gesture_stream(robot: RobotDescription, frames: int, rate_hz: float, seed: i
     q = np.repeat(robot.home[None], frames, axis=0)
     q[:, joints] += amplitude * np.sin(2 * np.pi * frequency * t + phase)
     return q
-
-
-def gesture_with_faults(robot: RobotDescription, frames: int, rate_hz: float, every: int = 20) -> np.ndarray:
-    """`gesture_stream` with every `every`-th frame replaced by a self-colliding pose or an out-of-limit joint."""
-    q = gesture_stream(robot, frames, rate_hz)
-    unsafe = list(unsafe_poses(robot).values())
-    for n, k in enumerate(range(every, frames, every)):
-        if n % 2:
-            q[k] = unsafe[(n // 2) % len(unsafe)]
-        else:
-            elbow = robot.joint_names.index("astribot_arm_right_joint_4")
-            q[k, elbow] = robot.upper[elbow] + 1.0
-    return q
