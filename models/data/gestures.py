@@ -23,7 +23,12 @@ How, in order:
    hand moving through it; or it *rolls*: the hands circle once per beat, their phase slowest on each beat,
    so speed dips there and nowhere else (BC's beats, which must be moving minima, come from these). Head nods on
    strong beats, head turns per unit, torso sway.
-4. Safety. Every frame is checked: inside the joint limits by `LIMIT_MARGIN_RAD` (no nearer than home where home
+4. Timing. The motion's clock slows briefly on every onset the features show in speech (`onset_clock`): the
+   trajectory is rendered at warped times, so the speed dips to about half its value just after each onset
+   and the clock catches up over the next ~0.3 s. The dip starts at the onset and never before it, so a
+   causal model that hears the onset can make it. Beats are planned on this clock, so strokes still end on
+   them; shapes, holds and loops are unchanged.
+5. Safety. Every frame is checked: inside the joint limits by `LIMIT_MARGIN_RAD` (no nearer than home where home
    is nearer), joint speeds below `VELOCITY_FRACTION` × robot.yaml limits, self-clearance >= `MIN_CLEARANCE_M`
    (`SelfCollisionChecker`). A stroke whose frames fail shrinks, then changes shape, then is dropped; the
    result always passes (home, the last resort, does).
@@ -57,6 +62,14 @@ SILENCE_FLOOR_DBFS = -65.0  # ... and above this mean-square level
 PAUSE_S = 0.25  # a quieter stretch at least this long is a pause
 LONG_PAUSE_S = 0.7  # a pause at least this long ends a gesture unit (full rest when there is time)
 PEAK_LEAD_S = 0.025  # features see an onset 0-1 hop late (window ends at the frame)
+ONSET_HEIGHT = 0.3  # an onset-feature peak, relative to the clip's 90th percentile in speech, that counts
+ONSET_PROMINENCE = 0.2
+ONSET_MIN_GAP_S = 0.12
+# Timing: the clock's rate dips by this fraction (less the catch-up already begun: to ~0.48 of normal), lowest
+# ONSET_DIP_S after the onset ...
+ONSET_DIP_DEPTH = 0.6
+ONSET_DIP_S = 0.05
+ONSET_CATCH_UP = 4.0  # ... and runs fast over a bump this many times wider, which returns the lost time
 # Strokes
 UNIT_GAP_S = 1.6  # beats further apart than this belong to different gesture units
 UNIT_BEATS = (4, 10)  # a unit holds at most this many beats (drawn per unit, upper bound exclusive)
@@ -215,10 +228,15 @@ class Prosody:
     salience: np.ndarray  # (T,) >= 0
     pauses: list[tuple[float, float]]  # (start_s, end_s) of every quiet stretch >= PAUSE_S, edges included
     peaks: np.ndarray  # frame indices of the candidate beats, in time order
+    onsets: np.ndarray  # times (s) of the onsets in speech, in time order
 
     @property
     def frames(self) -> int:
         return len(self.speech)
+
+    def motion_clock(self, times: np.ndarray) -> np.ndarray:
+        """The motion's clock at `times` (s): see `onset_clock`."""
+        return onset_clock(np.asarray(times, dtype=np.float64), self.onsets)
 
 
 def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
@@ -255,10 +273,46 @@ def analyse_prosody(audio: np.ndarray, config: AudioFeatureConfig, min_gap_s: fl
     peaks = np.zeros(0, dtype=np.int64)
     if salience.max(initial=0.0) > 0.0:
         peaks, _ = find_peaks(salience, height=0.25, distance=max(1, round(min_gap_s * fps)), prominence=0.1)
+    onsets = np.zeros(0)
+    if scale > 0.0:
+        found, _ = find_peaks(
+            onset_rel * speech,
+            height=ONSET_HEIGHT,
+            distance=max(1, round(ONSET_MIN_GAP_S * fps)),
+            prominence=ONSET_PROMINENCE,
+        )
+        onsets = np.maximum(found / fps - PEAK_LEAD_S, 0.0)
     level = uniform_filter1d(energy, size=7, mode="nearest")
     return Prosody(
-        fps=fps, speech=speech, level=level, loudness=loudness, salience=salience, pauses=pauses, peaks=peaks
+        fps=fps,
+        speech=speech,
+        level=level,
+        loudness=loudness,
+        salience=salience,
+        pauses=pauses,
+        peaks=peaks,
+        onsets=onsets,
     )
+
+
+def _lost_time(x: np.ndarray, width: float) -> np.ndarray:
+    """∫₀ˣ of the bump (s / w)·e^(1 − s / w), zero for x <= 0: it peaks (at 1) at x = w and holds e·w in all."""
+    x = np.maximum(x, 0.0)
+    return width * np.e * (1.0 - (1.0 + x / width) * np.exp(-x / width))
+
+
+def onset_clock(times: np.ndarray, onsets: np.ndarray) -> np.ndarray:
+    """The motion's clock τ(t): t, slowed by a dip after each onset and sped by a wider bump that repays it.
+
+    dτ/dt = 1 − depth · Σ (dip − catch-up), both bumps causal (zero before their onset) with equal area, so τ − t
+    returns to 0 after each onset and τ never runs backwards (ONSET_DIP_DEPTH < 1; the catch-up is positive).
+    """
+    if len(onsets) == 0:
+        return np.asarray(times, dtype=np.float64)
+    x = np.asarray(times, dtype=np.float64)[:, None] - np.asarray(onsets)[None, :]
+    wide = ONSET_CATCH_UP * ONSET_DIP_S
+    lag = _lost_time(x, ONSET_DIP_S) - (ONSET_DIP_S / wide) * _lost_time(x, wide)
+    return times - ONSET_DIP_DEPTH * lag.sum(axis=1)
 
 
 @dataclass
@@ -302,7 +356,7 @@ class GestureTrack:
 
     q: np.ndarray  # (T, nq) float64, float32-exact
     fps: float
-    beats_s: np.ndarray  # beat times of the strokes that were kept
+    beats_s: np.ndarray  # beat times (s, audio time) of the strokes that were kept
     shapes: tuple[str, ...]  # their shapes
     amplitudes: np.ndarray
     candidate_peaks: int
@@ -452,12 +506,13 @@ class ProceduralGestureGenerator:
         times = np.arange(prosody.frames) / fps
         units = self._plan_units(prosody, rng, min_gap_s)
         sway = self._sway_knots(prosody, rng)
-        q, rounds, clearance = self._repair(units, sway, times, fps, clearance_cap_m)
+        clock = prosody.motion_clock(times)
+        q, rounds, clearance = self._repair(units, sway, clock, fps, clearance_cap_m)
         kept = [stroke for unit in units for stroke in unit.strokes]
         return GestureTrack(
             q=q,
             fps=fps,
-            beats_s=np.array([stroke.beat_s for stroke in kept]),
+            beats_s=np.interp([stroke.beat_s for stroke in kept], clock, times),
             shapes=tuple(stroke.shape.name for stroke in kept),
             amplitudes=np.array([stroke.amplitude for stroke in kept]),
             candidate_peaks=len(prosody.peaks),
@@ -474,7 +529,8 @@ class ProceduralGestureGenerator:
         """Choose beats from the salience peaks, group them into units, and draw every unit's and stroke's look."""
         fps, end_s = prosody.fps, (prosody.frames - 1) / prosody.fps
         peaks = prosody.peaks
-        beat_s = peaks / fps - PEAK_LEAD_S
+        # Beats are planned on the motion clock, so a stroke still ends on its peak once the clock is warped.
+        beat_s = prosody.motion_clock(peaks / fps - PEAK_LEAD_S)
         earliest = STROKE_S[1] * 1.6 + PREP_S[0]
         latest = end_s - HOLD_S[1] - RETRACT_S[1]
         strength = prosody.salience[peaks] * (0.5 + prosody.loudness[peaks])
@@ -783,11 +839,12 @@ class ProceduralGestureGenerator:
         return np.flatnonzero(bad)
 
     def _repair(
-        self, units: list[Unit], sway: _Knots, times: np.ndarray, fps: float, cap: float
+        self, units: list[Unit], sway: _Knots, clock: np.ndarray, fps: float, cap: float
     ) -> tuple[np.ndarray, int, float]:
-        """Render, then shrink / reshape / drop the strokes over faulty frames until every frame is safe."""
+        """Render at `clock` (each frame's motion-clock time), then shrink / reshape / drop the strokes over faulty
+        frames until every frame is safe."""
         calm = 1.0
-        q = self._render(units, sway, times, calm)
+        q = self._render(units, sway, clock, calm)
         clearance = np.full(len(q), np.inf)
         faults = self._frame_faults(q, np.arange(len(q)), clearance, fps, cap)
         rounds = 0
@@ -795,7 +852,7 @@ class ProceduralGestureGenerator:
             rounds += 1
             if rounds > MAX_REPAIR_ROUNDS:
                 raise RuntimeError(f"gesture repair left {len(faults)} unsafe frames")  # home itself is unsafe
-            fault_s = times[faults]
+            fault_s = clock[faults]
             touched = False
             for unit in units:
                 for stroke in list(unit.strokes):
@@ -809,7 +866,7 @@ class ProceduralGestureGenerator:
             if rounds == MAX_REPAIR_ROUNDS:
                 units.clear()  # last resort: home, with no sway
                 calm = 0.0
-            new_q = self._render(units, sway, times, calm)
+            new_q = self._render(units, sway, clock, calm)
             changed = np.flatnonzero(np.any(new_q != q, axis=1))
             q = new_q
             faults = self._frame_faults(q, changed, clearance, fps, cap)

@@ -45,6 +45,11 @@ from services.cortex.backends.tts import SynthesizerError, load_piper_voice, pip
 
 FPS = 30.0
 SPEECH_S = (3.0, 20.0)  # speech per clip (silence around it not counted)
+# Pauses between sentences. Conversational speech stops to think; the long ones are where gestures rest, which
+# is much of what ties motion to its own speech rather than to any speech.
+LONG_PAUSE_SHARE = 0.6
+LONG_PAUSE_S = (0.6, 1.6)
+SHORT_PAUSE_S = (0.08, 0.45)
 PIPER_SHARE = 0.2
 SPLITS = ("train", "val", "test")
 MIN_CLIPS = len(SPLITS)  # a corpus, however small, has a clip in every split
@@ -175,8 +180,8 @@ def speak_clip(
         pieces.append((audio * gain).astype(np.float32))
         sentences.append(sentence)
         speech_s += len(audio) / AUDIO_RATE_HZ
-        long_pause = rng.random() < 0.2
-        pieces.append(_silence(rng, 0.5, 1.1) if long_pause else _silence(rng, 0.08, 0.45))
+        long_pause = rng.random() < LONG_PAUSE_SHARE
+        pieces.append(_silence(rng, *LONG_PAUSE_S) if long_pause else _silence(rng, *SHORT_PAUSE_S))
     pieces.append(_silence(rng, 0.6, 1.2))
     audio = np.concatenate(pieces)
     peak = float(np.abs(audio).max())

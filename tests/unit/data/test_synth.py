@@ -12,11 +12,12 @@ from mira_common.cli import main
 from mira_common.collision import SelfCollisionChecker
 from mira_common.robot import RobotDescription
 from models.data import text
-from models.data.gestures import MIN_CLEARANCE_M, ProceduralGestureGenerator
+from models.data.gestures import MIN_CLEARANCE_M, ONSET_DIP_DEPTH, ONSET_DIP_S, ProceduralGestureGenerator, onset_clock
 from models.data.motion_file import AUDIO_RATE_HZ, FORMAT, MotionClip, load_clips
 from models.data.synth import EspeakEngine, Voice, speak_clip
+from models.rosco.evaluate import shuffled_audio
 from models.rosco.features import ONSET, AudioFeatureConfig, extract_features
-from models.rosco.metrics import audio_onsets, robot_positions
+from models.rosco.metrics import audio_onsets, beat_align, beat_consistency, robot_positions
 
 FPS = 30.0
 TINY_HOURS = "0.003"
@@ -170,6 +171,47 @@ def test_strokes_land_on_prosodic_peaks(generator: ProceduralGestureGenerator, r
     # Pooled over every beat of the four clips: ~0.43 aligned against ~0.21 shifted (chance).
     assert beat_count >= 8
     assert aligned / beat_count > 1.3 * shifted / beat_count + 0.05, (beat_count, aligned, shifted)
+
+
+def test_corpus_motion_scores_higher_on_its_own_speech(generator: ProceduralGestureGenerator) -> None:
+    """The metric check of `mira eval rosco`, on fresh clips: BC and BeatAlign of the corpus's motion drop when it is
+    scored against another clip's speech. Without this margin in the data, no model trained on it can show one."""
+    engine = EspeakEngine()
+    audios, positions = [], []
+    for seed in range(6):
+        voice = Voice("espeak", ("en-us", "en-gb+m3", "en-us+f2")[seed % 3], 150 + 10 * seed, 40 + 5 * seed)
+        audio, _, _ = speak_clip(np.random.default_rng(seed), {"espeak": engine}, voice, max_speech_s=12.0)
+        audios.append(audio)
+        positions.append(robot_positions(generator.generate(audio, seed=seed)))
+
+    def scores(partner_of: list[np.ndarray]) -> np.ndarray:
+        return np.array(
+            [
+                [beat_consistency(p, FPS, audio_onsets(a)), beat_align(p, FPS, audio_onsets(a))]
+                for p, a in zip(positions, partner_of, strict=True)
+            ]
+        ).mean(axis=0)
+
+    own = scores(audios)
+    other = scores([shuffled_audio(audios, i) for i in range(len(audios))])
+    # BC ~0.24 against ~0.16, BeatAlign ~0.59 against ~0.48 here
+    assert own[0] > 1.15 * other[0], (own, other)
+    assert own[1] > other[1] + 0.05, (own, other)
+
+
+def test_onset_clock_slows_after_each_onset_and_catches_up() -> None:
+    times = np.arange(0.0, 4.0, 0.001)
+    onsets = np.array([1.0, 1.15, 2.5])
+    clock = onset_clock(times, onsets)
+    rate = np.diff(clock) / 0.001
+    assert rate.min() > 0.0  # never backwards, even with onsets close together
+    np.testing.assert_array_equal(clock[times <= 1.0], times[times <= 1.0])  # causal: nothing before an onset
+    after = (times[1:] > 2.5) & (times[1:] < 2.5 + 3 * ONSET_DIP_S)
+    slowest = times[1:][after][np.argmin(rate[after])]
+    assert slowest == pytest.approx(2.5 + ONSET_DIP_S, abs=0.01)
+    assert 1.0 - ONSET_DIP_DEPTH < rate[after].min() < 1.0 - 0.75 * ONSET_DIP_DEPTH  # the catch-up has begun
+    assert abs(clock[-1] - times[-1]) < 0.01  # the time lost is repaid
+    np.testing.assert_array_equal(onset_clock(times, np.zeros(0)), times)
 
 
 def noise_bursts(rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
