@@ -13,6 +13,9 @@ class RoscoServiceConfig(Section):
     checkpoint: Path = Field(Path("models/checkpoints/rosco-s1"), description="checkpoint folder, relative to the repo")
     sampler: str = Field("ddim", pattern="^(ddim|ddpm)$")
     sample_steps: int = Field(10, ge=1, description="DDIM steps per window (see `mira bench rosco`)")
+    guidance: float = Field(
+        1.0, ge=0, description="classifier-free audio guidance scale; 1 = the paper's plain sampler, > 1 costs 2 passes"
+    )
     seed: int = Field(0, description="each co-speech session's sampling seed is derived from this and σ")
     threads: int = Field(1, ge=1, description="torch intra-op threads (2 collapse when the other core is busy)")
     max_batch: int = Field(8, ge=1, description="windows of concurrent sessions denoised together")

@@ -59,11 +59,16 @@ def sample_window(
     sampler: str | None = None,
     sample_steps: int | None = None,
     eta: float | None = None,
+    guidance: float = 1.0,
 ) -> Tensor:
     """Sample `frames` clean target frames after `prefix` [B, C, D], given audio [B, C + frames, A].
 
     With one generator per batch row, each row's samples equal what it would get alone: windows of
     several sessions can be denoised in one batch without changing any session's motion.
+
+    `guidance` w ≠ 1 is classifier-free guidance on the audio: x0 = x0(no audio) + w · (x0(audio) − x0(no
+    audio)), "no audio" being the zeroed features that condition corruption trains on. It costs a second
+    model pass (batched with the first); w = 1 is the plain conditional sampler.
     """
     config = schedule.config
     sampler = sampler or config.sampler
@@ -73,7 +78,9 @@ def sample_window(
     x = _noise((batch, frames, dim), generator, prefix)
     alphas_bar = schedule.alphas_bar.to(prefix.device)
     for index, t in enumerate(steps):
-        x0 = model(prefix, x, torch.full((batch,), t, dtype=torch.long, device=prefix.device), audio)
+        x0 = _predict(
+            model, prefix, x, torch.full((batch,), t, dtype=torch.long, device=prefix.device), audio, guidance
+        )
         t_prev = steps[index + 1] if index + 1 < len(steps) else -1
         a_t = alphas_bar[t]
         a_prev = alphas_bar[t_prev] if t_prev >= 0 else torch.tensor(1.0, device=prefix.device)
@@ -90,6 +97,16 @@ def sample_window(
             mean = a_prev.sqrt() * x0 + (1 - a_prev - sigma**2).clamp(min=0).sqrt() * eps
         x = mean + sigma * _noise(x.shape, generator, x)
     return x
+
+
+def _predict(model: RoscoDiT, prefix: Tensor, x: Tensor, t: Tensor, audio: Tensor, guidance: float) -> Tensor:
+    if guidance == 1.0:
+        return model(prefix, x, t, audio)
+    both = model(
+        torch.cat([prefix, prefix]), torch.cat([x, x]), torch.cat([t, t]), torch.cat([audio, torch.zeros_like(audio)])
+    )
+    conditional, unconditional = both.chunk(2)
+    return unconditional + guidance * (conditional - unconditional)
 
 
 def _noise(

@@ -127,14 +127,25 @@ def long_rollout(model: RoscoModel, clips: list[MotionClip], minutes: float, see
 def command(args: argparse.Namespace) -> int:
     config = get_config()
     torch.set_num_threads(config.rosco.threads)
-    model = RoscoModel.from_config(config.rosco, Path(args.checkpoint) if args.checkpoint else None, args.steps)
+    model = RoscoModel.from_config(
+        config.rosco, Path(args.checkpoint) if args.checkpoint else None, args.steps, args.guidance
+    )
     checkpoint = model.folder
-    ablation = RoscoModel.load(Path(args.ablation), config.rosco.sampler, model.sample_steps) if args.ablation else None
+    ablation = (
+        RoscoModel.load(Path(args.ablation), config.rosco.sampler, model.sample_steps, model.guidance)
+        if args.ablation
+        else None
+    )
     data = Path(args.data)
     started = time.perf_counter()
     held_out = load_clips(data / "test")[: args.clips]
     pool = load_clips(data / "train")
-    report: dict[str, Any] = {"checkpoint": str(checkpoint), "sample_steps": model.sample_steps, "sets": {}}
+    report: dict[str, Any] = {
+        "checkpoint": str(checkpoint),
+        "sample_steps": model.sample_steps,
+        "guidance": model.guidance,
+        "sets": {},
+    }
     sets = {"held-out synthetic": held_out}
     if args.beat:
         sets["BEAT take (retargeted GT)"] = load_clips(Path(args.beat))
@@ -168,7 +179,7 @@ def write_card(checkpoint: Path, tables: str, report: dict[str, Any]) -> None:
 - Model: d_model {config["d_model"]}, {config["n_blocks"]} Prefix-DiT blocks, FFN {config["ffn_dim"]},
   {config["n_heads"]} heads, dropout {config["dropout"]}; prefix C = {config["prefix_frames"]}, target K =
   {config["target_frames"]}; DDPM {config["diffusion"]["train_steps"]} steps ({config["diffusion"]["beta_schedule"]}),
-  sampled with DDIM {report["sample_steps"]} steps.
+  sampled with DDIM {report["sample_steps"]} steps, audio guidance {report["guidance"]}.
 - Training: {last.get("step", "?")} optimizer steps in {float(last.get("time_s", 0)) / 60:.0f} min on a 2-core CPU
   (1 thread), batch {config["train"]["batch_size"]}; last training loss {last.get("total", "?")}.
 - Data: the synthetic co-speech corpus (`mira data synth`; TTS speech, rule-based gestures), not BEAT —

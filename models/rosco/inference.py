@@ -23,8 +23,16 @@ from models.rosco.rhpc import RecedingHorizon, WindowRequest
 
 
 class RoscoModel:
-    def __init__(self, folder: Path, sampler: str, sample_steps: int, robot: RobotDescription | None = None) -> None:
+    def __init__(
+        self,
+        folder: Path,
+        sampler: str,
+        sample_steps: int,
+        robot: RobotDescription | None = None,
+        guidance: float = 1.0,
+    ) -> None:
         self.folder = folder
+        self.guidance = guidance
         self.model, motion_stats, self.audio_stats = load_checkpoint(folder)
         self.config = self.model.config
         self.schedule = NoiseSchedule(self.config.diffusion)
@@ -33,16 +41,25 @@ class RoscoModel:
         self.representation = MotionRepresentation(TorchKinematics.from_robot(self.robot), stats=motion_stats)
 
     @classmethod
-    def load(cls, folder: Path, sampler: str = "ddim", sample_steps: int = 10) -> RoscoModel:
-        return cls(folder, sampler, sample_steps)
+    def load(cls, folder: Path, sampler: str = "ddim", sample_steps: int = 10, guidance: float = 1.0) -> RoscoModel:
+        return cls(folder, sampler, sample_steps, guidance=guidance)
 
     @classmethod
     def from_config(
-        cls, config: RoscoServiceConfig, checkpoint: Path | None = None, sample_steps: int | None = None
+        cls,
+        config: RoscoServiceConfig,
+        checkpoint: Path | None = None,
+        sample_steps: int | None = None,
+        guidance: float | None = None,
     ) -> RoscoModel:
-        """The configured checkpoint (relative paths are the repository's), sampler and step count."""
+        """The configured checkpoint (relative paths are the repository's), sampler, step count and guidance."""
         folder = repo_root() / (checkpoint or config.checkpoint)
-        return cls(folder, config.sampler, sample_steps or config.sample_steps)
+        return cls(
+            folder,
+            config.sampler,
+            sample_steps or config.sample_steps,
+            guidance=config.guidance if guidance is None else guidance,
+        )
 
     def describe(self) -> dict[str, object]:
         c = self.config
@@ -53,6 +70,7 @@ class RoscoModel:
             "parameters": self.model.parameter_count(),
             "sampler": self.sampler,
             "steps": self.sample_steps,
+            "guidance": self.guidance,
         }
 
     def sample(self, requests: list[WindowRequest], frames: int | None = None) -> list[torch.Tensor]:
@@ -62,7 +80,15 @@ class RoscoModel:
         length = frames if frames is not None else audio.shape[1] - prefix.shape[1]
         generators = [r.generator for r in requests]
         windows = sample_window(
-            self.model, self.schedule, prefix, audio, length, generators, self.sampler, self.sample_steps
+            self.model,
+            self.schedule,
+            prefix,
+            audio,
+            length,
+            generators,
+            self.sampler,
+            self.sample_steps,
+            guidance=self.guidance,
         )
         return list(windows)
 

@@ -75,3 +75,23 @@ def test_a_batch_with_one_generator_per_row_samples_what_each_row_would_alone() 
             model, schedule, prefix[row : row + 1], audio[row : row + 1], 50, torch.Generator().manual_seed(seed)
         )
         assert torch.allclose(batched[row], alone[0], atol=1e-5)
+
+
+def test_audio_guidance_extrapolates_from_the_silent_prediction() -> None:
+    """w = 1 is the plain sampler; w = 0 ignores the audio (= sampling with zeroed audio); other w mix the two."""
+    config = RoscoConfig.small(dropout=0.0)
+    model, schedule = randomized(config), NoiseSchedule(config.diffusion)
+    generator = torch.Generator().manual_seed(4)
+    prefix, audio = torch.randn(1, 10, 397, generator=generator), torch.randn(1, 60, 84, generator=generator)
+
+    def sample(audio: torch.Tensor, guidance: float) -> torch.Tensor:
+        return sample_window(
+            model, schedule, prefix, audio, 50, torch.Generator().manual_seed(5), "ddim", 1, guidance=guidance
+        )
+
+    plain, silent = sample(audio, 1.0), sample(torch.zeros_like(audio), 1.0)
+    assert torch.allclose(sample(audio, 1.0), plain)
+    assert torch.allclose(sample(audio, 0.0), silent, atol=1e-5)
+    # one DDIM step returns x0 itself, so the guided window is exactly the extrapolation
+    assert torch.allclose(sample(audio, 3.0), silent + 3.0 * (plain - silent), atol=1e-4)
+    assert not torch.allclose(plain, silent, atol=1e-3)
