@@ -11,7 +11,8 @@ detail open, the choice is stated at the function that makes it and used everywh
 * Audio onsets come from a self-contained spectral-flux detector (`audio_onsets`); onsets after the
   motion's last frame are dropped, since no motion beat can answer them. A clip without onsets has no
   BC / BeatAlign (NaN) and is left out of the means.
-* `chunk_boundary_smoothness` is not in the paper: it checks RHPC's commit seams for streaming.
+* `chunk_boundary_smoothness` is not in the paper: it checks RHPC's commit seams for streaming; nor is
+  `mean_acceleration`, the jitter a sampler leaves (it also makes speed minima, i.e. beats, everywhere).
 """
 
 from __future__ import annotations
@@ -222,6 +223,14 @@ def beat_align(positions: np.ndarray, fps: float, onset_times: np.ndarray) -> fl
     return _coverage(onsets, (beats + 0.5) / fps, BEAT_ALIGN_SIGMA_FRAMES / fps)
 
 
+def mean_acceleration(positions: np.ndarray, fps: float) -> float:
+    """Mean over frames and bodies of ‖p[t+1] − 2 p[t] + p[t−1]‖ · fps² (m/s²); NaN below three frames."""
+    positions = np.asarray(positions, dtype=np.float64)
+    if len(positions) < 3:
+        return math.nan
+    return float(np.linalg.norm(np.diff(positions, 2, axis=0), axis=2).mean() * fps**2)
+
+
 def clip_statistics(positions: np.ndarray) -> np.ndarray:
     """FID-G geometry feature of one clip: mean, std, p5 and p95 over time of every root-local coordinate."""
     flat = np.asarray(positions, dtype=np.float64).reshape(len(positions), -1)
@@ -343,6 +352,7 @@ class _ClipResult:
     self_hit: np.ndarray
     env_hit: np.ndarray
     seam: dict[str, float]
+    acceleration: float
 
     @property
     def span_s(self) -> float:
@@ -370,6 +380,7 @@ def _evaluate_clip(clip: MotionClip, commit_frames: int) -> _ClipResult:
         self_hit=self_hit,
         env_hit=env_hit,
         seam=chunk_boundary_smoothness(clip.q, clip.fps, commit_frames),
+        acceleration=mean_acceleration(positions, clip.fps),
     )
 
 
@@ -407,6 +418,7 @@ class MetricsRow:
     collision_self: float
     collision_environment: float
     seam: dict[str, float]
+    acceleration: float  # mean FK acceleration (m/s²) of the tracked bodies: jitter shows here first
 
     def as_dict(self) -> dict[str, Any]:
         """JSON-ready: NaN (undefined) becomes null."""
@@ -434,6 +446,7 @@ def _row(method: str, results: list[_ClipResult], fid_g: float) -> MetricsRow:
         collision_self=float(self_hit.mean()),
         collision_environment=float(env_hit.mean()),
         seam=seam,
+        acceleration=_mean([result.acceleration for result in results]),
     )
 
 
@@ -443,12 +456,14 @@ def format_rows(rows: Sequence[MetricsRow]) -> str:
     def number(value: float, spec: str) -> str:
         return format(value, spec) if math.isfinite(value) else "--"
 
-    header = ("Method", "BC ↑", "BeatAlign ↑", "FID-G ↓", "Collision Rate (%) ↓", "Seam jerk ratio")
+    header = ("Method", "BC ↑", "BeatAlign ↑", "FID-G ↓", "Collision Rate (%) ↓", "Seam jerk ratio", "Accel m/s²")
     lines = [header]
     for row in rows:
         collision = number(100.0 * row.collision_self, ".2f") + ("%" if math.isfinite(row.collision_self) else "")
         scores = (number(row.bc, ".4f"), number(row.beat_align, ".4f"), number(row.fid_g, ".4f"))
-        lines.append((row.method, *scores, collision, number(row.seam["ratio"], ".2f")))
+        lines.append(
+            (row.method, *scores, collision, number(row.seam["ratio"], ".2f"), number(row.acceleration, ".2f"))
+        )
     widths = [max(len(line[i]) for line in lines) for i in range(len(header))]
     text = ["  ".join(cell.ljust(width) for cell, width in zip(line, widths, strict=True)) for line in lines]
     text.insert(1, "-" * len(text[0]))

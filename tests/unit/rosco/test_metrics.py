@@ -24,6 +24,7 @@ from models.rosco.metrics import (
     collision_rate,
     evaluate_clips,
     frechet_distance,
+    mean_acceleration,
     robot_positions,
 )
 
@@ -240,3 +241,13 @@ def test_speech_recordings_have_a_syllable_rate_of_onsets() -> None:
         audio = resample(audio if audio.ndim == 1 else audio.mean(axis=1), rate, AUDIO_RATE_HZ)
         per_second = len(audio_onsets(audio, AUDIO_RATE_HZ)) / (len(audio) / AUDIO_RATE_HZ)
         assert 2.0 < per_second < 8.0, path
+
+
+def test_mean_acceleration_is_zero_for_constant_speed_and_sees_jitter() -> None:
+    t = np.arange(60)[:, None, None] / 30.0
+    steady = np.concatenate([t * np.array([0.2, 0.0, 0.0]), np.zeros((60, 1, 3))], axis=1)  # 0.2 m/s, and a still body
+    assert mean_acceleration(steady, 30.0) == pytest.approx(0.0, abs=1e-9)
+    jitter = steady + 0.001 * (-1.0) ** np.arange(60)[:, None, None]  # ±1 mm alternating on every axis
+    # |Δ²| = 4 mm per axis, ‖·‖ = 4√3 mm, × 30² on both bodies
+    assert mean_acceleration(jitter, 30.0) == pytest.approx(0.004 * np.sqrt(3) * 900, rel=1e-6)
+    assert np.isnan(mean_acceleration(steady[:2], 30.0))
