@@ -70,6 +70,7 @@ ONSET_MIN_GAP_S = 0.12
 ONSET_DIP_DEPTH = 0.6
 ONSET_DIP_S = 0.05
 ONSET_CATCH_UP = 4.0  # ... and runs fast over a bump this many times wider, which returns the lost time
+ONSET_REACH_S = 3.0  # an onset's effect on the clock after this long is below a microsecond: it is cut there
 # Strokes
 UNIT_GAP_S = 1.6  # beats further apart than this belong to different gesture units
 UNIT_BEATS = (4, 10)  # a unit holds at most this many beats (drawn per unit, upper bound exclusive)
@@ -273,15 +274,13 @@ def analyse_prosody(audio: np.ndarray, config: AudioFeatureConfig, min_gap_s: fl
     peaks = np.zeros(0, dtype=np.int64)
     if salience.max(initial=0.0) > 0.0:
         peaks, _ = find_peaks(salience, height=0.25, distance=max(1, round(min_gap_s * fps)), prominence=0.1)
-    onsets = np.zeros(0)
-    if scale > 0.0:
-        found, _ = find_peaks(
-            onset_rel * speech,
-            height=ONSET_HEIGHT,
-            distance=max(1, round(ONSET_MIN_GAP_S * fps)),
-            prominence=ONSET_PROMINENCE,
-        )
-        onsets = np.maximum(found / fps - PEAK_LEAD_S, 0.0)
+    found, _ = find_peaks(
+        onset_rel * speech,
+        height=ONSET_HEIGHT,
+        distance=max(1, round(ONSET_MIN_GAP_S * fps)),
+        prominence=ONSET_PROMINENCE,
+    )
+    onsets = np.maximum(found / fps - PEAK_LEAD_S, 0.0)
     level = uniform_filter1d(energy, size=7, mode="nearest")
     return Prosody(
         fps=fps,
@@ -302,17 +301,21 @@ def _lost_time(x: np.ndarray, width: float) -> np.ndarray:
 
 
 def onset_clock(times: np.ndarray, onsets: np.ndarray) -> np.ndarray:
-    """The motion's clock τ(t): t, slowed by a dip after each onset and sped by a wider bump that repays it.
+    """The motion's clock τ(t) at sorted `times`: t, slowed by a dip after each onset and sped by a wider bump
+    that repays it.
 
     dτ/dt = 1 − depth · Σ (dip − catch-up), both bumps causal (zero before their onset) with equal area, so τ − t
     returns to 0 after each onset and τ never runs backwards (ONSET_DIP_DEPTH < 1; the catch-up is positive).
     """
-    if len(onsets) == 0:
-        return np.asarray(times, dtype=np.float64)
-    x = np.asarray(times, dtype=np.float64)[:, None] - np.asarray(onsets)[None, :]
+    times = np.asarray(times, dtype=np.float64)  # sorted
+    clock = times.copy()
     wide = ONSET_CATCH_UP * ONSET_DIP_S
-    lag = _lost_time(x, ONSET_DIP_S) - (ONSET_DIP_S / wide) * _lost_time(x, wide)
-    return times - ONSET_DIP_DEPTH * lag.sum(axis=1)
+    for onset in np.asarray(onsets, dtype=np.float64):
+        # Each onset touches only the times within its reach, so the cost is linear in the clip's length.
+        lo, hi = np.searchsorted(times, [onset, onset + ONSET_REACH_S])
+        x = times[lo:hi] - onset
+        clock[lo:hi] -= ONSET_DIP_DEPTH * (_lost_time(x, ONSET_DIP_S) - (ONSET_DIP_S / wide) * _lost_time(x, wide))
+    return clock
 
 
 @dataclass
