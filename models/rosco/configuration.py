@@ -33,7 +33,7 @@ class LossConfig:
     kinematic_position: float = 0.5  # FK position consistency, on denormalized q
     clearance: float = 0.5  # hinge on the collision clearance margin
     clearance_margin_m: float = 0.03
-    velocity: float = 0.0  # not in the paper: frame differences of predicted q match the target's (anti-jitter)
+    velocity: float = 0.0  # not in the paper: q's frame differences match the target's, relative to its speed
     rollout: float = 0.5  # two-step autoregressive rollout
     contrastive: float = 0.1  # audio contrastive (shuffled audio must reconstruct worse)
     contrastive_margin: float = 0.05

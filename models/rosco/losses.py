@@ -4,9 +4,11 @@
   in normalized units, weighted per component.
 - `kinematic`: FK of the predicted q against the target's body positions (the L_kin consistency term,
   through the differentiable S1 kinematics), and a hinge on the self-collision clearance margin.
-- `velocity` (not in the paper; weight 0 there): frame-to-frame differences of the predicted q, in
-  normalized units, against the target's. Per-frame MSE alone leaves the frames' errors independent,
-  which reads as jitter (the first shipped checkpoint moved with ~18x the corpus's acceleration).
+- `velocity` (not in the paper; weight 0 there): frame-to-frame differences of the predicted q against
+  the target's, relative to the batch's own mean squared frame difference. Per-frame MSE alone leaves the
+  frames' errors independent, which reads as jitter: the denoiser passes a little of its input noise
+  through at every timestep, and in q's normalized units that error is ~1 % of the loss even when it
+  is larger than the motion's own frame-to-frame change.
 - `rollout`: the two-step autoregressive rollout — the first prediction, detached, becomes the next
   window's prefix (its Δq recomputed from its own q), as RHPC does H frames later.
 - `contrastive`: the same window under cyclically shuffled audio (batch rolled by one) must reconstruct
@@ -79,9 +81,19 @@ def kinematic(
     return consistency, hinge.to(prediction)
 
 
+VELOCITY_FLOOR = 0.02  # normalized q per frame: a batch at rest is judged against this spread
+
+
 def velocity(prediction: Tensor, target: Tensor, representation: MotionRepresentation) -> Tensor:
+    """Squared error of q's frame differences over the target's mean squared difference (one scalar).
+
+    One scale for all joints: per-joint scales made slow joints (the torso) so stiff that their
+    per-frame positions drifted off.
+    """
     part = representation.slices["q"]
-    return ((prediction[..., part].diff(dim=1) - target[..., part].diff(dim=1)) ** 2).mean()
+    wanted = target[..., part].diff(dim=1)
+    spread = wanted.pow(2).mean().detach() + VELOCITY_FLOOR**2
+    return ((prediction[..., part].diff(dim=1) - wanted) ** 2).mean() / spread
 
 
 def with_recomputed_dq(window: Tensor, start: int, length: int, representation: MotionRepresentation) -> Tensor:

@@ -188,3 +188,24 @@ def test_the_velocity_loss_sees_jitter_that_per_frame_error_hides() -> None:
     assert velocity(target, target, representation) == 0.0
     assert velocity(offset, target, representation) == 0.0
     assert velocity(jitter, target, representation) > 0.01
+
+
+def test_the_velocity_loss_is_relative_to_the_motions_own_speed() -> None:
+    """Jitter of half a frame's motion costs the same in a slow motion as in a fast one."""
+    from mira_common.robot import load_robot
+    from models.rosco.losses import VELOCITY_FLOOR, velocity
+    from models.rosco.train import representation_for
+
+    nq = load_robot().nq
+    representation = representation_for(representation_for().fit_stats([np.zeros((4, nq)), np.ones((4, nq))]))
+    frames = torch.arange(30.0)[None, :, None]
+    alternating = torch.tensor([(-1.0) ** t for t in range(30)])[None, :, None]
+
+    def cost(step: float) -> float:
+        target = torch.zeros(1, 30, representation.dim)
+        target[..., representation.slices["q"]] = frames * step
+        return velocity(target + alternating * step / 2, target, representation).item()
+
+    slow, fast = cost(10 * VELOCITY_FLOOR), cost(100 * VELOCITY_FLOOR)
+    assert slow == pytest.approx(fast, rel=0.02)
+    assert slow > 0.9  # the jittered differences are off by a whole frame's motion
