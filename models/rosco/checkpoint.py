@@ -1,10 +1,10 @@
 """A ROSCO checkpoint folder: everything inference needs, and everything training needs to resume.
 
 config.json      RoscoConfig (model, diffusion, loss, train) as a dict
-model.pt         the model's state dict (fp32)
+model.pt         the model's state dict (fp32): the weight average, what sampling uses
 motion.norm.npz  normalization of the rich motion vector (training split)
 audio.norm.npz   normalization of the audio features (training split)
-state.pt         optimizer, step and RNG states (training only; never shipped)
+state.pt         raw weights, optimizer, step and RNG states (training only; never shipped)
 MODEL_CARD.md    data, steps, training time and the evaluation table
 """
 

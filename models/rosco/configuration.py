@@ -59,6 +59,7 @@ class TrainConfig:
     checkpoint_every: int = 250
     log_every: int = 20
     bf16: bool = False  # CPU autocast; attention is explicit math, whose bf16 backward is fast on CPU
+    ema_decay: float = 0.999  # weight average the checkpoint samples with (0: the raw weights)
     curriculum_full_after: int = 0  # steps of single-pass training before the shuffled pass and rollout join
 
 

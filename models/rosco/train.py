@@ -1,9 +1,10 @@
 """`mira train rosco`: train ROSCO-DiT on a folder of `mira-motion/1` clips (train/ and val/ splits).
 
-CPU by default (CUDA when present), seeded, resumable: the checkpoint folder holds the model, the
-normalization statistics of the training split, and — while training — the optimizer, step and RNG
-states. Logs go to `train_log.csv` beside them; a progress bar shows the loss. Validation runs on fixed
-batches (same windows, same noise) so numbers compare across steps.
+CPU by default (CUDA when present), seeded, resumable: the checkpoint folder holds the model (its
+weight average, what sampling uses), the normalization statistics of the training split, and — while
+training — the raw weights and the optimizer, step and RNG states. Logs go to `train_log.csv` beside
+them; a progress bar shows the loss. Validation runs on fixed batches (same windows, same noise) of
+the averaged weights, so numbers compare across steps.
 """
 
 from __future__ import annotations
@@ -28,6 +29,7 @@ from models.rosco.checkpoint import load_checkpoint, save_checkpoint
 from models.rosco.configuration import RoscoConfig
 from models.rosco.dataset import TrainingWindows, clip_features, fit_audio_stats
 from models.rosco.diffusion import NoiseSchedule
+from models.rosco.ema import WeightAverage
 from models.rosco.features import AudioFeatureConfig
 from models.rosco.kinematics import TorchKinematics
 from models.rosco.losses import rich, training_loss
@@ -111,11 +113,16 @@ def train(
     optimizer = torch.optim.AdamW(model.parameters(), lr=tc.lr, weight_decay=tc.weight_decay)
     rng, generator = np.random.default_rng(tc.seed), torch.Generator().manual_seed(tc.seed)
     step, elapsed_before = 0, 0.0
+    average = WeightAverage(model, tc.ema_decay)
     if resume and (out / "state.pt").exists():
         trained, motion_stats, audio_stats = load_checkpoint(out)
-        model.load_state_dict(trained.state_dict())  # the run's config (losses may change on resume); same shapes
-        optimizer = torch.optim.AdamW(model.parameters(), lr=tc.lr, weight_decay=tc.weight_decay)
         state = torch.load(out / "state.pt", map_location="cpu", weights_only=False)
+        # The run's config (losses may change on resume), the same shapes. A state saved before weight
+        # averaging has no raw weights: the averaged ones start from the checkpoint.
+        model.load_state_dict(state.get("raw_model", trained.state_dict()))
+        average = WeightAverage(model, tc.ema_decay, state.get("ema_updates", 0))  # carries the new config
+        average.model.load_state_dict(trained.state_dict())
+        optimizer = torch.optim.AdamW(model.parameters(), lr=tc.lr, weight_decay=tc.weight_decay)
         optimizer.load_state_dict(state["optimizer"])
         step, elapsed_before = state["step"], state["elapsed_s"]
         rng.bit_generator.state = state["numpy_rng"]
@@ -133,12 +140,14 @@ def train(
     def checkpoint() -> None:
         state = {
             "optimizer": optimizer.state_dict(),
+            "raw_model": model.state_dict(),
+            "ema_updates": average.updates,
             "step": step,
             "numpy_rng": rng.bit_generator.state,
             "torch_rng": generator.get_state(),
             "elapsed_s": elapsed_before + time.monotonic() - started,
         }
-        save_checkpoint(out, model, motion_stats, audio_stats, state)
+        save_checkpoint(out, average.model, motion_stats, audio_stats, state)
 
     try:
         while step < tc.max_steps:
@@ -154,6 +163,7 @@ def train(
             loss.total.backward()
             torch.nn.utils.clip_grad_norm_(model.parameters(), tc.grad_clip)
             optimizer.step()
+            average.update(model)
             step += 1
             last = loss.terms
             bar.update(1)
@@ -165,7 +175,7 @@ def train(
                 **loss.terms,
             }
             if step % tc.val_every == 0 or step == tc.max_steps:
-                row["val_rich"] = validate(model, schedule, val_batches, representation, config)
+                row["val_rich"] = validate(average.model, schedule, val_batches, representation, config)
             if step % tc.log_every == 0 or "val_rich" in row:
                 if writer is None:
                     fields = [
@@ -197,7 +207,7 @@ def train(
         "steps": step,
         "elapsed_s": elapsed_before + time.monotonic() - started,
         "last": last,
-        "val_rich": validate(model, schedule, val_batches, representation, config),
+        "val_rich": validate(average.model, schedule, val_batches, representation, config),
     }
 
 

@@ -166,4 +166,7 @@ def test_training_resumes_with_overridden_losses(tiny_checkpoint: Path) -> None:
     assert (saved["rollout"], saved["velocity"]) == (0, 3.5)
     log = (out / "train_log.csv").read_text().splitlines()
     assert "velocity" in log[0].split(",")
-    assert torch.load(out / "state.pt", weights_only=False)["step"] == 12
+    state = torch.load(out / "state.pt", weights_only=False)
+    assert state["step"] == 12 and state["ema_updates"] == 12  # the weight average went on where it stopped
+    shipped = torch.load(out / "model.pt", weights_only=True)
+    assert any(not torch.equal(shipped[name], raw) for name, raw in state["raw_model"].items())
