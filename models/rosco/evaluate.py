@@ -12,6 +12,12 @@ Every method goes through the same metric code (models/rosco/metrics.py) on the 
 - Procedural generator: the synthetic corpus's own rule-based gestures on the clip's audio.
 - Random clip retrieval: the motion of a random training clip, cut or held to length.
 
+Below each table: the paired margins — per clip, matched minus shuffled audio, for GT and for ROSCO —
+as mean ± standard error and the number of clips where matched scores higher: a margin is clear when
+it stands well outside its error on most clips.
+
+The RHPC settings (output smoothing included) are the configuration's; set them with `MIRA_RHPC__…`.
+
 With `--beat CLIP` the same rows are computed on a retargeted BEAT take (GT = its retargeted motion).
 """
 
@@ -31,7 +37,7 @@ from mira_common.robot import load_robot
 from models.data.gestures import ProceduralGestureGenerator
 from models.data.motion_file import MotionClip, load_clips
 from models.rosco.inference import RoscoModel
-from models.rosco.metrics import MetricsRow, evaluate_clips, format_rows
+from models.rosco.metrics import MetricsRow, PairedMargin, evaluate_clips, format_rows
 from services.rosco.offline import stream_wav
 
 
@@ -102,6 +108,30 @@ def table(rows: dict[str, list[MotionClip]], commit_frames: int) -> list[Metrics
     return result
 
 
+SHUFFLE_PAIRS = {"GT": ("Ground Truth (GT)", "GT, shuffled audio"), "ROSCO": ("ROSCO", "ROSCO, shuffled audio")}
+
+
+def paired_margins(rows: list[MetricsRow]) -> dict[str, dict[str, PairedMargin]]:
+    """Matched minus shuffled audio, per clip, for BC and BeatAlign."""
+    by_method = {row.method: row for row in rows}
+    return {
+        name: {
+            "bc": PairedMargin.of(by_method[matched].bc_per_clip, by_method[shuffled].bc_per_clip),
+            "beat_align": PairedMargin.of(
+                by_method[matched].beat_align_per_clip, by_method[shuffled].beat_align_per_clip
+            ),
+        }
+        for name, (matched, shuffled) in SHUFFLE_PAIRS.items()
+    }
+
+
+def format_margins(margins: dict[str, dict[str, PairedMargin]]) -> str:
+    return "\n".join(
+        f"{name} matched − shuffled audio: BC {pair['bc'].format()}; BeatAlign {pair['beat_align'].format()}"
+        for name, pair in margins.items()
+    )
+
+
 def long_rollout(model: RoscoModel, clips: list[MotionClip], minutes: float, seed: int) -> dict[str, Any]:
     """Speech of the held-out clips, looped to `minutes`, through the streaming loop: NaN-free, and still moving?"""
     config = get_config()
@@ -144,6 +174,7 @@ def command(args: argparse.Namespace) -> int:
         "checkpoint": str(checkpoint),
         "sample_steps": model.sample_steps,
         "guidance": model.guidance,
+        "smoothing_sigma_frames": config.rhpc.smoothing_sigma_frames,
         "sets": {},
     }
     sets = {"held-out synthetic": held_out}
@@ -152,10 +183,13 @@ def command(args: argparse.Namespace) -> int:
     text = []
     for name, clips in sets.items():
         rows = table(methods(clips, pool, model, ablation, args.seed), config.rhpc.commit_frames)
+        margins = paired_margins(rows)
         report["sets"][name] = [row.as_dict() for row in rows]
-        text.append(
-            f"{name} ({len(clips)} clips, {sum(len(c.q) for c in clips) / 30 / 60:.1f} min)\n{format_rows(rows)}"
-        )
+        report["margins"] = report.get("margins", {}) | {
+            name: {who: {metric: vars(m) for metric, m in pair.items()} for who, pair in margins.items()}
+        }
+        minutes = sum(len(c.q) for c in clips) / 30 / 60
+        text.append(f"{name} ({len(clips)} clips, {minutes:.1f} min)\n{format_rows(rows)}\n{format_margins(margins)}")
     if args.long_minutes:
         report["long_rollout"] = long_rollout(model, held_out, args.long_minutes, args.seed)
         text.append(f"long rollout: {json.dumps(report['long_rollout'])}")
@@ -179,7 +213,8 @@ def write_card(checkpoint: Path, tables: str, report: dict[str, Any]) -> None:
 - Model: d_model {config["d_model"]}, {config["n_blocks"]} Prefix-DiT blocks, FFN {config["ffn_dim"]},
   {config["n_heads"]} heads, dropout {config["dropout"]}; prefix C = {config["prefix_frames"]}, target K =
   {config["target_frames"]}; DDPM {config["diffusion"]["train_steps"]} steps ({config["diffusion"]["beta_schedule"]}),
-  sampled with DDIM {report["sample_steps"]} steps, audio guidance {report["guidance"]}.
+  sampled with DDIM {report["sample_steps"]} steps, audio guidance {report["guidance"]}, RHPC output
+  smoothing σ = {report["smoothing_sigma_frames"]} frames.
 - Training: {last.get("step", "?")} optimizer steps in {float(last.get("time_s", 0)) / 60:.0f} min on a 2-core CPU
   (1 thread), batch {config["train"]["batch_size"]}; last training loss {last.get("total", "?")}.
 - Data: the synthetic co-speech corpus (`mira data synth`; TTS speech, rule-based gestures), not BEAT —

@@ -419,6 +419,8 @@ class MetricsRow:
     collision_environment: float
     seam: dict[str, float]
     acceleration: float  # mean FK acceleration (m/s²) of the tracked bodies: jitter shows here first
+    bc_per_clip: tuple[float, ...] = ()  # in clip order: paired comparisons between methods on the same clips
+    beat_align_per_clip: tuple[float, ...] = ()
 
     def as_dict(self) -> dict[str, Any]:
         """JSON-ready: NaN (undefined) becomes null."""
@@ -447,7 +449,33 @@ def _row(method: str, results: list[_ClipResult], fid_g: float) -> MetricsRow:
         collision_environment=float(env_hit.mean()),
         seam=seam,
         acceleration=_mean([result.acceleration for result in results]),
+        bc_per_clip=tuple(result.bc for result in results),
+        beat_align_per_clip=tuple(result.beat_align for result in results),
     )
+
+
+@dataclass(frozen=True)
+class PairedMargin:
+    """Per-clip differences of one metric between two methods on the same clips: mean, standard error, wins."""
+
+    mean: float
+    standard_error: float
+    ahead: int
+    clips: int
+
+    @classmethod
+    def of(cls, better: Sequence[float], worse: Sequence[float]) -> PairedMargin:
+        if len(better) != len(worse):
+            raise ValueError(f"paired metrics need the same clips: {len(better)} vs {len(worse)}")
+        difference = np.asarray(better, dtype=np.float64) - np.asarray(worse, dtype=np.float64)
+        difference = difference[np.isfinite(difference)]
+        if len(difference) == 0:
+            return cls(math.nan, math.nan, 0, 0)
+        spread = float(difference.std(ddof=1) / math.sqrt(len(difference))) if len(difference) > 1 else math.nan
+        return cls(float(difference.mean()), spread, int((difference > 0).sum()), len(difference))
+
+    def format(self) -> str:
+        return f"{self.mean:+.4f} ± {self.standard_error:.4f} (ahead on {self.ahead}/{self.clips} clips)"
 
 
 def format_rows(rows: Sequence[MetricsRow]) -> str:

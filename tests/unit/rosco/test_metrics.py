@@ -251,3 +251,15 @@ def test_mean_acceleration_is_zero_for_constant_speed_and_sees_jitter() -> None:
     # |Δ²| = 4 mm per axis, ‖·‖ = 4√3 mm, × 30² on both bodies
     assert mean_acceleration(jitter, 30.0) == pytest.approx(0.004 * np.sqrt(3) * 900, rel=1e-6)
     assert np.isnan(mean_acceleration(steady[:2], 30.0))
+
+
+def test_paired_margins_are_per_clip_differences_with_their_error() -> None:
+    from models.rosco.metrics import PairedMargin
+
+    margin = PairedMargin.of([0.5, 0.6, 0.7, np.nan], [0.4, 0.4, 0.8, 0.1])  # a clip without onsets drops out
+    assert (margin.ahead, margin.clips) == (2, 3)
+    assert margin.mean == pytest.approx(0.2 / 3)
+    assert margin.standard_error == pytest.approx(np.std([0.1, 0.2, -0.1], ddof=1) / np.sqrt(3))
+    assert margin.format().startswith("+0.0667 ± ")
+    with pytest.raises(ValueError, match="same clips"):
+        PairedMargin.of([0.1], [0.1, 0.2])
