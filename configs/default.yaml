@@ -16,7 +16,6 @@ rhpc:                          # paper 4.4: Receding-Horizon Prefix Commitment
   window_frames: 50            # predicted horizon per step
   commit_frames: 15            # frames committed to the robot per step (0.5 s)
   prefix_frames: 10            # latest committed frames reused as the next prefix
-  smoothing_sigma_frames: 0.0  # not in the paper (0 = off): low-pass of the executed q; waits round(3σ) more frames of audio
 
 interruption:
   threshold_ms: 450            # paper 3.2: sustained speech during playback that triggers early abort

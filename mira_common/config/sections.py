@@ -43,23 +43,11 @@ class RhpcConfig(Section):
     window_frames: int = Field(50, gt=0)
     commit_frames: int = Field(15, gt=0)
     prefix_frames: int = Field(10, ge=0)
-    smoothing_sigma_frames: float = Field(
-        0.0,
-        ge=0,
-        description="not in the paper (0 = off): zero-phase Gaussian low-pass of the executed q, against the "
-        "denoiser's frame-to-frame jitter; a step then waits for the audio of its smoothing_frames() past the commit",
-    )
-
-    def smoothing_frames(self) -> int:
-        """Frames past the commit the low-pass reads: the Gaussian's radius at 3σ (scipy's, so the kernel is whole)."""
-        return int(3.0 * self.smoothing_sigma_frames + 0.5) if self.smoothing_sigma_frames > 0 else 0
 
     @model_validator(mode="after")
     def _fits_window(self) -> Self:
-        if self.commit_frames + self.smoothing_frames() > self.window_frames:
-            raise ValueError("commit_frames plus the smoothing's frames must not exceed window_frames")
-        if self.smoothing_frames() > self.commit_frames:
-            raise ValueError("the smoothing's frames must not exceed commit_frames (its left side is the last commit)")
+        if self.commit_frames > self.window_frames:
+            raise ValueError("commit_frames must not exceed window_frames")
         if self.prefix_frames > self.window_frames:
             raise ValueError("prefix_frames must not exceed window_frames")
         return self

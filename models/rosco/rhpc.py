@@ -16,14 +16,6 @@ of audio past the commit start: there is no quality cost and no extra latency fo
 
 At the end of the audio, the steps go on over silence until the whole audio is covered, then the
 motion settles to rest (`settle_frames` of minimum-jerk blending to the rest pose, in joint space).
-Output smoothing (not in the paper; `smoothing_sigma_frames`, 0 = off): the denoiser passes a little of
-its input noise into every frame, which the robot would execute as jitter. With σ > 0 the executed q of
-each commit is a zero-phase Gaussian low-pass of the decoded window, reading the raw frames before it
-(the previous commit's) and r = round(3σ) window frames past it. Those r frames depend on audio up to
-r frames past the commit, so a step then waits for that much more audio: the committed motion still
-never depends on audio that has not arrived. The next prefix stays the raw prediction (what the model
-was trained to continue).
-
 Everything here is on frame indices; the server maps frames to play times on σ's audio clock.
 """
 
@@ -34,7 +26,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import torch
-from scipy.ndimage import gaussian_filter1d
 
 from mira_common.blend import min_jerk
 from mira_common.config import RhpcConfig
@@ -89,7 +80,6 @@ class RecedingHorizon:
         self.steps = 0
         self.settled = False
         self._last_q: np.ndarray | None = None
-        self._raw_history: np.ndarray | None = None  # the last raw committed frames, the low-pass's left side
 
     # --- inputs ------------------------------------------------------------------------------------
 
@@ -115,8 +105,7 @@ class RecedingHorizon:
         """Is there audio for every frame the next commit covers (or has the audio ended)?"""
         if self.settled:
             return False
-        needed = self.next_frame + self.config.commit_frames + self.config.smoothing_frames()
-        return self.audio_ended or len(self.audio) >= needed
+        return self.audio_ended or len(self.audio) >= self.next_frame + self.config.commit_frames
 
     def step(self) -> Commit:
         """One RHPC step with this horizon's own sampler (a server may batch `request`/`accept` instead)."""
@@ -138,24 +127,12 @@ class RecedingHorizon:
         config = self.config
         committed = window[: config.commit_frames]
         self.prefix = committed[config.commit_frames - config.prefix_frames :].clone()
-        q = self._smoothed(self.decode(window[: config.commit_frames + config.smoothing_frames()]))
+        q = self.decode(committed)
         commit = Commit(self.steps, self.next_frame, q, window)
         self._last_q = q[-1]
         self.next_frame += config.commit_frames
         self.steps += 1
         return commit
-
-    def _smoothed(self, raw: np.ndarray) -> np.ndarray:
-        """The committed frames of decoded `raw` (commit + r frames), low-passed when σ > 0."""
-        config = self.config
-        commit, radius = config.commit_frames, config.smoothing_frames()
-        if radius == 0:
-            return raw[:commit]
-        history = self._raw_history if self._raw_history is not None else raw[:0]
-        self._raw_history = raw[commit - radius : commit]
-        frames = np.concatenate([history, raw])
-        smooth = gaussian_filter1d(frames, config.smoothing_sigma_frames, axis=0, mode="nearest", truncate=3.0)
-        return smooth[len(history) : len(history) + commit]
 
     def _audio_window(self) -> torch.Tensor:
         """Audio of the prefix frames and the window frames; zeros before frame 0 and where none exists yet."""

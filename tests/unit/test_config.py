@@ -65,8 +65,7 @@ def test_extra_yaml_files_deep_merge(tmp_path: Path, monkeypatch: pytest.MonkeyP
 @pytest.mark.parametrize(
     ("overrides", "message"),
     [
-        ({"rhpc": {"window_frames": 10, "commit_frames": 15}}, "commit_frames plus the smoothing's frames must not"),
-        ({"rhpc": {"smoothing_sigma_frames": 6}}, "must not exceed commit_frames"),
+        ({"rhpc": {"window_frames": 10, "commit_frames": 15}}, "commit_frames must not exceed"),
         ({"interruption": {"threshold_ms": -1}}, "greater than 0"),
         ({"motion": {"control_rate_hz": 10}}, "control_rate_hz must be >="),
         ({"rhpc": {"windw_frames": 50}}, "Extra inputs are not permitted"),

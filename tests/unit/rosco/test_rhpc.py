@@ -1,4 +1,4 @@
-"""RHPC: streaming equals offline, commits are gap-free, committed frames need no audio lookahead; the low-pass."""
+"""RHPC: streaming equals offline, commits are gap-free, committed frames need no audio lookahead."""
 
 from __future__ import annotations
 
@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 import torch
 
-from mira_common.config import RhpcConfig, load_config
+from mira_common.config import load_config
 from models.rosco.configuration import DiffusionConfig, RoscoConfig
 from models.rosco.diffusion import NoiseSchedule, sample_window
-from models.rosco.rhpc import RecedingHorizon, WindowSampler, run_offline
+from models.rosco.rhpc import RecedingHorizon, run_offline
 from tests.unit.rosco.test_modeling import randomized
 
 RHPC = load_config().rhpc
@@ -26,22 +26,18 @@ def decode(window: torch.Tensor) -> np.ndarray:
     return window[:, :NQ].double().numpy()
 
 
-SMOOTHED = RHPC.model_copy(update={"smoothing_sigma_frames": 1.5})
-
-
-def horizon(seed: int = 3, config: RhpcConfig = RHPC) -> RecedingHorizon:
-    return RecedingHorizon(sampler, decode, config, CONFIG.motion_dim, CONFIG.audio_dim, np.zeros(NQ), seed)
+def horizon(seed: int = 3) -> RecedingHorizon:
+    return RecedingHorizon(sampler, decode, RHPC, CONFIG.motion_dim, CONFIG.audio_dim, np.zeros(NQ), seed)
 
 
 def features(frames: int) -> np.ndarray:
     return np.random.default_rng(0).normal(size=(frames, CONFIG.audio_dim)).astype(np.float32)
 
 
-@pytest.mark.parametrize("config", [RHPC, SMOOTHED], ids=["raw", "smoothed"])
-def test_streaming_commits_equal_offline_commits_and_cover_every_frame(config: RhpcConfig) -> None:
+def test_streaming_commits_equal_offline_commits_and_cover_every_frame() -> None:
     audio = features(100)
-    offline = run_offline(horizon(config=config), audio)
-    streaming, rhpc = [], horizon(config=config)
+    offline = run_offline(horizon(), audio)
+    streaming, rhpc = [], horizon()
     for start in range(0, len(audio), 7):  # features arrive a few frames at a time, as TTS produces audio
         rhpc.push_features(audio[start : start + 7])
         while rhpc.ready():
@@ -65,48 +61,6 @@ def test_a_step_waits_only_for_the_audio_of_its_committed_frames() -> None:
     assert not rhpc.ready()
     rhpc.push_features(features(1))
     assert rhpc.ready()
-
-
-def test_with_smoothing_a_step_waits_for_the_audio_its_low_pass_reads() -> None:
-    rhpc = horizon(config=SMOOTHED)
-    assert SMOOTHED.smoothing_frames() == 5  # round(3 * 1.5)
-    rhpc.push_features(features(RHPC.commit_frames + 4))
-    assert not rhpc.ready()
-    rhpc.push_features(features(1))
-    assert rhpc.ready()
-
-
-def test_the_low_pass_removes_jitter_and_keeps_the_motion_across_seams() -> None:
-    """Each window is the same ramp (q = speed · frame) with its own frame-to-frame jitter."""
-    speed, jitter = 0.01, 0.02
-
-    def ramp_sampler() -> WindowSampler:
-        calls = iter(range(1000))
-
-        def sample(prefix: torch.Tensor, audio: torch.Tensor, generator: torch.Generator) -> torch.Tensor:
-            frames = next(calls) * RHPC.commit_frames + torch.arange(RHPC.window_frames, dtype=torch.float32)
-            noise = jitter * (2 * torch.randint(0, 2, (RHPC.window_frames,), generator=generator) - 1)
-            window = torch.zeros(RHPC.window_frames, CONFIG.motion_dim)
-            window[:, :NQ] = (speed * frames + noise)[:, None]
-            return window
-
-        return sample
-
-    def executed(config: RhpcConfig) -> np.ndarray:
-        rhpc = RecedingHorizon(ramp_sampler(), decode, config, CONFIG.motion_dim, CONFIG.audio_dim, np.zeros(NQ), 1)
-        commits = [c for c in run_offline(rhpc, features(150)) if not c.settling]
-        return np.concatenate([c.q for c in commits])[:, 0]
-
-    raw, smooth = executed(RHPC), executed(SMOOTHED)
-    truth = speed * np.arange(len(raw))
-    inner = slice(SMOOTHED.smoothing_frames(), None)  # the first frames have no left side yet
-    assert np.abs(np.diff(smooth[inner], 2)).mean() < 0.2 * np.abs(np.diff(raw[inner], 2)).mean()
-
-    def rms(error: np.ndarray) -> float:
-        return float(np.sqrt(np.mean(error[inner] ** 2)))
-
-    # White jitter through a Gaussian of σ = 1.5 frames keeps ~0.43 of its RMS; seams included.
-    assert rms(smooth - truth) < 0.55 * jitter and rms(raw - truth) == pytest.approx(jitter)
 
 
 def test_a_new_session_starts_from_a_zero_prefix() -> None:
