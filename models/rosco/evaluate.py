@@ -16,8 +16,6 @@ Below each table: the paired margins — per clip, matched minus shuffled audio,
 as mean ± standard error and the number of clips where matched scores higher: a margin is clear when
 it stands well outside its error on most clips.
 
-The RHPC settings (output smoothing included) are the configuration's; set them with `MIRA_RHPC__…`.
-
 With `--beat CLIP` the same rows are computed on a retargeted BEAT take (GT = its retargeted motion).
 """
 
@@ -174,7 +172,6 @@ def command(args: argparse.Namespace) -> int:
         "checkpoint": str(checkpoint),
         "sample_steps": model.sample_steps,
         "guidance": model.guidance,
-        "smoothing_sigma_frames": config.rhpc.smoothing_sigma_frames,
         "sets": {},
     }
     sets = {"held-out synthetic": held_out}
@@ -186,7 +183,7 @@ def command(args: argparse.Namespace) -> int:
         margins = paired_margins(rows)
         report["sets"][name] = [row.as_dict() for row in rows]
         report["margins"] = report.get("margins", {}) | {
-            name: {who: {metric: vars(m) for metric, m in pair.items()} for who, pair in margins.items()}
+            name: {who: {metric: m.as_dict() for metric, m in pair.items()} for who, pair in margins.items()}
         }
         minutes = sum(len(c.q) for c in clips) / 30 / 60
         text.append(f"{name} ({len(clips)} clips, {minutes:.1f} min)\n{format_rows(rows)}\n{format_margins(margins)}")
@@ -213,8 +210,7 @@ def write_card(checkpoint: Path, tables: str, report: dict[str, Any]) -> None:
 - Model: d_model {config["d_model"]}, {config["n_blocks"]} Prefix-DiT blocks, FFN {config["ffn_dim"]},
   {config["n_heads"]} heads, dropout {config["dropout"]}; prefix C = {config["prefix_frames"]}, target K =
   {config["target_frames"]}; DDPM {config["diffusion"]["train_steps"]} steps ({config["diffusion"]["beta_schedule"]}),
-  sampled with DDIM {report["sample_steps"]} steps, audio guidance {report["guidance"]}, RHPC output
-  smoothing σ = {report["smoothing_sigma_frames"]} frames.
+  sampled with DDIM {report["sample_steps"]} steps, audio guidance {report["guidance"]}.
 - Training: {last.get("step", "?")} optimizer steps in {float(last.get("time_s", 0)) / 60:.0f} min on a 2-core CPU
   (1 thread), batch {config["train"]["batch_size"]}; last training loss {last.get("total", "?")}.
 - Data: the synthetic co-speech corpus (`mira data synth`; TTS speech, rule-based gestures), not BEAT —

@@ -405,6 +405,19 @@ def _features(results: list[_ClipResult], partners: list[_ClipResult]) -> np.nda
     return np.stack(rows)
 
 
+def _json_ready(record: Any) -> dict[str, Any]:
+    """A dataclass's fields as JSON-ready values: NaN (undefined) becomes null, in dicts and tuples too."""
+
+    def clean(value: Any) -> Any:
+        if isinstance(value, dict):
+            return {key: clean(item) for key, item in value.items()}
+        if isinstance(value, tuple):
+            return [clean(item) for item in value]
+        return None if isinstance(value, float) and not math.isfinite(value) else value
+
+    return {name: clean(getattr(record, name)) for name in record.__dataclass_fields__}
+
+
 @dataclass(frozen=True)
 class MetricsRow:
     """One method's line of Table 2 plus what it was computed over."""
@@ -423,14 +436,7 @@ class MetricsRow:
     beat_align_per_clip: tuple[float, ...] = ()
 
     def as_dict(self) -> dict[str, Any]:
-        """JSON-ready: NaN (undefined) becomes null."""
-
-        def clean(value: Any) -> Any:
-            if isinstance(value, dict):
-                return {key: clean(item) for key, item in value.items()}
-            return None if isinstance(value, float) and not math.isfinite(value) else value
-
-        return {name: clean(getattr(self, name)) for name in self.__dataclass_fields__}
+        return _json_ready(self)
 
 
 def _row(method: str, results: list[_ClipResult], fid_g: float) -> MetricsRow:
@@ -476,6 +482,9 @@ class PairedMargin:
 
     def format(self) -> str:
         return f"{self.mean:+.4f} ± {self.standard_error:.4f} (ahead on {self.ahead}/{self.clips} clips)"
+
+    def as_dict(self) -> dict[str, Any]:
+        return _json_ready(self)
 
 
 def format_rows(rows: Sequence[MetricsRow]) -> str:

@@ -136,7 +136,7 @@ def test_eval_rosco_scores_every_method_through_the_same_metrics(tiny_checkpoint
     assert rows["ROSCO"]["fid_g"] is not None and rows["Ground Truth (GT)"]["fid_g"] is None
     margins = report["margins"]["held-out synthetic"]
     assert set(margins) == {"GT", "ROSCO"} and margins["ROSCO"]["bc"]["clips"] == 1
-    assert report["smoothing_sigma_frames"] == 0.0
+    assert margins["ROSCO"]["bc"]["standard_error"] is None  # one clip has no spread: null, not NaN
 
 
 def test_the_paper_configuration_builds_trains_a_few_steps_and_samples(tiny_checkpoint: Path) -> None:
