@@ -12,7 +12,8 @@ detail open, the choice is stated at the function that makes it and used everywh
   motion's last frame are dropped, since no motion beat can answer them. A clip without onsets has no
   BC / BeatAlign (NaN) and is left out of the means.
 * `chunk_boundary_smoothness` is not in the paper: it checks RHPC's commit seams for streaming; nor is
-  `mean_acceleration`, the jitter a sampler leaves (it also makes speed minima, i.e. beats, everywhere).
+  `mean_acceleration`, the jitter a sampler leaves (it also makes speed minima, i.e. beats, everywhere),
+  nor `onset_speed_dip`, whether the motion slows right at the onsets (what BeatAlign rewards).
 """
 
 from __future__ import annotations
@@ -52,6 +53,10 @@ BEAT_ALIGN_MIN_GAP_S = 0.25
 BEAT_ALIGN_SIGMA_FRAMES = 3.0
 # FID-G: pairs are truncated to their common duration and resampled to ROSCO's 30 fps.
 FID_RATE_HZ = 30.0
+
+# Onset dip: speed samples just after vs just before each onset (the corpus's onset clock slows ~50 ms after one).
+ONSET_DIP_AFTER_FRAMES = (1, 2)
+ONSET_DIP_BEFORE_FRAMES = (-3, -1)
 
 # Onset detector: 32 ms Hann frames every 10 ms; peak-picking windows as librosa's `onset_detect`.
 ONSET_WINDOW_S = 0.032
@@ -231,6 +236,28 @@ def mean_acceleration(positions: np.ndarray, fps: float) -> float:
     return float(np.linalg.norm(np.diff(positions, 2, axis=0), axis=2).mean() * fps**2)
 
 
+def onset_speed_dip(positions: np.ndarray, fps: float, onset_times: np.ndarray) -> float:
+    """Mean joint speed just after the audio onsets minus just before them, over the clip's mean speed.
+
+    A diagnostic beside BeatAlign, which rewards a speed minimum near each onset: negative when the
+    motion slows at onsets (the corpus's GT: ~ −0.25), ~0 when it ignores them (any motion on other
+    speech). Speed sample k sits at (k + 0.5) / fps, so an onset at τ is sample round(τ · fps − 0.5);
+    lags −3…−1 are "before", +1…+2 "after". NaN when no onset has all its samples inside the clip,
+    or the clip does not move.
+    """
+    speed = _speeds(positions, fps).mean(axis=1)
+    if speed.mean() < STILL_SPEED_M_S:
+        return math.nan
+    speed = speed / speed.mean()
+    before = np.arange(ONSET_DIP_BEFORE_FRAMES[0], ONSET_DIP_BEFORE_FRAMES[1] + 1)
+    after = np.arange(ONSET_DIP_AFTER_FRAMES[0], ONSET_DIP_AFTER_FRAMES[1] + 1)
+    centres = np.round(np.asarray(onset_times, dtype=np.float64) * fps - 0.5).astype(int)
+    centres = centres[(centres + before[0] >= 0) & (centres + after[-1] < len(speed))]
+    if len(centres) == 0:
+        return math.nan
+    return float(speed[centres[:, None] + after].mean() - speed[centres[:, None] + before].mean())
+
+
 def clip_statistics(positions: np.ndarray) -> np.ndarray:
     """FID-G geometry feature of one clip: mean, std, p5 and p95 over time of every root-local coordinate."""
     flat = np.asarray(positions, dtype=np.float64).reshape(len(positions), -1)
@@ -353,6 +380,7 @@ class _ClipResult:
     env_hit: np.ndarray
     seam: dict[str, float]
     acceleration: float
+    onset_dip: float
 
     @property
     def span_s(self) -> float:
@@ -381,6 +409,7 @@ def _evaluate_clip(clip: MotionClip, commit_frames: int) -> _ClipResult:
         env_hit=env_hit,
         seam=chunk_boundary_smoothness(clip.q, clip.fps, commit_frames),
         acceleration=mean_acceleration(positions, clip.fps),
+        onset_dip=onset_speed_dip(positions, clip.fps, onsets),
     )
 
 
@@ -432,6 +461,7 @@ class MetricsRow:
     collision_environment: float
     seam: dict[str, float]
     acceleration: float  # mean FK acceleration (m/s²) of the tracked bodies: jitter shows here first
+    onset_dip: float  # relative speed change right after the audio onsets (negative: slows at onsets)
     bc_per_clip: tuple[float, ...] = ()  # in clip order: paired comparisons between methods on the same clips
     beat_align_per_clip: tuple[float, ...] = ()
 
@@ -455,6 +485,7 @@ def _row(method: str, results: list[_ClipResult], fid_g: float) -> MetricsRow:
         collision_environment=float(env_hit.mean()),
         seam=seam,
         acceleration=_mean([result.acceleration for result in results]),
+        onset_dip=_mean([result.onset_dip for result in results]),
         bc_per_clip=tuple(result.bc for result in results),
         beat_align_per_clip=tuple(result.beat_align for result in results),
     )
@@ -488,18 +519,34 @@ class PairedMargin:
 
 
 def format_rows(rows: Sequence[MetricsRow]) -> str:
-    """Plain-text table in the paper's Table 2 layout, plus a seam-smoothness column for streaming."""
+    """Plain-text table in the paper's Table 2 layout, plus the seam, acceleration and onset-dip columns."""
 
     def number(value: float, spec: str) -> str:
         return format(value, spec) if math.isfinite(value) else "--"
 
-    header = ("Method", "BC ↑", "BeatAlign ↑", "FID-G ↓", "Collision Rate (%) ↓", "Seam jerk ratio", "Accel m/s²")
+    header = (
+        "Method",
+        "BC ↑",
+        "BeatAlign ↑",
+        "FID-G ↓",
+        "Collision Rate (%) ↓",
+        "Seam jerk ratio",
+        "Accel m/s²",
+        "Onset dip",
+    )
     lines = [header]
     for row in rows:
         collision = number(100.0 * row.collision_self, ".2f") + ("%" if math.isfinite(row.collision_self) else "")
         scores = (number(row.bc, ".4f"), number(row.beat_align, ".4f"), number(row.fid_g, ".4f"))
         lines.append(
-            (row.method, *scores, collision, number(row.seam["ratio"], ".2f"), number(row.acceleration, ".2f"))
+            (
+                row.method,
+                *scores,
+                collision,
+                number(row.seam["ratio"], ".2f"),
+                number(row.acceleration, ".2f"),
+                number(row.onset_dip, "+.3f"),
+            )
         )
     widths = [max(len(line[i]) for line in lines) for i in range(len(header))]
     text = ["  ".join(cell.ljust(width) for cell, width in zip(line, widths, strict=True)) for line in lines]

@@ -263,3 +263,19 @@ def test_paired_margins_are_per_clip_differences_with_their_error() -> None:
     assert margin.format().startswith("+0.0667 ± ")
     with pytest.raises(ValueError, match="same clips"):
         PairedMargin.of([0.1], [0.1, 0.2])
+
+
+def test_onset_dip_sees_motion_that_slows_at_the_onsets() -> None:
+    from models.rosco.metrics import onset_speed_dip
+
+    fps, frames = 30.0, 300
+    onsets = np.arange(1.0, 9.0, 0.5)
+    speed = np.ones(frames - 1)
+    samples = np.round(onsets * fps - 0.5).astype(int)
+    speed[samples + 1] = speed[samples + 2] = 0.5  # half speed on the two samples after each onset
+    along = np.concatenate([[0.0], np.cumsum(speed)])[:, None, None] * np.array([0.01, 0.0, 0.0]) / 3
+    dip = onset_speed_dip(along, fps, onsets)
+    assert dip == pytest.approx(-0.5 / np.mean(speed), rel=1e-6)  # after − before, over the mean speed
+    assert onset_speed_dip(along, fps, onsets + 0.25) == pytest.approx(0.0, abs=1e-9)  # other speech: no dip
+    assert np.isnan(onset_speed_dip(along, fps, np.array([20.0])))  # no onset inside the clip
+    assert np.isnan(onset_speed_dip(np.zeros((frames, 1, 3)), fps, onsets))  # a still clip
