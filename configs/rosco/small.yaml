@@ -11,4 +11,4 @@ train:
   threads: 1
   curriculum_full_after: 1500   # single-pass steps first (~0.4 of a full step); the shuffled pass and rollout join after
 loss:
-  velocity: 0.5   # not in the paper: relative velocity error; with the weight average it cut the jitter from 11x to 6.6x GT's
+  velocity: 0.5   # not in the paper: relative velocity error; it cut the output's jitter from 11x to 5.7x GT's
