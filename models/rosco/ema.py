@@ -1,8 +1,8 @@
 """An exponential moving average of the model's weights: the weights a checkpoint samples with.
 
 Diffusion models are sampled from averaged weights (DDPM, diffusion_policy): with batches of 16 the raw
-weights carry the last steps' gradient noise, and a denoiser with noisy weights passes part of its input
-noise through, which reads as jitter. The decay warms up as (1 + n) / (10 + n) over the first updates,
+weights carry the last steps' gradient noise. (It did not cut ROSCO's output jitter; the velocity term
+did — see the model card.) The decay warms up as (1 + n) / (10 + n) over the first updates,
 so an average started late (a resumed run) does not hold on to its starting weights.
 """
 

@@ -173,6 +173,7 @@ def command(args: argparse.Namespace) -> int:
         "sample_steps": model.sample_steps,
         "guidance": model.guidance,
         "sets": {},
+        "margins": {},
     }
     sets = {"held-out synthetic": held_out}
     if args.beat:
@@ -182,8 +183,8 @@ def command(args: argparse.Namespace) -> int:
         rows = table(methods(clips, pool, model, ablation, args.seed), config.rhpc.commit_frames)
         margins = paired_margins(rows)
         report["sets"][name] = [row.as_dict() for row in rows]
-        report["margins"] = report.get("margins", {}) | {
-            name: {who: {metric: m.as_dict() for metric, m in pair.items()} for who, pair in margins.items()}
+        report["margins"][name] = {
+            who: {metric: m.as_dict() for metric, m in pair.items()} for who, pair in margins.items()
         }
         minutes = sum(len(c.q) for c in clips) / 30 / 60
         text.append(f"{name} ({len(clips)} clips, {minutes:.1f} min)\n{format_rows(rows)}\n{format_margins(margins)}")

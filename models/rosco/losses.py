@@ -7,8 +7,8 @@
 - `velocity` (not in the paper; weight 0 there): frame-to-frame differences of the predicted q against
   the target's, relative to the batch's own mean squared frame difference. Per-frame MSE alone leaves the
   frames' errors independent, which reads as jitter: the denoiser passes a little of its input noise
-  through at every timestep, and in q's normalized units that error is ~1 % of the loss even when it
-  is larger than the motion's own frame-to-frame change.
+  through at every timestep, and in q's normalized units that error is a small share of the loss even
+  when it is larger than the motion's own frame-to-frame change.
 - `rollout`: the two-step autoregressive rollout — the first prediction, detached, becomes the next
   window's prefix (its Δq recomputed from its own q), as RHPC does H frames later.
 - `contrastive`: the same window under cyclically shuffled audio (batch rolled by one) must reconstruct

@@ -240,7 +240,7 @@ def onset_speed_dip(positions: np.ndarray, fps: float, onset_times: np.ndarray) 
     """Mean joint speed just after the audio onsets minus just before them, over the clip's mean speed.
 
     A diagnostic beside BeatAlign, which rewards a speed minimum near each onset: negative when the
-    motion slows at onsets (the corpus's GT: ~ −0.25), ~0 when it ignores them (any motion on other
+    motion slows at onsets (the corpus's GT: ~ −0.17), ~0 when it ignores them (any motion on other
     speech). Speed sample k sits at (k + 0.5) / fps, so an onset at τ is sample round(τ · fps − 0.5);
     lags −3…−1 are "before", +1…+2 "after". NaN when no onset has all its samples inside the clip,
     or the clip does not move.

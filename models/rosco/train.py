@@ -112,21 +112,23 @@ def train(
     schedule = NoiseSchedule(config.diffusion)
     optimizer = torch.optim.AdamW(model.parameters(), lr=tc.lr, weight_decay=tc.weight_decay)
     rng, generator = np.random.default_rng(tc.seed), torch.Generator().manual_seed(tc.seed)
-    step, elapsed_before = 0, 0.0
-    average = WeightAverage(model, tc.ema_decay)
+    step, elapsed_before, averaged_updates = 0, 0.0, 0
+    averaged_weights = None
     if resume and (out / "state.pt").exists():
         trained, motion_stats, audio_stats = load_checkpoint(out)
         state = torch.load(out / "state.pt", map_location="cpu", weights_only=False)
         # The run's config (losses may change on resume), the same shapes. A state saved before weight
         # averaging has no raw weights: the averaged ones start from the checkpoint.
         model.load_state_dict(state.get("raw_model", trained.state_dict()))
-        average = WeightAverage(model, tc.ema_decay, state.get("ema_updates", 0))  # carries the new config
-        average.model.load_state_dict(trained.state_dict())
+        averaged_weights, averaged_updates = trained.state_dict(), state.get("ema_updates", 0)
         optimizer = torch.optim.AdamW(model.parameters(), lr=tc.lr, weight_decay=tc.weight_decay)
         optimizer.load_state_dict(state["optimizer"])
         step, elapsed_before = state["step"], state["elapsed_s"]
         rng.bit_generator.state = state["numpy_rng"]
         generator.set_state(state["torch_rng"])
+    average = WeightAverage(model, tc.ema_decay, averaged_updates)  # a copy of `model`: the run's config
+    if averaged_weights is not None:
+        average.model.load_state_dict(averaged_weights)
     model.train()
     val_batches = val_windows.fixed_batches(VAL_BATCHES, tc.batch_size, seed=12345)
     log_path = out / "train_log.csv"
