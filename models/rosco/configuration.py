@@ -77,6 +77,9 @@ class RoscoConfig:
     prefix_frames: int = 10  # C (RHPC prefix)
     target_frames: int = 100  # K in training; RHPC samples windows of 50
     max_frames: int = 512  # longest prefix + target sequence (sinusoidal positions beyond work too)
+    # Not in the paper: causal FIR taps over time on the predicted window, (1.0,) = the plain head.
+    # Zeros at the frame rate's Nyquist keep the denoiser's frame-to-frame noise out of every x0.
+    output_taps: tuple[float, ...] = (1.0,)
     diffusion: DiffusionConfig = field(default_factory=DiffusionConfig)
     loss: LossConfig = field(default_factory=LossConfig)
     train: TrainConfig = field(default_factory=TrainConfig)
@@ -98,6 +101,8 @@ class RoscoConfig:
             raise ValueError(f"d_model {self.d_model} is not divisible by n_heads {self.n_heads}")
         if not 0 <= self.dropout < 1:
             raise ValueError("dropout must be in [0, 1)")
+        if not self.output_taps or abs(sum(self.output_taps) - 1.0) > 1e-6:
+            raise ValueError(f"output_taps {self.output_taps} must be non-empty and sum to 1 (keep a held pose)")
 
     def to_dict(self) -> dict[str, Any]:
         return asdict(self)
@@ -113,6 +118,7 @@ class RoscoConfig:
         for name, kind in nested.items():
             if isinstance(values.get(name), dict):
                 values[name] = kind(**values[name])
-        if "audio_dilations" in values:
-            values["audio_dilations"] = tuple(values["audio_dilations"])
+        for name in ("audio_dilations", "output_taps"):
+            if name in values:
+                values[name] = tuple(values[name])
         return cls(**values)

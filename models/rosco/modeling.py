@@ -120,6 +120,23 @@ class PrefixDiTBlock(nn.Module):
         return x + gate_f[:, None] * self.dropout(self.ffn(h))
 
 
+def causal_fir(x: Tensor, taps: tuple[float, ...], history: Tensor) -> Tensor:
+    """y_k = Σ_j taps[j] · x_{k−j} along dim 1 of x [B, K, D], reading frames before x from history [B, C, D].
+
+    The history is the window's clean prefix, so the first frames continue the executed motion rather
+    than starting from rest; a history shorter than the taps repeats its first frame (x's, when empty).
+    """
+    if len(taps) == 1:
+        return x * taps[0]
+    needed = len(taps) - 1
+    frames = torch.cat([history[:, -needed:], x], dim=1)
+    if frames.shape[1] < x.shape[1] + needed:
+        missing = x.shape[1] + needed - frames.shape[1]
+        frames = torch.cat([frames[:, :1].expand(-1, missing, -1), frames], dim=1)
+    length = x.shape[1]
+    return sum(tap * frames[:, needed - j : needed - j + length] for j, tap in enumerate(taps))
+
+
 class RoscoDiT(nn.Module):
     def __init__(self, config: RoscoConfig) -> None:
         super().__init__()
@@ -154,7 +171,8 @@ class RoscoDiT(nn.Module):
         for block in self.blocks:
             x = block(x, audio_tokens, condition, mask)
         shift, scale = self.out_modulation(condition).chunk(2, dim=-1)
-        return self.head(modulate(self.norm_out(x), shift, scale))[:, prefix_len:]
+        head = self.head(modulate(self.norm_out(x), shift, scale))[:, prefix_len:]
+        return causal_fir(head, self.config.output_taps, prefix)
 
     def parameter_count(self) -> int:
         return sum(p.numel() for p in self.parameters())

@@ -7,7 +7,7 @@ import torch
 
 from models.rosco.configuration import RoscoConfig
 from models.rosco.diffusion import NoiseSchedule, sample_window
-from models.rosco.modeling import RoscoDiT
+from models.rosco.modeling import RoscoDiT, causal_fir
 
 torch.set_num_threads(1)
 
@@ -29,8 +29,9 @@ def test_sizes(preset: str, millions: float) -> None:
     assert model.parameter_count() / 1e6 == pytest.approx(millions, abs=0.1)
 
 
-def test_outputs_up_to_frame_t_ignore_motion_noise_and_audio_after_t() -> None:
-    model = randomized(RoscoConfig.small(dropout=0.0))
+@pytest.mark.parametrize("taps", [(1.0,), (0.25, 0.5, 0.25)])
+def test_outputs_up_to_frame_t_ignore_motion_noise_and_audio_after_t(taps: tuple[float, ...]) -> None:
+    model = randomized(RoscoConfig.small(dropout=0.0, output_taps=taps))
     generator = torch.Generator().manual_seed(1)
     prefix, noisy = torch.randn(2, 10, 397, generator=generator), torch.randn(2, 50, 397, generator=generator)
     audio = torch.randn(2, 60, 84, generator=generator)
@@ -57,8 +58,30 @@ def test_sampling_is_deterministic_under_a_seed_and_the_committed_frames_need_no
         assert window.shape == (1, 50, 397) and torch.isfinite(window).all()
 
 
+def test_output_taps_filter_the_window_causally_and_cancel_frame_to_frame_alternation() -> None:
+    taps, none = (0.25, 0.5, 0.25), torch.zeros(1, 0, 1)
+    ramp = torch.arange(6.0).view(1, 6, 1)
+    assert causal_fir(ramp, taps, none).flatten().tolist() == [0.0, 0.25, 1.0, 2.0, 3.0, 4.0]
+    # With the prefix as history, a ramp that continues the prefix is delayed by one frame, no slow-down.
+    assert causal_fir(ramp, taps, torch.tensor([-3.0, -2.0, -1.0]).view(1, 3, 1)).flatten().tolist() == [
+        -1.0,
+        0.0,
+        1.0,
+        2.0,
+        3.0,
+        4.0,
+    ]
+    assert causal_fir(ramp, taps, torch.tensor([-1.0]).view(1, 1, 1)).flatten().tolist()[:2] == [-0.75, 0.0]
+    alternating = torch.tensor([1.0, -1.0] * 4).view(1, 8, 1)
+    assert causal_fir(alternating, taps, none)[:, 2:].abs().max() == 0.0  # zero gain at Nyquist
+    held = torch.full((1, 5, 2), 0.7)
+    assert torch.allclose(causal_fir(held, taps, held[:, :2]), held)  # unit gain at rest
+    with pytest.raises(ValueError, match="sum to 1"):
+        RoscoConfig.small(output_taps=(0.5, 0.4))
+
+
 def test_config_round_trips_through_a_dict() -> None:
-    config = RoscoConfig.mid(target_frames=80)
+    config = RoscoConfig.mid(target_frames=80, output_taps=(0.5, 0.5))
     assert RoscoConfig.from_dict(config.to_dict()) == config
     with pytest.raises(ValueError, match="unknown"):
         RoscoConfig.from_dict({"no_such_field": 1})
