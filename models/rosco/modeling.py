@@ -126,14 +126,12 @@ def causal_fir(x: Tensor, taps: tuple[float, ...], history: Tensor) -> Tensor:
     The history is the window's clean prefix, so the first frames continue the executed motion rather
     than starting from rest; a history shorter than the taps repeats its first frame (x's, when empty).
     """
-    if len(taps) == 1:
-        return x * taps[0]
-    needed = len(taps) - 1
+    if len(taps) == 1:  # taps sum to 1, so this is the plain head
+        return x
+    needed, length = len(taps) - 1, x.shape[1]
     frames = torch.cat([history[:, -needed:], x], dim=1)
-    if frames.shape[1] < x.shape[1] + needed:
-        missing = x.shape[1] + needed - frames.shape[1]
-        frames = torch.cat([frames[:, :1].expand(-1, missing, -1), frames], dim=1)
-    length = x.shape[1]
+    if frames.shape[1] < length + needed:
+        frames = torch.cat([frames[:, :1].expand(-1, length + needed - frames.shape[1], -1), frames], dim=1)
     return sum(tap * frames[:, needed - j : needed - j + length] for j, tap in enumerate(taps))
 
 
