@@ -34,6 +34,7 @@ class LossConfig:
     clearance: float = 0.5  # hinge on the collision clearance margin
     clearance_margin_m: float = 0.03
     velocity: float = 0.0  # not in the paper: q's frame differences match the target's, relative to its speed
+    speed: float = 0.0  # not in the paper: FK(q̂)'s mean body speed per frame matches the target's
     rollout: float = 0.5  # two-step autoregressive rollout
     contrastive: float = 0.1  # audio contrastive (shuffled audio must reconstruct worse)
     contrastive_margin: float = 0.05

@@ -9,6 +9,9 @@
   frames' errors independent, which reads as jitter: the denoiser passes a little of its input noise
   through at every timestep, and in q's normalized units that error is a small share of the loss even
   when it is larger than the motion's own frame-to-frame change.
+- `speed` (not in the paper; weight 0 there): the per-frame mean body speed of FK(q̂) (BeatAlign's
+  signal) against the target's, relative to the batch's mean squared speed. It rewards where the motion
+  slows (onsets, stroke ends, pauses) without asking for the direction, which the audio does not decide.
 - `rollout`: the two-step autoregressive rollout — the first prediction, detached, becomes the next
   window's prefix (its Δq recomputed from its own q), as RHPC does H frames later.
 - `contrastive`: the same window under cyclically shuffled audio (batch rolled by one) must reconstruct
@@ -64,21 +67,39 @@ def rich(prediction: Tensor, target: Tensor, representation: MotionRepresentatio
     return total
 
 
-def kinematic(
-    prediction: Tensor, target: Tensor, representation: MotionRepresentation, config: LossConfig
-) -> tuple[Tensor, Tensor]:
-    """(position consistency in normalized p_local units, clearance hinge in cm)."""
-    q = representation.decode(prediction).to(representation.kinematics.dtype)
-    positions, _ = representation.body_frames(q)
+@dataclass(frozen=True)
+class Kinematics:
+    """FK of a prediction: joint positions and the tracked bodies' root-frame positions ``[..., T, nbody, 3]`` (m)."""
+
+    q: Tensor
+    positions: Tensor
+
+    @classmethod
+    def of(cls, prediction: Tensor, representation: MotionRepresentation) -> Kinematics:
+        q = representation.decode(prediction).to(representation.kinematics.dtype)
+        return cls(q, representation.body_frames(q)[0])
+
+
+def target_positions(target: Tensor, representation: MotionRepresentation) -> Tensor:
+    """The target's tracked-body positions ``[..., T, nbody, 3]`` (m), from its normalized p_local."""
     stats, part = representation.stats, representation.slices["p_local"]
     assert stats is not None
-    predicted = (positions.flatten(-2).to(prediction) - stats.mean[part].to(prediction)) / stats.std[part].to(
-        prediction
-    )
-    consistency = ((predicted - target[..., part]) ** 2).mean()
-    clearance = representation.kinematics.clearance(q)
+    positions = target[..., part] * stats.std[part].to(target) + stats.mean[part].to(target)
+    return positions.unflatten(-1, (-1, 3))
+
+
+def kinematic(
+    predicted: Kinematics, target: Tensor, representation: MotionRepresentation, config: LossConfig
+) -> tuple[Tensor, Tensor]:
+    """(position consistency in normalized p_local units, clearance hinge in cm)."""
+    stats, part = representation.stats, representation.slices["p_local"]
+    assert stats is not None
+    positions = predicted.positions.flatten(-2).to(target)
+    normalized = (positions - stats.mean[part].to(target)) / stats.std[part].to(target)
+    consistency = ((normalized - target[..., part]) ** 2).mean()
+    clearance = representation.kinematics.clearance(predicted.q)
     hinge = torch.relu(config.clearance_margin_m - clearance).mean() * 100.0
-    return consistency, hinge.to(prediction)
+    return consistency, hinge.to(target)
 
 
 VELOCITY_FLOOR = 0.02  # normalized q per frame: a batch at rest is judged against this spread
@@ -94,6 +115,23 @@ def velocity(prediction: Tensor, target: Tensor, representation: MotionRepresent
     wanted = target[..., part].diff(dim=1)
     spread = wanted.pow(2).mean().detach() + VELOCITY_FLOOR**2
     return ((prediction[..., part].diff(dim=1) - wanted) ** 2).mean() / spread
+
+
+SPEED_FLOOR_M = 1e-3  # m per frame (0.03 m/s): a batch at rest is judged against this speed
+_NORM_EPS_M = 1e-5  # keeps the norm's gradient finite at rest
+
+
+def mean_body_speed(positions: Tensor) -> Tensor:
+    """Per frame, the mean over bodies of ‖p[t+1] − p[t]‖ ``[..., T − 1]`` (m per frame): BeatAlign's u_t."""
+    step = positions.diff(dim=-3)
+    return (step.pow(2).sum(-1) + _NORM_EPS_M**2).sqrt().mean(-1)
+
+
+def speed(predicted: Kinematics, target: Tensor, representation: MotionRepresentation) -> Tensor:
+    """Squared error of the mean body speed per frame over the target's mean squared speed (one scalar)."""
+    wanted = mean_body_speed(target_positions(target, representation))
+    spread = wanted.pow(2).mean().detach() + SPEED_FLOOR_M**2
+    return ((mean_body_speed(predicted.positions).to(target) - wanted) ** 2).mean() / spread
 
 
 def with_recomputed_dq(window: Tensor, start: int, length: int, representation: MotionRepresentation) -> Tensor:
@@ -136,19 +174,23 @@ def training_loss(
     condition = corrupt(batch.prefix, batch.audio, config, generator)
     prediction, noisy, t = denoise(condition.prefix, batch.target, condition.audio)
     rich_loss = rich(prediction, batch.target, representation, config)
-    position, clearance = kinematic(prediction, batch.target, representation, config)
+    predicted = Kinematics.of(prediction, representation)
+    position, clearance = kinematic(predicted, batch.target, representation, config)
     smoothness = velocity(prediction, batch.target, representation)
+    rhythm = speed(predicted, batch.target, representation)
     total = (
         config.rich * rich_loss
         + config.kinematic_position * position
         + config.clearance * clearance
         + config.velocity * smoothness
+        + config.speed * rhythm
     )
     terms = {
         "rich": rich_loss.item(),
         "kin_position": position.item(),
         "clearance": clearance.item(),
         "velocity": smoothness.item(),
+        "speed": rhythm.item(),
     }
     if full:
         shuffled = model(condition.prefix, noisy, t, condition.audio.roll(1, dims=0))

@@ -38,6 +38,21 @@ from models.rosco.representation import MotionRepresentation, NormalizationStats
 
 PRESETS = {"paper": RoscoConfig.paper, "mid": RoscoConfig.mid, "small": RoscoConfig.small}
 VAL_BATCHES = 4
+LOG_FIELDS = (
+    "step",
+    "time_s",
+    "lr",
+    "rich",
+    "kin_position",
+    "clearance",
+    "velocity",
+    "speed",
+    "contrastive",
+    "separation",
+    "rollout",
+    "total",
+    "val_rich",
+)
 
 
 def read_config(path: Path, overrides: Sequence[str] = ()) -> RoscoConfig:
@@ -83,6 +98,11 @@ def prepare(
         )
 
     return windows(train_clips), windows(val_clips), motion_stats, audio_stats
+
+
+def _header(log_path: Path) -> tuple[str, ...]:
+    with log_path.open(newline="") as f:
+        return tuple(next(csv.reader(f), LOG_FIELDS))
 
 
 def learning_rate(step: int, config: RoscoConfig) -> float:
@@ -134,6 +154,7 @@ def train(
     log_path = out / "train_log.csv"
     out.mkdir(parents=True, exist_ok=True)
     fresh_log = not (resume and log_path.exists())
+    log_fields = LOG_FIELDS if fresh_log else _header(log_path)  # a resumed run keeps its log's columns
     log_file = log_path.open("w" if fresh_log else "a", newline="")
     writer: csv.DictWriter[str] | None = None
     bar = tqdm(total=tc.max_steps, initial=step, disable=not progress, desc="rosco", unit="step")
@@ -180,21 +201,7 @@ def train(
                 row["val_rich"] = validate(average.model, schedule, val_batches, representation, config)
             if step % tc.log_every == 0 or "val_rich" in row:
                 if writer is None:
-                    fields = [
-                        "step",
-                        "time_s",
-                        "lr",
-                        "rich",
-                        "kin_position",
-                        "clearance",
-                        "velocity",
-                        "contrastive",
-                        "separation",
-                        "rollout",
-                        "total",
-                        "val_rich",
-                    ]
-                    writer = csv.DictWriter(log_file, fieldnames=fields, extrasaction="ignore")
+                    writer = csv.DictWriter(log_file, fieldnames=log_fields, extrasaction="ignore")
                     if fresh_log:
                         writer.writeheader()
                 writer.writerow(row)

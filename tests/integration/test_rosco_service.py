@@ -25,6 +25,7 @@ from mira_common.protocol.base import new_session_id
 from mira_common.robot import load_robot
 from mira_common.udp import Packet, PacketKind, UdpCodec
 from models.rosco.inference import RoscoModel
+from models.rosco.train import LOG_FIELDS
 from services.rosco.offline import stream_wav
 from tests.integration.conftest import Deployment
 
@@ -161,14 +162,17 @@ def test_training_resumes_with_overridden_losses(tiny_checkpoint: Path) -> None:
 
     out = tiny_checkpoint.parent / "resumed"
     shutil.copytree(tiny_checkpoint, out)
+    older_columns = [field for field in LOG_FIELDS if field != "speed"]  # a log written before that term
+    (out / "train_log.csv").write_text(",".join(older_columns) + "\n")
     config = repo_root() / "configs" / "rosco" / "tiny.yaml"
     overrides = ["--set", "loss.rollout=0", "--set", "loss.velocity=3.5"]
     arguments = ["--config", str(config), "--data", str(tiny_checkpoint.parent / "data"), "--out", str(out)]
     assert main(["train", "rosco", *arguments, "--resume", "--max-steps", "12", *overrides, "--quiet"]) == 0
     saved = json.loads((out / "config.json").read_text())["loss"]
     assert (saved["rollout"], saved["velocity"]) == (0, 3.5)
-    log = (out / "train_log.csv").read_text().splitlines()
-    assert "velocity" in log[0].split(",")
+    log = [line.split(",") for line in (out / "train_log.csv").read_text().splitlines()]
+    assert log[0] == older_columns and len(log) > 1
+    assert all(len(row) == len(older_columns) for row in log)  # appended rows keep the log's columns
     state = torch.load(out / "state.pt", weights_only=False)
     assert state["step"] == 12 and state["ema_updates"] == 12  # the weight average went on where it stopped
     shipped = torch.load(out / "model.pt", weights_only=True)

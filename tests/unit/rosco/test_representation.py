@@ -209,3 +209,30 @@ def test_the_velocity_loss_is_relative_to_the_motions_own_speed() -> None:
     slow, fast = cost(10 * VELOCITY_FLOOR), cost(100 * VELOCITY_FLOOR)
     assert slow == pytest.approx(fast, rel=0.02)
     assert slow > 0.9  # the jittered differences are off by a whole frame's motion
+
+
+def test_the_speed_loss_rewards_where_the_motion_slows_not_which_way_it_goes() -> None:
+    from mira_common.robot import load_robot
+    from models.rosco.losses import Kinematics, speed
+    from models.rosco.train import representation_for
+
+    nq = load_robot().nq
+    representation = representation_for(representation_for().fit_stats([np.zeros((4, nq)), np.ones((4, nq))]))
+    stats, part = representation.stats, representation.slices["p_local"]
+    assert stats is not None
+    frames, bodies = 24, len(representation.bodies)
+    slowing = torch.full((frames - 1,), 0.01)
+    slowing[8:11] = 0.002  # a dip, like the corpus's after an onset
+
+    def along(axis: int, speeds: torch.Tensor) -> torch.Tensor:
+        positions = torch.zeros(1, frames, bodies, 3)
+        positions[:, 1:, :, axis] = speeds.cumsum(0)[None, :, None]
+        return positions
+
+    target = torch.zeros(1, frames, representation.dim)
+    target[..., part] = (along(0, slowing).flatten(-2) - stats.mean[part]) / stats.std[part]
+    q = torch.zeros(1, frames, nq)
+    assert speed(Kinematics(q, along(0, slowing)), target, representation).item() < 1e-6
+    assert speed(Kinematics(q, along(1, slowing)), target, representation).item() < 1e-6  # another direction
+    steady = torch.full((frames - 1,), float(slowing.mean()))
+    assert speed(Kinematics(q, along(0, steady)), target, representation).item() > 0.05  # misses the dip
