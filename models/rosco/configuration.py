@@ -81,6 +81,9 @@ class RoscoConfig:
     # Not in the paper: causal FIR taps over time on the predicted window, (1.0,) = the plain head.
     # Zeros at the frame rate's Nyquist keep the denoiser's frame-to-frame noise out of every x0.
     output_taps: tuple[float, ...] = (1.0,)
+    # Not in the paper: each frame's encoded audio is also added to its own motion token (zero-initialized),
+    # so timing that follows the audio frame by frame need not wait for cross-attention to learn to find it.
+    frame_audio: bool = False
     diffusion: DiffusionConfig = field(default_factory=DiffusionConfig)
     loss: LossConfig = field(default_factory=LossConfig)
     train: TrainConfig = field(default_factory=TrainConfig)

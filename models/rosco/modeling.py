@@ -150,6 +150,10 @@ class RoscoDiT(nn.Module):
         nn.init.zeros_(self.out_modulation[1].weight)
         nn.init.zeros_(self.out_modulation[1].bias)
         self.head = nn.Linear(d, config.motion_dim)
+        self.frame_audio = nn.Linear(d, d) if config.frame_audio else None
+        if self.frame_audio is not None:
+            nn.init.zeros_(self.frame_audio.weight)
+            nn.init.zeros_(self.frame_audio.bias)
 
     def forward(self, prefix: Tensor, noisy: Tensor, timestep: Tensor, audio: Tensor) -> Tensor:
         """prefix [B, C, D], noisy [B, K, D], timestep [B] (ints), audio [B, C + K, audio_dim] → clean [B, K, D]."""
@@ -163,7 +167,10 @@ class RoscoDiT(nn.Module):
         positions = torch.arange(length, device=prefix.device) - prefix_len  # target frame 0 at position 0
         time_code = sinusoid(positions, self.config.d_model)
         x = self.motion_in(torch.cat([prefix, noisy], dim=1)) + self.token_type(types) + time_code
-        audio_tokens = self.audio_encoder(audio) + time_code
+        encoded = self.audio_encoder(audio)
+        if self.frame_audio is not None:
+            x = x + self.frame_audio(encoded)
+        audio_tokens = encoded + time_code
         condition = self.time_mlp(sinusoid(timestep, self.config.d_model))
         mask = torch.ones(length, length, dtype=torch.bool, device=prefix.device).tril()
         for block in self.blocks:

@@ -38,6 +38,7 @@ from models.rosco.representation import MotionRepresentation, NormalizationStats
 
 PRESETS = {"paper": RoscoConfig.paper, "mid": RoscoConfig.mid, "small": RoscoConfig.small}
 VAL_BATCHES = 4
+RESUMABLE_ADDITIONS = ("frame_audio.",)  # zero-initialized: a run resumed with them on goes on where it was
 LOG_FIELDS = (
     "step",
     "time_s",
@@ -105,6 +106,28 @@ def _header(log_path: Path) -> tuple[str, ...]:
         return tuple(next(csv.reader(f), LOG_FIELDS))
 
 
+def load_resumed(model: RoscoDiT, weights: dict[str, torch.Tensor]) -> list[str]:
+    """Load saved weights; a module the run's config adds (`RESUMABLE_ADDITIONS`) keeps its zero init.
+
+    Returns the added parameters' names. Anything else missing or left over is an error.
+    """
+    missing, unexpected = model.load_state_dict(weights, strict=False)
+    if unexpected or any(not name.startswith(RESUMABLE_ADDITIONS) for name in missing):
+        raise ValueError(f"saved weights do not fit this config: missing {missing}, unexpected {unexpected}")
+    return missing
+
+
+def _with_added_parameters(saved: dict, model: RoscoDiT, added: list[str]) -> dict:
+    """The saved optimizer state re-indexed for `model`, whose `added` parameters it has not seen yet."""
+    names = [name for name, _ in model.named_parameters()]
+    kept = [index for index, name in enumerate(names) if name not in added]  # saved index i is now kept[i]
+    (group,) = saved["param_groups"]
+    return {
+        "state": {kept[i]: moments for i, moments in saved["state"].items()},
+        "param_groups": [{**group, "params": list(range(len(names)))}],
+    }
+
+
 def learning_rate(step: int, config: RoscoConfig) -> float:
     train = config.train
     if step < train.warmup_steps:
@@ -139,16 +162,16 @@ def train(
         state = torch.load(out / "state.pt", map_location="cpu", weights_only=False)
         # The run's config (losses may change on resume), the same shapes. A state saved before weight
         # averaging has no raw weights: the averaged ones start from the checkpoint.
-        model.load_state_dict(state.get("raw_model", trained.state_dict()))
+        added = load_resumed(model, state.get("raw_model", trained.state_dict()))
         averaged_weights, averaged_updates = trained.state_dict(), state.get("ema_updates", 0)
         optimizer = torch.optim.AdamW(model.parameters(), lr=tc.lr, weight_decay=tc.weight_decay)
-        optimizer.load_state_dict(state["optimizer"])
+        optimizer.load_state_dict(_with_added_parameters(state["optimizer"], model, added))
         step, elapsed_before = state["step"], state["elapsed_s"]
         rng.bit_generator.state = state["numpy_rng"]
         generator.set_state(state["torch_rng"])
     average = WeightAverage(model, tc.ema_decay, averaged_updates)  # a copy of `model`: the run's config
     if averaged_weights is not None:
-        average.model.load_state_dict(averaged_weights)
+        load_resumed(average.model, averaged_weights)
     model.train()
     val_batches = val_windows.fixed_batches(VAL_BATCHES, tc.batch_size, seed=12345)
     log_path = out / "train_log.csv"

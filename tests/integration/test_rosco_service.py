@@ -177,3 +177,25 @@ def test_training_resumes_with_overridden_losses(tiny_checkpoint: Path) -> None:
     assert state["step"] == 12 and state["ema_updates"] == 12  # the weight average went on where it stopped
     shipped = torch.load(out / "model.pt", weights_only=True)
     assert any(not torch.equal(shipped[name], raw) for name, raw in state["raw_model"].items())
+
+
+def test_a_run_resumes_into_a_config_that_adds_frame_audio(tiny_checkpoint: Path) -> None:
+    import shutil
+
+    from models.rosco.checkpoint import load_checkpoint
+    from models.rosco.train import load_resumed
+
+    out = tiny_checkpoint.parent / "frame-audio"
+    shutil.copytree(tiny_checkpoint, out)
+    before = torch.load(out / "state.pt", weights_only=False)["step"]
+    config = repo_root() / "configs" / "rosco" / "tiny.yaml"
+    arguments = ["--config", str(config), "--data", str(tiny_checkpoint.parent / "data"), "--out", str(out)]
+    steps = ["--max-steps", str(before + 3), "--set", "frame_audio=true", "--quiet"]
+    assert main(["train", "rosco", *arguments, "--resume", *steps]) == 0
+    model, _, _ = load_checkpoint(out)
+    assert model.config.frame_audio and model.frame_audio is not None
+    assert model.frame_audio.weight.abs().sum() > 0  # it trained from its zero start
+    assert torch.load(out / "state.pt", weights_only=False)["step"] == before + 3
+    plain, _, _ = load_checkpoint(tiny_checkpoint)
+    with pytest.raises(ValueError, match="do not fit"):
+        load_resumed(plain, model.state_dict())  # weights of a module this config does not have

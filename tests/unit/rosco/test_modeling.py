@@ -29,9 +29,11 @@ def test_sizes(preset: str, millions: float) -> None:
     assert model.parameter_count() / 1e6 == pytest.approx(millions, abs=0.1)
 
 
-@pytest.mark.parametrize("taps", [(1.0,), (0.25, 0.5, 0.25)])
-def test_outputs_up_to_frame_t_ignore_motion_noise_and_audio_after_t(taps: tuple[float, ...]) -> None:
-    model = randomized(RoscoConfig.small(dropout=0.0, output_taps=taps))
+@pytest.mark.parametrize(("taps", "frame_audio"), [((1.0,), False), ((0.25, 0.5, 0.25), False), ((1.0,), True)])
+def test_outputs_up_to_frame_t_ignore_motion_noise_and_audio_after_t(
+    taps: tuple[float, ...], frame_audio: bool
+) -> None:
+    model = randomized(RoscoConfig.small(dropout=0.0, output_taps=taps, frame_audio=frame_audio))
     generator = torch.Generator().manual_seed(1)
     prefix, noisy = torch.randn(2, 10, 397, generator=generator), torch.randn(2, 50, 397, generator=generator)
     audio = torch.randn(2, 60, 84, generator=generator)
@@ -78,6 +80,21 @@ def test_output_taps_filter_the_window_causally_and_cancel_frame_to_frame_altern
     assert torch.allclose(causal_fir(held, taps, held[:, :2]), held)  # unit gain at rest
     with pytest.raises(ValueError, match="sum to 1"):
         RoscoConfig.small(output_taps=(0.5, 0.4))
+
+
+def test_frame_audio_starts_as_the_plain_model_and_then_carries_each_frames_audio() -> None:
+    plain = randomized(RoscoConfig.small(dropout=0.0))
+    with_frame_audio = RoscoDiT(RoscoConfig.small(dropout=0.0, frame_audio=True)).eval()
+    missing, unexpected = with_frame_audio.load_state_dict(plain.state_dict(), strict=False)
+    assert sorted(missing) == ["frame_audio.bias", "frame_audio.weight"] and not unexpected
+    generator = torch.Generator().manual_seed(3)
+    prefix, noisy = torch.randn(1, 10, 397, generator=generator), torch.randn(1, 20, 397, generator=generator)
+    audio, t = torch.randn(1, 30, 84, generator=generator), torch.tensor([500])
+    assert torch.equal(with_frame_audio(prefix, noisy, t, audio), plain(prefix, noisy, t, audio))
+    assert with_frame_audio.frame_audio is not None
+    with torch.no_grad():
+        with_frame_audio.frame_audio.weight.normal_(0.0, 0.05, generator=generator)
+    assert (with_frame_audio(prefix, noisy, t, audio) - plain(prefix, noisy, t, audio)).abs().max() > 1e-3
 
 
 def test_config_round_trips_through_a_dict() -> None:
