@@ -82,10 +82,9 @@ class Kinematics:
 
 def target_positions(target: Tensor, representation: MotionRepresentation) -> Tensor:
     """The target's tracked-body positions ``[..., T, nbody, 3]`` (m), from its normalized p_local."""
-    stats, part = representation.stats, representation.slices["p_local"]
+    stats = representation.stats
     assert stats is not None
-    positions = target[..., part] * stats.std[part].to(target) + stats.mean[part].to(target)
-    return positions.unflatten(-1, (-1, 3))
+    return stats.denormalize(target)[..., representation.slices["p_local"]].unflatten(-1, (-1, 3))
 
 
 def kinematic(

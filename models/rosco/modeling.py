@@ -136,6 +136,9 @@ def causal_fir(x: Tensor, taps: tuple[float, ...], history: Tensor) -> Tensor:
 
 
 class RoscoDiT(nn.Module):
+    # Zero-initialized optional modules: a run may resume with one switched on and go on where it was.
+    ADDABLE_ON_RESUME = ("frame_audio.",)
+
     def __init__(self, config: RoscoConfig) -> None:
         super().__init__()
         self.config = config

@@ -38,7 +38,6 @@ from models.rosco.representation import MotionRepresentation, NormalizationStats
 
 PRESETS = {"paper": RoscoConfig.paper, "mid": RoscoConfig.mid, "small": RoscoConfig.small}
 VAL_BATCHES = 4
-RESUMABLE_ADDITIONS = ("frame_audio.",)  # zero-initialized: a run resumed with them on goes on where it was
 LOG_FIELDS = (
     "step",
     "time_s",
@@ -103,16 +102,16 @@ def prepare(
 
 def _header(log_path: Path) -> tuple[str, ...]:
     with log_path.open(newline="") as f:
-        return tuple(next(csv.reader(f), LOG_FIELDS))
+        return tuple(next(csv.reader(f)))
 
 
 def load_resumed(model: RoscoDiT, weights: dict[str, torch.Tensor]) -> list[str]:
-    """Load saved weights; a module the run's config adds (`RESUMABLE_ADDITIONS`) keeps its zero init.
+    """Load saved weights; a module the run's config adds (`RoscoDiT.ADDABLE_ON_RESUME`) keeps its zero init.
 
     Returns the added parameters' names. Anything else missing or left over is an error.
     """
     missing, unexpected = model.load_state_dict(weights, strict=False)
-    if unexpected or any(not name.startswith(RESUMABLE_ADDITIONS) for name in missing):
+    if unexpected or any(not name.startswith(model.ADDABLE_ON_RESUME) for name in missing):
         raise ValueError(f"saved weights do not fit this config: missing {missing}, unexpected {unexpected}")
     return missing
 
@@ -176,7 +175,7 @@ def train(
     val_batches = val_windows.fixed_batches(VAL_BATCHES, tc.batch_size, seed=12345)
     log_path = out / "train_log.csv"
     out.mkdir(parents=True, exist_ok=True)
-    fresh_log = not (resume and log_path.exists())
+    fresh_log = not (resume and log_path.exists() and log_path.stat().st_size > 0)
     log_fields = LOG_FIELDS if fresh_log else _header(log_path)  # a resumed run keeps its log's columns
     log_file = log_path.open("w" if fresh_log else "a", newline="")
     writer: csv.DictWriter[str] | None = None
