@@ -362,6 +362,9 @@ def build_parser() -> argparse.ArgumentParser:
     train_rosco.add_argument("--data", required=True, help="folder with train/ and val/ clip folders")
     train_rosco.add_argument("--out", required=True, help="checkpoint folder")
     train_rosco.add_argument("--resume", action="store_true", help="continue from the checkpoint in --out")
+    train_rosco.add_argument(
+        "--init", help="fine-tune: start from this checkpoint's weights and normalization (fresh optimizer)"
+    )
     train_rosco.add_argument("--max-steps", type=int, help="override train.max_steps")
     train_rosco.add_argument(
         "--set", action="append", default=[], metavar="KEY=VALUE", help="override a config field, e.g. loss.rollout=0"

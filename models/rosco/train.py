@@ -82,13 +82,17 @@ def representation_for(stats: NormalizationStats | None = None) -> MotionReprese
 
 
 def prepare(
-    config: RoscoConfig, data: Path
+    config: RoscoConfig, data: Path, stats: tuple[NormalizationStats, NormalizationStats] | None = None
 ) -> tuple[TrainingWindows, TrainingWindows, NormalizationStats, NormalizationStats]:
-    """Windows of the train and val splits, with normalization fitted on train only."""
+    """Windows of the train and val splits, normalized by `stats` (motion, audio) or by statistics fitted
+    on train only."""
     features = AudioFeatureConfig()
     train_clips, val_clips = load_clips(data / "train"), load_clips(data / "val")
-    motion_stats = representation_for().fit_stats([clip.q for clip in train_clips])
-    audio_stats = fit_audio_stats([clip_features(clip, features) for clip in train_clips])
+    if stats is None:
+        motion_stats = representation_for().fit_stats([clip.q for clip in train_clips])
+        audio_stats = fit_audio_stats([clip_features(clip, features) for clip in train_clips])
+    else:
+        motion_stats, audio_stats = stats
     representation = representation_for(motion_stats)
     commit = load_config().rhpc.commit_frames
 
@@ -142,12 +146,22 @@ def train(
     resume: bool = False,
     time_budget_s: float | None = None,
     progress: bool = True,
+    init: Path | None = None,
 ) -> dict[str, Any]:
+    """Train into `out`; `resume` continues its run, else `init` (a checkpoint folder) gives the starting
+    weights and normalization — a fine-tune with a fresh optimizer and schedule — else training starts at
+    random weights with normalization fitted on the train split."""
     tc = config.train
     torch.set_num_threads(tc.threads)
     torch.manual_seed(tc.seed)
     started = time.monotonic()
-    train_windows, val_windows, motion_stats, audio_stats = prepare(config, data)
+    resuming = resume and (out / "state.pt").exists()
+    start = out if resuming else init
+    trained, stats = None, None
+    if start is not None:  # its normalization, not one refitted on this data: the weights were trained on it
+        trained, motion_stats, audio_stats = load_checkpoint(start)
+        stats = (motion_stats, audio_stats)
+    train_windows, val_windows, motion_stats, audio_stats = prepare(config, data, stats)
     representation = representation_for(motion_stats)
     commit = load_config().rhpc.commit_frames
     model = RoscoDiT(config)
@@ -156,8 +170,7 @@ def train(
     rng, generator = np.random.default_rng(tc.seed), torch.Generator().manual_seed(tc.seed)
     step, elapsed_before, averaged_updates = 0, 0.0, 0
     averaged_weights = None
-    if resume and (out / "state.pt").exists():
-        trained, motion_stats, audio_stats = load_checkpoint(out)
+    if resuming:
         state = torch.load(out / "state.pt", map_location="cpu", weights_only=False)
         # The run's config (losses may change on resume), the same shapes. A state saved before weight
         # averaging has no raw weights: the averaged ones start from the checkpoint.
@@ -168,6 +181,8 @@ def train(
         step, elapsed_before = state["step"], state["elapsed_s"]
         rng.bit_generator.state = state["numpy_rng"]
         generator.set_state(state["torch_rng"])
+    elif trained is not None:
+        load_resumed(model, trained.state_dict())  # the weight average starts from these weights too
     average = WeightAverage(model, tc.ema_decay, averaged_updates)  # a copy of `model`: the run's config
     if averaged_weights is not None:
         load_resumed(average.model, averaged_weights)
@@ -265,7 +280,8 @@ def command(args: argparse.Namespace) -> int:
     if args.max_steps is not None:
         config = replace(config, train=replace(config.train, max_steps=args.max_steps))
     budget = args.time_budget_min * 60 if args.time_budget_min else None
-    summary = train(config, Path(args.data), Path(args.out), args.resume, budget, progress=not args.quiet)
+    init = Path(args.init) if args.init else None
+    summary = train(config, Path(args.data), Path(args.out), args.resume, budget, not args.quiet, init)
     print(
         f"trained {summary['steps']} steps in {summary['elapsed_s'] / 60:.1f} min; "
         f"val rich loss {summary['val_rich']:.4f}; checkpoint in {args.out}"

@@ -199,3 +199,32 @@ def test_a_run_resumes_into_a_config_that_adds_frame_audio(tiny_checkpoint: Path
     plain, _, _ = load_checkpoint(tiny_checkpoint)
     with pytest.raises(ValueError, match="do not fit"):
         load_resumed(plain, model.state_dict())  # weights of a module this config does not have
+
+
+def test_a_fine_tune_starts_from_a_checkpoints_weights_and_normalization(tiny_checkpoint: Path) -> None:
+    import shutil
+    from dataclasses import replace
+
+    from models.rosco.checkpoint import load_checkpoint
+    from models.rosco.representation import NormalizationStats
+
+    init = tiny_checkpoint.parent / "released"
+    shutil.copytree(tiny_checkpoint, init)
+    (init / "state.pt").unlink()  # a released checkpoint has no training state
+    released = NormalizationStats.load(init / "audio.norm.npz")
+    replace(released, mean=released.mean + 0.5).save(init / "audio.norm.npz")  # not what this data would fit
+    config = repo_root() / "configs" / "rosco" / "tiny.yaml"
+    data = tiny_checkpoint.parent / "data"
+    for steps in (0, 3):
+        out = tiny_checkpoint.parent / f"fine-tuned-{steps}"
+        arguments = ["--config", str(config), "--data", str(data), "--out", str(out), "--init", str(init)]
+        assert (
+            main(["train", "rosco", *arguments, "--max-steps", str(steps), "--set", "frame_audio=true", "--quiet"]) == 0
+        )
+        model, _, audio_stats = load_checkpoint(out)
+        assert torch.equal(audio_stats.mean, released.mean + 0.5)  # trained on the released normalization
+        assert torch.load(out / "state.pt", weights_only=False)["step"] == steps  # its own schedule, from 0
+        weights, initial = model.state_dict(), torch.load(init / "model.pt", weights_only=True)
+        changed = [name for name in initial if not torch.equal(weights[name], initial[name])]
+        assert bool(changed) == (steps > 0)
+        assert model.frame_audio is not None and bool(model.frame_audio.weight.abs().sum() > 0) == (steps > 0)
