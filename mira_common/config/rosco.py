@@ -16,6 +16,9 @@ class RoscoServiceConfig(Section):
     guidance: float = Field(
         1.0, ge=0, description="classifier-free audio guidance scale; 1 = the paper's plain sampler, > 1 costs 2 passes"
     )
+    temperature: float = Field(
+        1.0, ge=0, description="scale of the sampler's noise; 1 = the paper's sampler, < 1 nearer the likeliest motion"
+    )
     seed: int = Field(0, description="each co-speech session's sampling seed is derived from this and σ")
     threads: int = Field(1, ge=1, description="torch intra-op threads (2 collapse when the other core is busy)")
     max_batch: int = Field(8, ge=1, description="windows of concurrent sessions denoised together")

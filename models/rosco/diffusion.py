@@ -60,6 +60,7 @@ def sample_window(
     sample_steps: int | None = None,
     eta: float | None = None,
     guidance: float = 1.0,
+    temperature: float = 1.0,
 ) -> Tensor:
     """Sample `frames` clean target frames after `prefix` [B, C, D], given audio [B, C + frames, A].
 
@@ -69,13 +70,16 @@ def sample_window(
     `guidance` w ≠ 1 is classifier-free guidance on the audio: x0 = x0(no audio) + w · (x0(audio) − x0(no
     audio)), "no audio" being the zeroed features that condition corruption trains on. It costs a second
     model pass (batched with the first); w = 1 is the plain conditional sampler.
+
+    `temperature` τ scales the starting noise (and DDPM's / DDIM-η's step noise): τ < 1 trades variety for
+    motion nearer the model's most likely one (τ = 1 is the plain sampler).
     """
     config = schedule.config
     sampler = sampler or config.sampler
     steps = schedule.timesteps(sampler, sample_steps or config.sample_steps)
     eta = config.ddim_eta if eta is None else eta
     batch, _, dim = prefix.shape
-    x = _noise((batch, frames, dim), generator, prefix)
+    x = temperature * _noise((batch, frames, dim), generator, prefix)
     alphas_bar = schedule.alphas_bar.to(prefix.device)
     for index, t in enumerate(steps):
         x0 = _predict(
@@ -95,7 +99,7 @@ def sample_window(
         else:
             sigma = eta * ((1 - a_prev) / (1 - a_t) * (1 - a_t / a_prev)).sqrt()
             mean = a_prev.sqrt() * x0 + (1 - a_prev - sigma**2).clamp(min=0).sqrt() * eps
-        x = mean + sigma * _noise(x.shape, generator, x)
+        x = mean + temperature * sigma * _noise(x.shape, generator, x)
     return x
 
 

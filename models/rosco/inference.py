@@ -30,9 +30,10 @@ class RoscoModel:
         sample_steps: int,
         robot: RobotDescription | None = None,
         guidance: float = 1.0,
+        temperature: float = 1.0,
     ) -> None:
         self.folder = folder
-        self.guidance = guidance
+        self.guidance, self.temperature = guidance, temperature
         self.model, motion_stats, self.audio_stats = load_checkpoint(folder)
         self.config = self.model.config
         self.schedule = NoiseSchedule(self.config.diffusion)
@@ -41,8 +42,15 @@ class RoscoModel:
         self.representation = MotionRepresentation(TorchKinematics.from_robot(self.robot), stats=motion_stats)
 
     @classmethod
-    def load(cls, folder: Path, sampler: str = "ddim", sample_steps: int = 10, guidance: float = 1.0) -> RoscoModel:
-        return cls(folder, sampler, sample_steps, guidance=guidance)
+    def load(
+        cls,
+        folder: Path,
+        sampler: str = "ddim",
+        sample_steps: int = 10,
+        guidance: float = 1.0,
+        temperature: float = 1.0,
+    ) -> RoscoModel:
+        return cls(folder, sampler, sample_steps, guidance=guidance, temperature=temperature)
 
     @classmethod
     def from_config(
@@ -51,14 +59,17 @@ class RoscoModel:
         checkpoint: Path | None = None,
         sample_steps: int | None = None,
         guidance: float | None = None,
+        temperature: float | None = None,
     ) -> RoscoModel:
-        """The configured checkpoint (relative paths are the repository's), sampler, step count and guidance."""
+        """The configured checkpoint (relative paths are the repository's), sampler, step count, guidance and
+        temperature; an argument given overrides its config value."""
         folder = repo_root() / (checkpoint or config.checkpoint)
         return cls(
             folder,
             config.sampler,
             sample_steps or config.sample_steps,
             guidance=config.guidance if guidance is None else guidance,
+            temperature=config.temperature if temperature is None else temperature,
         )
 
     def describe(self) -> dict[str, object]:
@@ -71,6 +82,7 @@ class RoscoModel:
             "sampler": self.sampler,
             "steps": self.sample_steps,
             "guidance": self.guidance,
+            "temperature": self.temperature,
         }
 
     def sample(self, requests: list[WindowRequest], frames: int | None = None) -> list[torch.Tensor]:
@@ -89,6 +101,7 @@ class RoscoModel:
             self.sampler,
             self.sample_steps,
             guidance=self.guidance,
+            temperature=self.temperature,
         )
         return list(windows)
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 import torch
 
-from models.rosco.configuration import RoscoConfig
+from models.rosco.configuration import DiffusionConfig, RoscoConfig
 from models.rosco.diffusion import NoiseSchedule, sample_window
 from models.rosco.modeling import RoscoDiT, causal_fir
 
@@ -135,3 +135,22 @@ def test_audio_guidance_extrapolates_from_the_silent_prediction() -> None:
     # one DDIM step returns x0 itself, so the guided window is exactly the extrapolation
     assert torch.allclose(sample(audio, 3.0), silent + 3.0 * (plain - silent), atol=1e-4)
     assert not torch.allclose(plain, silent, atol=1e-3)
+
+
+@pytest.mark.parametrize("sampler", ["ddim", "ddpm"])
+def test_sampling_temperature_scales_the_noise_and_zero_leaves_none(sampler: str) -> None:
+    """τ = 1 is the plain sampler; τ = 0 is one deterministic path, whatever the seed."""
+    config = RoscoConfig.small(dropout=0.0, diffusion=DiffusionConfig(train_steps=20))
+    model, schedule = randomized(config), NoiseSchedule(config.diffusion)
+    generator = torch.Generator().manual_seed(6)
+    prefix, audio = torch.randn(1, 10, 397, generator=generator), torch.randn(1, 60, 84, generator=generator)
+
+    def sample(seed: int, **temperature: float) -> torch.Tensor:
+        generator = torch.Generator().manual_seed(seed)
+        return sample_window(model, schedule, prefix, audio, 50, generator, sampler, 4, **temperature)
+
+    assert torch.equal(sample(1), sample(1, temperature=1.0))
+    assert torch.allclose(sample(1, temperature=0.0), sample(2, temperature=0.0))
+    assert not torch.allclose(sample(1), sample(2), atol=1e-3)
+    spread = (sample(1, temperature=0.5) - sample(2, temperature=0.5)).std()
+    assert 0 < spread < (sample(1) - sample(2)).std()
