@@ -81,6 +81,10 @@ class RoscoConfig:
     # Not in the paper: causal FIR taps over time on the predicted window, (1.0,) = the plain head.
     # Zeros at the frame rate's Nyquist keep the denoiser's frame-to-frame noise out of every x0.
     output_taps: tuple[float, ...] = (1.0,)
+    # What the taps read before the window's first frame: "prefix" = the clean prefix frames; "head" = the
+    # head's own outputs at the prefix positions. With "prefix" the filter's one-frame delay cannot be
+    # learned away at the window's start (the prefix does not lead), so every window starts slow.
+    taps_history: str = "prefix"
     # Not in the paper: each frame's encoded audio is also added to its own motion token (zero-initialized),
     # so timing that follows the audio frame by frame need not wait for cross-attention to learn to find it.
     frame_audio: bool = False
@@ -107,6 +111,8 @@ class RoscoConfig:
             raise ValueError("dropout must be in [0, 1)")
         if not self.output_taps or abs(sum(self.output_taps) - 1.0) > 1e-6:
             raise ValueError(f"output_taps {self.output_taps} must be non-empty and sum to 1 (keep a held pose)")
+        if self.taps_history not in ("prefix", "head"):
+            raise ValueError(f"taps_history must be 'prefix' or 'head', got {self.taps_history!r}")
 
     def to_dict(self) -> dict[str, Any]:
         return asdict(self)

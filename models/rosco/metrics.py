@@ -220,12 +220,32 @@ def beat_align(positions: np.ndarray, fps: float, onset_times: np.ndarray) -> fl
     at least 0.25 s apart (`find_peaks(−u, distance=⌈0.25 · fps⌉)`, which keeps the deeper of two
     close minima). NaN when no onset falls within the motion.
     """
-    speed = _speeds(positions, fps).mean(axis=1)
     onsets = _onsets_in_motion(onset_times, len(positions), fps)
     if len(onsets) == 0:
         return math.nan
+    return _coverage(onsets, (_beat_align_beats(positions, fps) + 0.5) / fps, BEAT_ALIGN_SIGMA_FRAMES / fps)
+
+
+def _beat_align_beats(positions: np.ndarray, fps: float) -> np.ndarray:
+    """BeatAlign's motion beats: speed-sample indices of the mean joint speed's minima, >= 0.25 s apart."""
+    speed = _speeds(positions, fps).mean(axis=1)
     beats, _ = find_peaks(-speed, distance=max(1, math.ceil(BEAT_ALIGN_MIN_GAP_S * fps - 1e-9)))
-    return _coverage(onsets, (beats + 0.5) / fps, BEAT_ALIGN_SIGMA_FRAMES / fps)
+    return beats
+
+
+def seam_beat_share(positions: np.ndarray, fps: float, commit_frames: int = 15, offset: int = 0) -> float:
+    """Share of BeatAlign's motion beats on a commit seam (streaming; not in the paper).
+
+    A beat is on the seam before frame b when its speed sample is b − 2, b − 1 (the step across the
+    seam) or b: 3 of every `commit_frames` samples, so motion that ignores the commit clock scores
+    ~3 / commit_frames (0.2 at 15), and a model whose every window starts slow scores far more — beats
+    that follow the RHPC clock, not the audio. NaN without beats.
+    """
+    beats = _beat_align_beats(positions, fps)
+    if len(beats) == 0:
+        return math.nan
+    phase = (beats + 1 - offset) % commit_frames  # 0: the step across the seam
+    return float(np.isin(phase, (commit_frames - 1, 0, 1)).mean())
 
 
 def mean_acceleration(positions: np.ndarray, fps: float) -> float:
@@ -381,6 +401,7 @@ class _ClipResult:
     seam: dict[str, float]
     acceleration: float
     onset_dip: float
+    seam_beats: float
 
     @property
     def span_s(self) -> float:
@@ -410,6 +431,7 @@ def _evaluate_clip(clip: MotionClip, commit_frames: int) -> _ClipResult:
         seam=chunk_boundary_smoothness(clip.q, clip.fps, commit_frames),
         acceleration=mean_acceleration(positions, clip.fps),
         onset_dip=onset_speed_dip(positions, clip.fps, onsets),
+        seam_beats=seam_beat_share(positions, clip.fps, commit_frames),
     )
 
 
@@ -462,6 +484,7 @@ class MetricsRow:
     seam: dict[str, float]
     acceleration: float  # mean FK acceleration (m/s²) of the tracked bodies: jitter shows here first
     onset_dip: float  # relative speed change right after the audio onsets (negative: slows at onsets)
+    seam_beats: float  # share of BeatAlign's beats on a commit seam (~0.2 when the motion ignores the RHPC clock)
     bc_per_clip: tuple[float, ...] = ()  # in clip order: paired comparisons between methods on the same clips
     beat_align_per_clip: tuple[float, ...] = ()
 
@@ -486,6 +509,7 @@ def _row(method: str, results: list[_ClipResult], fid_g: float) -> MetricsRow:
         seam=seam,
         acceleration=_mean([result.acceleration for result in results]),
         onset_dip=_mean([result.onset_dip for result in results]),
+        seam_beats=_mean([result.seam_beats for result in results]),
         bc_per_clip=tuple(result.bc for result in results),
         beat_align_per_clip=tuple(result.beat_align for result in results),
     )
@@ -519,7 +543,7 @@ class PairedMargin:
 
 
 def format_rows(rows: Sequence[MetricsRow]) -> str:
-    """Plain-text table in the paper's Table 2 layout, plus the seam, acceleration and onset-dip columns."""
+    """Plain-text table in the paper's Table 2 layout, plus the seam, acceleration, onset-dip and seam-beat columns."""
 
     def number(value: float, spec: str) -> str:
         return format(value, spec) if math.isfinite(value) else "--"
@@ -533,6 +557,7 @@ def format_rows(rows: Sequence[MetricsRow]) -> str:
         "Seam jerk ratio",
         "Accel m/s²",
         "Onset dip",
+        "Seam beats",
     )
     lines = [header]
     for row in rows:
@@ -546,6 +571,7 @@ def format_rows(rows: Sequence[MetricsRow]) -> str:
                 number(row.seam["ratio"], ".2f"),
                 number(row.acceleration, ".2f"),
                 number(row.onset_dip, "+.3f"),
+                number(row.seam_beats, ".2f"),
             )
         )
     widths = [max(len(line[i]) for line in lines) for i in range(len(header))]

@@ -12,7 +12,8 @@ same time axis. Output: the predicted clean target chunk.
 - Each Prefix-DiT block: causally masked self-attention, causal audio cross-attention (a motion token
   sees audio at its own frame or earlier), and a feed-forward, each with its own AdaLN shift, scale and
   gate from the timestep embedding (zero-initialized, so every block starts as the identity).
-- The head drops the prefix tokens and predicts the clean target.
+- The head drops the prefix tokens and predicts the clean target (optional causal output taps filter it
+  over time first, reading either the clean prefix or the head's own prefix outputs as their history).
 
 Because every attention is causal, frame t of the output depends only on prefix, audio and noisy
 target at frames <= t: the first committed frames of a window never depend on its uncommitted tail.
@@ -179,8 +180,10 @@ class RoscoDiT(nn.Module):
         for block in self.blocks:
             x = block(x, audio_tokens, condition, mask)
         shift, scale = self.out_modulation(condition).chunk(2, dim=-1)
-        head = self.head(modulate(self.norm_out(x), shift, scale))[:, prefix_len:]
-        return causal_fir(head, self.config.output_taps, prefix)
+        head = self.head(modulate(self.norm_out(x), shift, scale))
+        if self.config.taps_history == "head":
+            return causal_fir(head, self.config.output_taps, head[:, :0])[:, prefix_len:]
+        return causal_fir(head[:, prefix_len:], self.config.output_taps, prefix)
 
     def parameter_count(self) -> int:
         return sum(p.numel() for p in self.parameters())

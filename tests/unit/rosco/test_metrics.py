@@ -279,3 +279,23 @@ def test_onset_dip_sees_motion_that_slows_at_the_onsets() -> None:
     assert onset_speed_dip(along, fps, onsets + 0.25) == pytest.approx(0.0, abs=1e-9)  # other speech: no dip
     assert np.isnan(onset_speed_dip(along, fps, np.array([20.0])))  # no onset inside the clip
     assert np.isnan(onset_speed_dip(np.zeros((frames, 1, 3)), fps, onsets))  # a still clip
+
+
+def test_seam_beat_share_sees_motion_that_slows_at_every_commit_seam() -> None:
+    from models.rosco.metrics import seam_beat_share
+
+    fps, frames, commit = 30.0, 301, 15
+
+    def slowing_at(samples: np.ndarray) -> np.ndarray:
+        speed = np.ones(frames - 1)
+        speed[samples] = 0.25  # binary fractions: the differences of the positions are exact, no rounding minima
+        return np.concatenate([[0.0], np.cumsum(speed)])[:, None, None] * np.array([1 / 64, 0.0, 0.0])
+
+    seams = np.arange(commit, frames - 1, commit)
+    assert seam_beat_share(slowing_at(seams - 1), fps, commit) == 1.0  # the step across each seam is slow
+    assert seam_beat_share(slowing_at(seams - 8), fps, commit) == 0.0  # mid-chunk slow-downs
+    rng = np.random.default_rng(0)
+    anywhere = np.sort(rng.choice(np.arange(2, frames - 2), size=40, replace=False))
+    assert seam_beat_share(slowing_at(anywhere), fps, commit) == pytest.approx(3 / commit, abs=0.12)
+    assert seam_beat_share(slowing_at(seams - 8), fps, commit, offset=8) == 1.0  # chunks starting at frame 8
+    assert np.isnan(seam_beat_share(slowing_at(np.array([], dtype=int)), fps, commit))  # constant speed: no beats

@@ -29,11 +29,20 @@ def test_sizes(preset: str, millions: float) -> None:
     assert model.parameter_count() / 1e6 == pytest.approx(millions, abs=0.1)
 
 
-@pytest.mark.parametrize(("taps", "frame_audio"), [((1.0,), False), ((0.25, 0.5, 0.25), False), ((1.0,), True)])
+@pytest.mark.parametrize(
+    ("taps", "history", "frame_audio"),
+    [
+        ((1.0,), "prefix", False),
+        ((0.25, 0.5, 0.25), "prefix", False),
+        ((0.25, 0.5, 0.25), "head", False),
+        ((1.0,), "prefix", True),
+    ],
+)
 def test_outputs_up_to_frame_t_ignore_motion_noise_and_audio_after_t(
-    taps: tuple[float, ...], frame_audio: bool
+    taps: tuple[float, ...], history: str, frame_audio: bool
 ) -> None:
-    model = randomized(RoscoConfig.small(dropout=0.0, output_taps=taps, frame_audio=frame_audio))
+    config = RoscoConfig.small(dropout=0.0, output_taps=taps, taps_history=history, frame_audio=frame_audio)
+    model = randomized(config)
     generator = torch.Generator().manual_seed(1)
     prefix, noisy = torch.randn(2, 10, 397, generator=generator), torch.randn(2, 50, 397, generator=generator)
     audio = torch.randn(2, 60, 84, generator=generator)
@@ -80,6 +89,24 @@ def test_output_taps_filter_the_window_causally_and_cancel_frame_to_frame_altern
     assert torch.allclose(causal_fir(held, taps, held[:, :2]), held)  # unit gain at rest
     with pytest.raises(ValueError, match="sum to 1"):
         RoscoConfig.small(output_taps=(0.5, 0.4))
+
+
+def test_with_head_history_the_prefix_reaches_the_window_only_through_the_network() -> None:
+    """The "prefix" history mixes the clean prefix into the first frames (the filter's delay, which slows
+    every window's start); the "head" history filters the head's own prefix outputs instead."""
+    generator = torch.Generator().manual_seed(4)
+    prefix, noisy = torch.randn(1, 10, 397, generator=generator), torch.randn(1, 50, 397, generator=generator)
+    audio, t = torch.randn(1, 60, 84, generator=generator), torch.tensor([50])
+    moved = prefix + 1.0
+    for history, prefix_enters_directly in (("prefix", True), ("head", False)):
+        model = randomized(RoscoConfig.small(dropout=0.0, output_taps=(0.25, 0.5, 0.25), taps_history=history))
+        with torch.no_grad():
+            model.motion_in.weight.zero_()  # the network no longer reads motion values
+        difference = model(moved, noisy, t, audio) - model(prefix, noisy, t, audio)
+        assert (difference[:, :2].abs().max() > 0.1) == prefix_enters_directly
+        assert torch.equal(difference[:, 2:], torch.zeros_like(difference[:, 2:]))
+    with pytest.raises(ValueError, match="taps_history"):
+        RoscoConfig.small(taps_history="tail")
 
 
 def test_frame_audio_starts_as_the_plain_model_and_then_carries_each_frames_audio() -> None:
