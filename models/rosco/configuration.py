@@ -84,7 +84,7 @@ class RoscoConfig:
     # What the taps read before the window's first frame: "prefix" = the clean prefix frames; "head" = the
     # head's own outputs at the prefix positions. With "prefix" the filter's one-frame delay cannot be
     # learned away at the window's start (the prefix does not lead), so every window starts slow.
-    taps_history: str = "prefix"
+    taps_history: Literal["prefix", "head"] = "prefix"
     # Not in the paper: each frame's encoded audio is also added to its own motion token (zero-initialized),
     # so timing that follows the audio frame by frame need not wait for cross-attention to learn to find it.
     frame_audio: bool = False
