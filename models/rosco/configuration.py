@@ -35,6 +35,10 @@ class LossConfig:
     clearance_margin_m: float = 0.03
     velocity: float = 0.0  # not in the paper: q's frame differences match the target's, relative to its speed
     speed: float = 0.0  # not in the paper: FK(q̂)'s mean body speed per frame matches the target's
+    # Which samples the speed term weighs: "uniform" = all timesteps alike; "signal" = each by ᾱ_t (its
+    # signal share, over the schedule's mean). At high noise the best x0 is a blur of the possible strokes,
+    # whose speed is flat; "signal" asks for the speed profile where x_t has already fixed the stroke.
+    speed_weighting: Literal["uniform", "signal"] = "uniform"
     rollout: float = 0.5  # two-step autoregressive rollout
     contrastive: float = 0.1  # audio contrastive (shuffled audio must reconstruct worse)
     contrastive_margin: float = 0.05
@@ -113,6 +117,8 @@ class RoscoConfig:
             raise ValueError(f"output_taps {self.output_taps} must be non-empty and sum to 1 (keep a held pose)")
         if self.taps_history not in ("prefix", "head"):
             raise ValueError(f"taps_history must be 'prefix' or 'head', got {self.taps_history!r}")
+        if self.loss.speed_weighting not in ("uniform", "signal"):
+            raise ValueError(f"loss.speed_weighting must be 'uniform' or 'signal', got {self.loss.speed_weighting!r}")
 
     def to_dict(self) -> dict[str, Any]:
         return asdict(self)

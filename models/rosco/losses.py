@@ -12,6 +12,7 @@
 - `speed` (not in the paper; weight 0 there): the per-frame mean body speed of FK(q̂) (BeatAlign's
   signal) against the target's, relative to the batch's mean squared speed. It rewards where the motion
   slows (onsets, stroke ends, pauses) without asking for the direction, which the audio does not decide.
+  Optionally weighted per sample by the timestep's signal share ᾱ_t (`speed_weighting`).
 - `rollout`: the two-step autoregressive rollout — the first prediction, detached, becomes the next
   window's prefix (its Δq recomputed from its own q), as RHPC does H frames later.
 - `contrastive`: the same window under cyclically shuffled audio (batch rolled by one) must reconstruct
@@ -126,11 +127,22 @@ def mean_body_speed(positions: Tensor) -> Tensor:
     return (step.pow(2).sum(-1) + _NORM_EPS_M**2).sqrt().mean(-1)
 
 
-def speed(predicted: Kinematics, target: Tensor, representation: MotionRepresentation) -> Tensor:
-    """Squared error of the mean body speed per frame over the target's mean squared speed (one scalar)."""
+def speed(
+    predicted: Kinematics, target: Tensor, representation: MotionRepresentation, weights: Tensor | None = None
+) -> Tensor:
+    """Squared error of the mean body speed per frame over the target's mean squared speed (one scalar);
+    `weights` [B] weigh the samples (mean 1 keeps the scale), none: all alike."""
     wanted = mean_body_speed(target_positions(target, representation))
     spread = wanted.pow(2).mean().detach() + SPEED_FLOOR_M**2
-    return ((mean_body_speed(predicted.positions).to(target) - wanted) ** 2).mean() / spread
+    error = ((mean_body_speed(predicted.positions).to(target) - wanted) ** 2).flatten(1).mean(1)
+    return (error if weights is None else error * weights.to(error)).mean() / spread
+
+
+def speed_weights(schedule: NoiseSchedule, t: Tensor, config: LossConfig) -> Tensor | None:
+    """Per-sample weights of the speed term: ᾱ_t over its mean across the schedule ("signal"), or none."""
+    if config.speed_weighting == "uniform":
+        return None
+    return schedule.alphas_bar[t] / schedule.alphas_bar.mean()
 
 
 def with_recomputed_dq(window: Tensor, start: int, length: int, representation: MotionRepresentation) -> Tensor:
@@ -176,7 +188,7 @@ def training_loss(
     predicted = Kinematics.of(prediction, representation)
     position, clearance = kinematic(predicted, batch.target, representation, config)
     smoothness = velocity(prediction, batch.target, representation)
-    rhythm = speed(predicted, batch.target, representation)
+    rhythm = speed(predicted, batch.target, representation, speed_weights(schedule, t, config))
     total = (
         config.rich * rich_loss
         + config.kinematic_position * position

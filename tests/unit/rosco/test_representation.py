@@ -236,3 +236,36 @@ def test_the_speed_loss_rewards_where_the_motion_slows_not_which_way_it_goes() -
     assert speed(Kinematics(q, along(1, slowing)), target, representation).item() < 1e-6  # another direction
     steady = torch.full((frames - 1,), float(slowing.mean()))
     assert speed(Kinematics(q, along(0, steady)), target, representation).item() > 0.05  # misses the dip
+
+
+def test_the_signal_weighted_speed_loss_weighs_each_sample_by_its_timesteps_signal_share() -> None:
+    from mira_common.robot import load_robot
+    from models.rosco.configuration import DiffusionConfig, LossConfig, RoscoConfig
+    from models.rosco.diffusion import NoiseSchedule
+    from models.rosco.losses import Kinematics, speed, speed_weights
+    from models.rosco.train import representation_for
+
+    schedule = NoiseSchedule(DiffusionConfig())
+    everything = torch.arange(schedule.steps)
+    assert speed_weights(schedule, everything, LossConfig()) is None  # "uniform", the default
+    signal = speed_weights(schedule, everything, LossConfig(speed_weighting="signal"))
+    assert signal is not None
+    assert float(signal.mean()) == pytest.approx(1.0, rel=1e-5)  # the term keeps its scale over t
+    assert signal[0] > 1.9 and signal[-1] < 1e-3  # a clean sample counts ~2x, a pure-noise one not at all
+
+    nq = load_robot().nq
+    representation = representation_for(representation_for().fit_stats([np.zeros((4, nq)), np.ones((4, nq))]))
+    stats, part = representation.stats, representation.slices["p_local"]
+    assert stats is not None
+    frames, bodies = 12, len(representation.bodies)
+    moving = torch.zeros(2, frames, bodies, 3)
+    moving[0, :, :, 0] = torch.arange(float(frames))[:, None] * 0.01  # sample 0 moves, sample 1 rests
+    target = torch.zeros(2, frames, representation.dim)
+    target[..., part] = (torch.zeros_like(moving).flatten(-2) - stats.mean[part]) / stats.std[part]  # both rest
+    predicted = Kinematics(torch.zeros(2, frames, nq), moving)
+    plain = speed(predicted, target, representation).item()
+    assert plain > 0.0
+    assert speed(predicted, target, representation, torch.tensor([2.0, 0.0])).item() == pytest.approx(2 * plain)
+    assert speed(predicted, target, representation, torch.tensor([0.0, 2.0])).item() == 0.0
+    with pytest.raises(ValueError, match="speed_weighting"):
+        RoscoConfig.small(loss=LossConfig(speed_weighting="late"))  # type: ignore[arg-type]
