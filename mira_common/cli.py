@@ -206,6 +206,12 @@ def cmd_bench_rosco(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_bench_train(args: argparse.Namespace) -> int:
+    from models.rosco.bench_training import command
+
+    return command(args)
+
+
 def cmd_bench_e2e(args: argparse.Namespace) -> int:
     import asyncio
 
@@ -413,6 +419,16 @@ def build_parser() -> argparse.ArgumentParser:
     bench_rosco.add_argument("--steps", default="5,10", help="DDIM step counts to compare, comma-separated")
     bench_rosco.add_argument("--json", action="store_true", help="print one JSON object as the last line")
     bench_rosco.set_defaults(func=cmd_bench_rosco)
+
+    bench_train = bench.add_parser("train", help="ROSCO training: seconds per step and samples/s, per step kind")
+    bench_train.add_argument("--config", default="configs/rosco/small.yaml", help="YAML: preset + overrides")
+    bench_train.add_argument(
+        "--set", action="append", default=[], metavar="KEY=VALUE", help="override a config field, e.g. train.bf16=true"
+    )
+    bench_train.add_argument("--steps", type=int, default=5, help="timed steps per row (after one warm-up)")
+    bench_train.add_argument("--threads", default="1,2", help="torch CPU thread counts to compare, comma-separated")
+    bench_train.add_argument("--json", action="store_true", help="print one JSON object as the last line")
+    bench_train.set_defaults(func=cmd_bench_train)
 
     arbitrate = sub.add_parser("arbitrate", help="run the turn arbiter over cases (JSON lines)")
     arbitrate.add_argument("file", help="cases like ../shared/eval/arbitration_dev.jsonl")

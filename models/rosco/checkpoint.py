@@ -30,7 +30,8 @@ def save_checkpoint(
 ) -> None:
     folder.mkdir(parents=True, exist_ok=True)
     (folder / "config.json").write_text(json.dumps(model.config.to_dict(), indent=2))
-    _atomic_save(model.state_dict(), folder / "model.pt")  # a crash mid-write never leaves a torn checkpoint
+    weights = {name: tensor.cpu() for name, tensor in model.state_dict().items()}  # loads on any machine
+    _atomic_save(weights, folder / "model.pt")  # a crash mid-write never leaves a torn checkpoint
     motion_stats.save(folder / "motion.norm.npz")
     audio_stats.save(folder / "audio.norm.npz")
     if training_state is not None:

@@ -66,6 +66,7 @@ class TrainConfig:
     bf16: bool = False  # CPU autocast; attention is explicit math, whose bf16 backward is fast on CPU
     ema_decay: float = 0.999  # weight average the checkpoint samples with (0: the raw weights)
     curriculum_full_after: int = 0  # steps of single-pass training before the shuffled pass and rollout join
+    device: Literal["auto", "cpu", "cuda"] = "auto"  # auto: CUDA when torch sees one, else the CPU
 
 
 @dataclass(frozen=True)
@@ -117,6 +118,8 @@ class RoscoConfig:
             raise ValueError(f"output_taps {self.output_taps} must be non-empty and sum to 1 (keep a held pose)")
         if self.taps_history not in ("prefix", "head"):
             raise ValueError(f"taps_history must be 'prefix' or 'head', got {self.taps_history!r}")
+        if self.train.device not in ("auto", "cpu", "cuda"):
+            raise ValueError(f"train.device must be 'auto', 'cpu' or 'cuda', got {self.train.device!r}")
         if self.loss.speed_weighting not in ("uniform", "signal"):
             raise ValueError(f"loss.speed_weighting must be 'uniform' or 'signal', got {self.loss.speed_weighting!r}")
 

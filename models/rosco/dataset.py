@@ -9,7 +9,7 @@ commit: the rollout's second window starts H frames later, as RHPC's next step d
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import numpy as np
 import torch
@@ -27,6 +27,9 @@ class Batch:
     audio: Tensor  # [B, C + K, A] normalized audio features
     next_target: Tensor  # [B, K, D], frames H later (the rollout's second window)
     next_audio: Tensor  # [B, C + K, A]
+
+    def to(self, device: torch.device) -> Batch:
+        return Batch(*(getattr(self, f.name).to(device) for f in fields(self)))
 
 
 @dataclass(frozen=True)

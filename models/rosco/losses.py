@@ -48,7 +48,8 @@ def corrupt(prefix: Tensor, audio: Tensor, config: LossConfig, generator: torch.
     def chance(p: float) -> Tensor:
         return torch.rand(batch, generator=generator) < p
 
-    audio = audio * (~chance(config.audio_mask_prob)).float()[:, None, None]
+    # Drawn on the CPU generator on any device: a seed gives the same run on the CPU and on CUDA.
+    audio_kept = (~chance(config.audio_mask_prob)).float()[:, None, None]
     keep = torch.ones(batch, frames)
     keep[chance(config.prefix_drop_prob)] = 0.0
     truncated = chance(config.prefix_truncate_prob)
@@ -57,7 +58,9 @@ def corrupt(prefix: Tensor, audio: Tensor, config: LossConfig, generator: torch.
     keep = torch.where(truncated[:, None], keep * (positions >= cut[:, None]).float(), keep)
     noise = torch.randn(prefix.shape, generator=generator) * config.prefix_noise_std
     noised = chance(config.prefix_noise_prob).float()[:, None, None]
-    return Condition((prefix + noised * noise) * keep[..., None], audio)
+    device = prefix.device
+    corrupted = (prefix + noised.to(device) * noise.to(device)) * keep[..., None].to(device)
+    return Condition(corrupted, audio * audio_kept.to(device))
 
 
 def rich(prediction: Tensor, target: Tensor, representation: MotionRepresentation, config: LossConfig) -> Tensor:
@@ -142,7 +145,8 @@ def speed_weights(schedule: NoiseSchedule, t: Tensor, config: LossConfig) -> Ten
     """Per-sample weights of the speed term: ᾱ_t over its mean across the schedule ("signal"), or none."""
     if config.speed_weighting == "uniform":
         return None
-    return schedule.alphas_bar[t] / schedule.alphas_bar.mean()
+    alphas_bar = schedule.alphas_bar.to(t.device)
+    return alphas_bar[t] / alphas_bar.mean()
 
 
 def with_recomputed_dq(window: Tensor, start: int, length: int, representation: MotionRepresentation) -> Tensor:
@@ -177,8 +181,8 @@ def training_loss(
     b = batch.target.shape[0]
 
     def denoise(prefix: Tensor, target: Tensor, audio: Tensor) -> tuple[Tensor, Tensor, Tensor]:
-        t = torch.randint(0, schedule.steps, (b,), generator=generator)
-        noise = torch.randn(target.shape, generator=generator)
+        t = torch.randint(0, schedule.steps, (b,), generator=generator).to(target.device)
+        noise = torch.randn(target.shape, generator=generator).to(target.device)
         noisy = schedule.q_sample(target, t, noise)
         return model(prefix, noisy, t, audio), noisy, t
 

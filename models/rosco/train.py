@@ -1,6 +1,6 @@
 """`mira train rosco`: train ROSCO-DiT on a folder of `mira-motion/1` clips (train/ and val/ splits).
 
-CPU by default (CUDA when present), seeded, resumable: the checkpoint folder holds the model (its
+CUDA when torch sees one, else the CPU (`train.device`), seeded, resumable: the checkpoint folder holds the model (its
 weight average, what sampling uses), the normalization statistics of the training split, and — while
 training — the raw weights and the optimizer, step and RNG states. Logs go to `train_log.csv` beside
 them; a progress bar shows the loss. Validation runs on fixed batches (same windows, same noise) of
@@ -27,12 +27,12 @@ from mira_common.config import load_config
 from models.data.motion_file import load_clips
 from models.rosco.checkpoint import load_checkpoint, save_checkpoint
 from models.rosco.configuration import RoscoConfig
-from models.rosco.dataset import TrainingWindows, clip_features, fit_audio_stats
+from models.rosco.dataset import Batch, TrainingWindows, clip_features, fit_audio_stats
 from models.rosco.diffusion import NoiseSchedule
 from models.rosco.ema import WeightAverage
 from models.rosco.features import AudioFeatureConfig
 from models.rosco.kinematics import TorchKinematics
-from models.rosco.losses import rich, training_loss
+from models.rosco.losses import LossTerms, rich, training_loss
 from models.rosco.modeling import RoscoDiT
 from models.rosco.representation import MotionRepresentation, NormalizationStats
 
@@ -131,6 +131,37 @@ def _with_added_parameters(saved: dict, model: RoscoDiT, added: list[str]) -> di
     }
 
 
+def training_device(name: str) -> torch.device:
+    """`auto`: CUDA when torch sees one, else the CPU. `cuda` without one is an error, not a CPU run."""
+    if name == "auto":
+        return torch.device("cuda" if torch.cuda.is_available() else "cpu")
+    if name == "cuda" and not torch.cuda.is_available():
+        raise RuntimeError("train.device is 'cuda' but torch sees no CUDA device (this build or this machine)")
+    return torch.device(name)
+
+
+def train_step(
+    model: RoscoDiT,
+    optimizer: torch.optim.Optimizer,
+    schedule: NoiseSchedule,
+    batch: Batch,
+    representation: MotionRepresentation,
+    config: RoscoConfig,
+    commit: int,
+    generator: torch.Generator,
+    full: bool,
+) -> LossTerms:
+    """One optimizer step on `batch` (on the model's device): the objective, its gradient, clipped, applied."""
+    device = next(model.parameters()).device
+    with torch.autocast(device.type, dtype=torch.bfloat16, enabled=config.train.bf16):
+        loss = training_loss(model, schedule, batch, representation, config.loss, commit, generator, full)
+    optimizer.zero_grad(set_to_none=True)
+    loss.total.backward()
+    torch.nn.utils.clip_grad_norm_(model.parameters(), config.train.grad_clip)
+    optimizer.step()
+    return loss
+
+
 def learning_rate(step: int, config: RoscoConfig) -> float:
     train = config.train
     if step < train.warmup_steps:
@@ -162,16 +193,17 @@ def train(
         trained, motion_stats, audio_stats = load_checkpoint(start)
         stats = (motion_stats, audio_stats)
     train_windows, val_windows, motion_stats, audio_stats = prepare(config, data, stats)
-    representation = representation_for(motion_stats)
+    device = training_device(tc.device)
+    representation = representation_for(motion_stats).to(device)
     commit = load_config().rhpc.commit_frames
-    model = RoscoDiT(config)
+    model = RoscoDiT(config).to(device)
     schedule = NoiseSchedule(config.diffusion)
     optimizer = torch.optim.AdamW(model.parameters(), lr=tc.lr, weight_decay=tc.weight_decay)
     rng, generator = np.random.default_rng(tc.seed), torch.Generator().manual_seed(tc.seed)
     step, elapsed_before, averaged_updates = 0, 0.0, 0
     averaged_weights = None
     if resuming:
-        state = torch.load(out / "state.pt", map_location="cpu", weights_only=False)
+        state = torch.load(out / "state.pt", map_location="cpu", weights_only=False)  # the optimizer moves it
         # The run's config (losses may change on resume), the same shapes. A state saved before weight
         # averaging has no raw weights: the averaged ones start from the checkpoint.
         added = load_resumed(model, state.get("raw_model", trained.state_dict()))
@@ -187,7 +219,7 @@ def train(
     if averaged_weights is not None:
         load_resumed(average.model, averaged_weights)
     model.train()
-    val_batches = val_windows.fixed_batches(VAL_BATCHES, tc.batch_size, seed=12345)
+    val_batches = [batch.to(device) for batch in val_windows.fixed_batches(VAL_BATCHES, tc.batch_size, seed=12345)]
     log_path = out / "train_log.csv"
     out.mkdir(parents=True, exist_ok=True)
     fresh_log = not (resume and log_path.exists() and log_path.stat().st_size > 0)
@@ -215,14 +247,9 @@ def train(
                 break
             for group in optimizer.param_groups:
                 group["lr"] = learning_rate(step, config)
-            batch = train_windows.batch(tc.batch_size, rng)
+            batch = train_windows.batch(tc.batch_size, rng).to(device)
             full = step >= tc.curriculum_full_after
-            with torch.autocast("cpu", dtype=torch.bfloat16, enabled=tc.bf16):
-                loss = training_loss(model, schedule, batch, representation, config.loss, commit, generator, full)
-            optimizer.zero_grad(set_to_none=True)
-            loss.total.backward()
-            torch.nn.utils.clip_grad_norm_(model.parameters(), tc.grad_clip)
-            optimizer.step()
+            loss = train_step(model, optimizer, schedule, batch, representation, config, commit, generator, full)
             average.update(model)
             step += 1
             last = loss.terms
@@ -267,8 +294,10 @@ def validate(
     generator = torch.Generator().manual_seed(0)
     losses = []
     for batch in batches:
-        t = torch.randint(0, schedule.steps, (batch.target.shape[0],), generator=generator)
-        noisy = schedule.q_sample(batch.target, t, torch.randn(batch.target.shape, generator=generator))
+        device = batch.target.device
+        t = torch.randint(0, schedule.steps, (batch.target.shape[0],), generator=generator).to(device)
+        noise = torch.randn(batch.target.shape, generator=generator).to(device)
+        noisy = schedule.q_sample(batch.target, t, noise)
         prediction = model(batch.prefix, noisy, t, batch.audio)
         losses.append(rich(prediction, batch.target, representation, config.loss).item())
     model.train(was_training)
