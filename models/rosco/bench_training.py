@@ -26,6 +26,7 @@ from models.rosco.configuration import RoscoConfig
 from models.rosco.dataset import Batch
 from models.rosco.diffusion import NoiseSchedule
 from models.rosco.modeling import RoscoDiT
+from models.rosco.representation import MotionRepresentation
 from models.rosco.train import read_config, representation_for, train_step, training_device
 
 STEP_KINDS = {"matched pass": False, "full (+ shuffled, rollout)": True}
@@ -53,11 +54,17 @@ def _peak_memory_mib(device: torch.device) -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 2**10  # KiB on Linux
 
 
-def time_steps(config: RoscoConfig, full: bool, steps: int, device: torch.device) -> dict[str, float]:
-    generator = torch.Generator().manual_seed(config.train.seed)
+def bench_representation(device: torch.device) -> MotionRepresentation:
+    """The S1's representation, normalized by statistics of random poses near home."""
     nq = load_robot().nq
     motion = [np.random.default_rng(i).uniform(-0.3, 0.3, (32, nq)) for i in range(4)]
-    representation = representation_for(representation_for().fit_stats(motion)).to(device)
+    return representation_for(representation_for().fit_stats(motion)).to(device)
+
+
+def time_steps(
+    config: RoscoConfig, representation: MotionRepresentation, full: bool, steps: int, device: torch.device
+) -> dict[str, float]:
+    generator = torch.Generator().manual_seed(config.train.seed)
     model = RoscoDiT(config).to(device).train()
     optimizer = torch.optim.AdamW(model.parameters(), lr=config.train.lr)
     schedule = NoiseSchedule(config.diffusion)
@@ -84,11 +91,12 @@ def time_steps(config: RoscoConfig, full: bool, steps: int, device: torch.device
 
 def run_bench(config: RoscoConfig, steps: int, threads: Sequence[int]) -> dict[str, Any]:
     device = training_device(config.train.device)
+    representation = bench_representation(device)
     rows: dict[str, Any] = {}
     for count in threads:
         torch.set_num_threads(count)
         for kind, full in STEP_KINDS.items():
-            rows[f"{kind} / {count} thread(s)"] = time_steps(config, full, steps, device)
+            rows[f"{kind} / {count} thread(s)"] = time_steps(config, representation, full, steps, device)
     return {
         "device": str(device),
         "parameters": RoscoDiT(config).parameter_count(),

@@ -7,8 +7,19 @@ budget). A config round-trips through a plain dict, so it is saved beside each c
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, field, fields, replace
-from typing import Any, Literal, Self
+from dataclasses import asdict, dataclass, field, fields, is_dataclass, replace
+from typing import Any, Literal, Self, get_args, get_origin, get_type_hints
+
+
+def _check_choices(config: Any, prefix: str = "") -> None:
+    """Every `Literal` field, nested configs' too, holds one of its values (dataclasses check no types)."""
+    for name, kind in get_type_hints(type(config)).items():
+        value = getattr(config, name)
+        if get_origin(kind) is Literal and value not in get_args(kind):
+            choices = ", ".join(repr(choice) for choice in get_args(kind))
+            raise ValueError(f"{prefix}{name} must be one of {choices}, got {value!r}")
+        if is_dataclass(value):
+            _check_choices(value, f"{prefix}{name}.")
 
 
 @dataclass(frozen=True)
@@ -116,12 +127,7 @@ class RoscoConfig:
             raise ValueError("dropout must be in [0, 1)")
         if not self.output_taps or abs(sum(self.output_taps) - 1.0) > 1e-6:
             raise ValueError(f"output_taps {self.output_taps} must be non-empty and sum to 1 (keep a held pose)")
-        if self.taps_history not in ("prefix", "head"):
-            raise ValueError(f"taps_history must be 'prefix' or 'head', got {self.taps_history!r}")
-        if self.train.device not in ("auto", "cpu", "cuda"):
-            raise ValueError(f"train.device must be 'auto', 'cpu' or 'cuda', got {self.train.device!r}")
-        if self.loss.speed_weighting not in ("uniform", "signal"):
-            raise ValueError(f"loss.speed_weighting must be 'uniform' or 'signal', got {self.loss.speed_weighting!r}")
+        _check_choices(self)
 
     def to_dict(self) -> dict[str, Any]:
         return asdict(self)

@@ -1,8 +1,8 @@
 """`mira train rosco`: train ROSCO-DiT on a folder of `mira-motion/1` clips (train/ and val/ splits).
 
-CUDA when torch sees one, else the CPU (`train.device`), seeded, resumable: the checkpoint folder holds the model (its
-weight average, what sampling uses), the normalization statistics of the training split, and — while
-training — the raw weights and the optimizer, step and RNG states. Logs go to `train_log.csv` beside
+CUDA when torch sees one, else the CPU (`train.device`), seeded, resumable: the checkpoint folder holds
+the model (its weight average, what sampling uses), the normalization statistics of the training split,
+and — while training — the raw weights and the optimizer, step and RNG states. Logs go to `train_log.csv` beside
 them; a progress bar shows the loss. Validation runs on fixed batches (same windows, same noise) of
 the averaged weights, so numbers compare across steps.
 """

@@ -29,11 +29,13 @@ def test_the_training_bench_times_both_step_kinds_on_the_configs_shapes(capsys: 
     assert full["s_per_step_p50"] > matched["s_per_step_p50"]  # three model passes against one
 
 
-def test_auto_trains_on_the_cpu_here_and_cuda_without_a_gpu_is_an_error() -> None:
-    assert not torch.cuda.is_available()  # this build of torch is the CPU wheel
-    assert training_device("auto") == torch.device("cpu")
+def test_auto_trains_on_cuda_when_torch_sees_one_and_cuda_without_a_gpu_is_an_error() -> None:
     assert training_device("cpu") == torch.device("cpu")
-    with pytest.raises(RuntimeError, match="no CUDA device"):
-        training_device("cuda")
+    if torch.cuda.is_available():
+        assert training_device("auto").type == "cuda"
+    else:  # this repository's pinned torch is the CPU wheel
+        assert training_device("auto") == torch.device("cpu")
+        with pytest.raises(RuntimeError, match="no CUDA device"):
+            training_device("cuda")
     with pytest.raises(ValueError, match=r"train\.device"):
         RoscoConfig.small(train=TrainConfig(device="tpu"))  # type: ignore[arg-type]
