@@ -154,6 +154,8 @@ rosco:                         # services/rosco: streaming co-speech motion (RHP
   sample_steps: 10
   guidance: 1.0                # classifier-free audio guidance (1 = plain sampler; > 1 doubles the model passes)
   temperature: 1.0             # scale of the sampler's noise (1 = plain sampler; 0 = one deterministic path)
+  decode: q_dq                 # q: the q slice as is (paper); q_dq: fit to the q and Δq slices (less jitter)
+  dq_weight: 16.0
   seed: 0
   threads: 1                   # 2 threads collapse when the other core is busy
   max_batch: 8                 # windows of concurrent sessions denoised together

@@ -394,6 +394,7 @@ def build_parser() -> argparse.ArgumentParser:
     eval_rosco.add_argument("--steps", type=int, help="DDIM steps (default: rosco.sample_steps)")
     eval_rosco.add_argument("--guidance", type=float, help="audio guidance scale (default: rosco.guidance)")
     eval_rosco.add_argument("--temperature", type=float, help="sampler noise scale (default: rosco.temperature)")
+    eval_rosco.add_argument("--decode", choices=("q", "q_dq"), help="window decode (default: rosco.decode)")
     eval_rosco.add_argument("--seed", type=int, default=0)
     eval_rosco.add_argument("--long-minutes", type=float, help="also stream this many minutes of speech: NaN/collapse")
     eval_rosco.add_argument("--card", action="store_true", help="write MODEL_CARD.md into the checkpoint")

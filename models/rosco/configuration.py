@@ -50,6 +50,10 @@ class LossConfig:
     # signal share, over the schedule's mean). At high noise the best x0 is a blur of the possible strokes,
     # whose speed is flat; "signal" asks for the speed profile where x_t has already fixed the stroke.
     speed_weighting: Literal["uniform", "signal"] = "uniform"
+    # How the FK terms (position, clearance, speed) read q from a prediction: "q" = its q slice (the paper);
+    # "q_dq" = fitted to its q and Δq slices, as `rosco.decode: q_dq` executes it (weight `dq_weight`).
+    kinematics_decode: Literal["q", "q_dq"] = "q"
+    dq_weight: float = 16.0
     rollout: float = 0.5  # two-step autoregressive rollout
     contrastive: float = 0.1  # audio contrastive (shuffled audio must reconstruct worse)
     contrastive_margin: float = 0.05
@@ -127,6 +131,8 @@ class RoscoConfig:
             raise ValueError("dropout must be in [0, 1)")
         if not self.output_taps or abs(sum(self.output_taps) - 1.0) > 1e-6:
             raise ValueError(f"output_taps {self.output_taps} must be non-empty and sum to 1 (keep a held pose)")
+        if self.loss.dq_weight <= 0:
+            raise ValueError(f"loss.dq_weight must be > 0, got {self.loss.dq_weight}")
         _check_choices(self)
 
     def to_dict(self) -> dict[str, Any]:

@@ -156,12 +156,23 @@ def command(args: argparse.Namespace) -> int:
     config = get_config()
     torch.set_num_threads(config.rosco.threads)
     model = RoscoModel.from_config(
-        config.rosco, Path(args.checkpoint) if args.checkpoint else None, args.steps, args.guidance, args.temperature
+        config.rosco,
+        Path(args.checkpoint) if args.checkpoint else None,
+        args.steps,
+        args.guidance,
+        args.temperature,
+        args.decode,
     )
     checkpoint = model.folder
     ablation = (
         RoscoModel.load(
-            Path(args.ablation), config.rosco.sampler, model.sample_steps, model.guidance, model.temperature
+            Path(args.ablation),
+            config.rosco.sampler,
+            model.sample_steps,
+            model.guidance,
+            model.temperature,
+            model.decoding,
+            model.dq_weight,
         )
         if args.ablation
         else None
@@ -175,6 +186,7 @@ def command(args: argparse.Namespace) -> int:
         "sample_steps": model.sample_steps,
         "guidance": model.guidance,
         "temperature": model.temperature,
+        "decode": model.decoding,
         "sets": {},
         "margins": {},
     }
@@ -215,7 +227,7 @@ def write_card(checkpoint: Path, tables: str, report: dict[str, Any]) -> None:
   {config["n_heads"]} heads, dropout {config["dropout"]}; prefix C = {config["prefix_frames"]}, target K =
   {config["target_frames"]}; DDPM {config["diffusion"]["train_steps"]} steps ({config["diffusion"]["beta_schedule"]}),
   sampled with DDIM {report["sample_steps"]} steps, audio guidance {report["guidance"]},
-  temperature {report["temperature"]}.
+  temperature {report["temperature"]}, decode {report["decode"]}.
 - Training: {last.get("step", "?")} optimizer steps in {float(last.get("time_s", 0)) / 60:.0f} min on a 2-core CPU
   (1 thread), batch {config["train"]["batch_size"]}; last training loss {last.get("total", "?")}.
 - Data: the synthetic co-speech corpus (`mira data synth`; TTS speech, rule-based gestures), not BEAT —

@@ -31,9 +31,12 @@ class RoscoModel:
         robot: RobotDescription | None = None,
         guidance: float = 1.0,
         temperature: float = 1.0,
+        decode: str = "q",
+        dq_weight: float = 16.0,
     ) -> None:
         self.folder = folder
         self.guidance, self.temperature = guidance, temperature
+        self.decoding, self.dq_weight = decode, dq_weight
         self.model, motion_stats, self.audio_stats = load_checkpoint(folder)
         self.config = self.model.config
         self.schedule = NoiseSchedule(self.config.diffusion)
@@ -49,8 +52,18 @@ class RoscoModel:
         sample_steps: int = 10,
         guidance: float = 1.0,
         temperature: float = 1.0,
+        decode: str = "q",
+        dq_weight: float = 16.0,
     ) -> RoscoModel:
-        return cls(folder, sampler, sample_steps, guidance=guidance, temperature=temperature)
+        return cls(
+            folder,
+            sampler,
+            sample_steps,
+            guidance=guidance,
+            temperature=temperature,
+            decode=decode,
+            dq_weight=dq_weight,
+        )
 
     @classmethod
     def from_config(
@@ -60,9 +73,10 @@ class RoscoModel:
         sample_steps: int | None = None,
         guidance: float | None = None,
         temperature: float | None = None,
+        decode: str | None = None,
     ) -> RoscoModel:
-        """The configured checkpoint (relative paths are the repository's), sampler, step count, guidance and
-        temperature; an argument given overrides its config value."""
+        """The configured checkpoint (relative paths are the repository's), sampler, step count, guidance,
+        temperature and decode; an argument given overrides its config value."""
         folder = repo_root() / (checkpoint or config.checkpoint)
         return cls(
             folder,
@@ -70,6 +84,8 @@ class RoscoModel:
             sample_steps or config.sample_steps,
             guidance=config.guidance if guidance is None else guidance,
             temperature=config.temperature if temperature is None else temperature,
+            decode=decode or config.decode,
+            dq_weight=config.dq_weight,
         )
 
     def describe(self) -> dict[str, object]:
@@ -83,6 +99,7 @@ class RoscoModel:
             "steps": self.sample_steps,
             "guidance": self.guidance,
             "temperature": self.temperature,
+            "decode": self.decoding,
         }
 
     def sample(self, requests: list[WindowRequest], frames: int | None = None) -> list[torch.Tensor]:
@@ -105,8 +122,14 @@ class RoscoModel:
         )
         return list(windows)
 
-    def decode(self, window: torch.Tensor) -> np.ndarray:
-        q = self.representation.decode(window.double()).numpy()
+    def decode(self, window: torch.Tensor, previous: np.ndarray | None = None) -> np.ndarray:
+        """Joint positions of normalized frames [T, D]; `previous` is the last executed pose (q_dq uses it)."""
+        frames = window.double()
+        if self.decoding == "q_dq":
+            last = None if previous is None else torch.from_numpy(np.asarray(previous, dtype=np.float64))
+            q = self.representation.decode_with_dq(frames, last, self.dq_weight).numpy()
+        else:
+            q = self.representation.decode(frames).numpy()
         return np.clip(q, self.robot.lower, self.robot.upper)
 
     def normalize_audio(self, features: np.ndarray) -> np.ndarray:

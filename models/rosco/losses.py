@@ -79,8 +79,12 @@ class Kinematics:
     positions: Tensor
 
     @classmethod
-    def of(cls, prediction: Tensor, representation: MotionRepresentation) -> Kinematics:
-        q = representation.decode(prediction).to(representation.kinematics.dtype)
+    def of(cls, prediction: Tensor, representation: MotionRepresentation, config: LossConfig) -> Kinematics:
+        if config.kinematics_decode == "q_dq":
+            q = representation.decode_with_dq(prediction, None, config.dq_weight)
+        else:
+            q = representation.decode(prediction)
+        q = q.to(representation.kinematics.dtype)
         return cls(q, representation.body_frames(q)[0])
 
 
@@ -189,7 +193,7 @@ def training_loss(
     condition = corrupt(batch.prefix, batch.audio, config, generator)
     prediction, noisy, t = denoise(condition.prefix, batch.target, condition.audio)
     rich_loss = rich(prediction, batch.target, representation, config)
-    predicted = Kinematics.of(prediction, representation)
+    predicted = Kinematics.of(prediction, representation, config)
     position, clearance = kinematic(predicted, batch.target, representation, config)
     smoothness = velocity(prediction, batch.target, representation)
     rhythm = speed(predicted, batch.target, representation, speed_weights(schedule, t, config))

@@ -1,7 +1,8 @@
 """ROSCO's rich motion representation x_t = [q, Δq, p_local, R_6D] (paper §4.1), its normalization and inverse.
 
 The geometric components give the diffusion model Cartesian supervision that joint angles alone do not;
-only q is executed, so ``decode`` reads q back from its slice and the rest is training signal.
+only q is executed: ``decode`` reads q back from its slice, ``decode_with_dq`` fits it to the q and Δq
+slices together (smoother, see there), and the rest is training signal.
 
 Components, in this order (S1: D = 32 + 32 + 37·3 + 37·6 = 397; the paper's 460 counts 44 bodies of its
 own model, the S1's MJCF has 37 bodies that move with a joint, ``robot.yaml``'s ``tracked_bodies``):
@@ -140,8 +141,34 @@ class MotionRepresentation:
         return self._stats().normalize(self.features(q, previous))
 
     def decode(self, x: Tensor) -> Tensor:
-        """Joint positions ``[..., T, nq]`` of normalized rich vectors: the exact inverse used at inference."""
-        stats, part = self._stats(), self.slices["q"]
+        """Joint positions ``[..., T, nq]`` of normalized rich vectors: the exact inverse of q's slice."""
+        return self._denormalize(x, "q")
+
+    def decode_with_dq(self, x: Tensor, previous: Tensor | None, dq_weight: float) -> Tensor:
+        """Joint positions ``[..., T, nq]`` fitting both the q and the Δq slice of normalized frames ``x``.
+
+        Why: a predicted q slice errs by a small, nearly independent amount per frame, which frame differences
+        turn into jitter (speed is what BC, BeatAlign and the motors see); the Δq slice, on the same scale
+        but ~30× smaller, is smooth. The least-squares fit of Σ‖q_t − q̂_t‖² + w Σ‖q_t − q_{t−1} − Δq̂_t‖²
+        keeps q̂'s pose and Δq̂'s shape; q_{−1} is ``previous`` ``[..., nq]`` (the last executed pose), and
+        without it the first difference is left out. w → 0 gives ``decode``; w → ∞ integrates Δq̂ from
+        ``previous``. Differentiable: a loss can see what this decode will execute.
+        """
+        q_hat, dq_hat = self._denormalize(x, "q"), self._denormalize(x, "dq")
+        frames = q_hat.shape[-2]
+        identity = torch.eye(frames, dtype=q_hat.dtype)
+        difference = identity - torch.diag(torch.ones(frames - 1, dtype=q_hat.dtype), -1)
+        wanted = dq_hat.clone()
+        if previous is None:
+            difference[0] = 0.0
+            wanted[..., 0, :] = 0.0
+        else:
+            wanted[..., 0, :] = wanted[..., 0, :] + torch.as_tensor(previous, dtype=q_hat.dtype)
+        normal = identity + dq_weight * difference.T @ difference
+        return torch.linalg.solve(normal, q_hat + dq_weight * difference.T @ wanted)
+
+    def _denormalize(self, x: Tensor, component: str) -> Tensor:
+        stats, part = self._stats(), self.slices[component]
         return x[..., part] * stats.std[part].to(x) + stats.mean[part].to(x)
 
     def fit_stats(self, clips: Iterable[Tensor | np.ndarray], min_std: float = MIN_STD) -> NormalizationStats:

@@ -6,7 +6,8 @@ The loop, separate from the model (in the manner of diffusion_policy's inference
 2. Each step samples a window of `window_frames` (50) after the prefix, conditioned on the audio of the
    prefix frames and the window frames.
 3. Its first `commit_frames` (15) are committed; the last `prefix_frames` (10) of them become the next
-   prefix (the rich prediction itself, not a re-encoding), and the window advances by 15 frames.
+   prefix (the rich prediction itself, not a re-encoding), and the window advances by 15 frames. The
+   committed frames are decoded to joint positions given the last executed pose (`rosco.decode`).
 
 Audio lookahead: with causal self- and cross-attention, committed frame t depends on audio only up to
 frame t. A step therefore needs audio features through the last *committed* frame, not the whole
@@ -32,7 +33,8 @@ from mira_common.config import RhpcConfig
 
 # (normalized prefix [C, D], audio features [C + W, A], generator) → normalized window [W, D]
 WindowSampler = Callable[[torch.Tensor, torch.Tensor, torch.Generator], torch.Tensor]
-Decoder = Callable[[torch.Tensor], np.ndarray]  # normalized rich frames [N, D] → joint positions [N, nq]
+# (normalized rich frames [N, D], the last executed pose [nq] or None at the start) → joint positions [N, nq]
+Decoder = Callable[[torch.Tensor, np.ndarray | None], np.ndarray]
 
 
 @dataclass(frozen=True)
@@ -127,7 +129,7 @@ class RecedingHorizon:
         config = self.config
         committed = window[: config.commit_frames]
         self.prefix = committed[config.commit_frames - config.prefix_frames :].clone()
-        q = self.decode(committed)
+        q = self.decode(committed, self._last_q)
         commit = Commit(self.steps, self.next_frame, q, window)
         self._last_q = q[-1]
         self.next_frame += config.commit_frames

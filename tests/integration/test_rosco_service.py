@@ -107,7 +107,7 @@ def test_streamed_audio_becomes_gap_free_paced_frames_and_abort_stops_them(
 
         # The server's frames are the offline RHPC's for the same audio and seed (the server derives σ's seed).
         config = load_config(rosco={"checkpoint": tiny_checkpoint})
-        model = RoscoModel.load(tiny_checkpoint, config.rosco.sampler, config.rosco.sample_steps)
+        model = RoscoModel.from_config(config.rosco)
         seed = zlib.crc32(f"{config.rosco.seed}:{session}:1".encode())
         as_sent = AudioFrame.from_samples(speech(2.0), 16_000, 1, 0).samples()  # the 16-bit audio the server got
         offline = stream_wav(config, model, as_sent, seed)
@@ -165,11 +165,11 @@ def test_training_resumes_with_overridden_losses(tiny_checkpoint: Path) -> None:
     older_columns = [field for field in LOG_FIELDS if field != "speed"]  # a log written before that term
     (out / "train_log.csv").write_text(",".join(older_columns) + "\n")
     config = repo_root() / "configs" / "rosco" / "tiny.yaml"
-    overrides = ["--set", "loss.rollout=0", "--set", "loss.velocity=3.5"]
+    overrides = ["--set", "loss.rollout=0", "--set", "loss.velocity=3.5", "--set", "loss.kinematics_decode=q_dq"]
     arguments = ["--config", str(config), "--data", str(tiny_checkpoint.parent / "data"), "--out", str(out)]
     assert main(["train", "rosco", *arguments, "--resume", "--max-steps", "12", *overrides, "--quiet"]) == 0
     saved = json.loads((out / "config.json").read_text())["loss"]
-    assert (saved["rollout"], saved["velocity"]) == (0, 3.5)
+    assert (saved["rollout"], saved["velocity"], saved["kinematics_decode"]) == (0, 3.5, "q_dq")
     log = [line.split(",") for line in (out / "train_log.csv").read_text().splitlines()]
     assert log[0] == older_columns and len(log) > 1
     assert all(len(row) == len(older_columns) for row in log)  # appended rows keep the log's columns

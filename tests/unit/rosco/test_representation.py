@@ -11,6 +11,7 @@ import pytest
 import torch
 
 from mira_common.robot import RobotDescription
+from models.rosco.configuration import LossConfig, RoscoConfig
 from models.rosco.kinematics import TorchKinematics
 from models.rosco.representation import MIN_STD, MotionRepresentation, NormalizationStats
 
@@ -140,6 +141,38 @@ def test_normalization_and_decode_are_exact_inverses(
         representation.encode(torch.tensor(np.concatenate(clips), dtype=dtype))[:, part].std(0, correction=0)[moving]
         - 1
     ).abs().max() < 1e-3
+
+
+def test_the_dq_decode_keeps_consistent_frames_and_smooths_a_jittery_q_slice(
+    robot: RobotDescription, clips: list[np.ndarray], stats: NormalizationStats
+) -> None:
+    representation = MotionRepresentation(TorchKinematics.from_robot(robot), stats=stats).to(torch.float64)
+    truth = torch.tensor(clips[2][10:40])
+    previous = torch.tensor(clips[2][9])
+    x = representation.encode(truth, previous)
+    # Frames whose q and Δq agree come back exactly, with or without the executed pose before them.
+    assert (representation.decode_with_dq(x, previous, 16.0) - truth).abs().max() < 1e-9
+    x_start = representation.encode(truth)
+    assert (representation.decode_with_dq(x_start, None, 16.0) - truth).abs().max() < 1e-9
+    # Per-frame noise on the q slice alone: the fit is nearer the truth and its frame steps far nearer.
+    noisy = x.clone()
+    noisy[:, representation.slices["q"]] += 0.02 * torch.randn(30, robot.nq, generator=torch.Generator().manual_seed(0))
+    plain = representation.decode(noisy)
+    fitted = representation.decode_with_dq(noisy, previous, 16.0)
+    assert (fitted - truth).abs().mean() < 0.6 * (plain - truth).abs().mean()
+
+    def step_error(q: torch.Tensor) -> float:
+        return float(
+            (torch.cat([previous[None], q]).diff(dim=0) - torch.cat([previous[None], truth]).diff(dim=0)).abs().mean()
+        )
+
+    assert step_error(fitted) < 0.2 * step_error(plain)
+    # A tiny weight is the q slice; a huge one integrates Δq from the executed pose.
+    assert (representation.decode_with_dq(noisy, previous, 1e-9) - plain).abs().max() < 1e-6
+    integrated = previous + torch.cumsum(x[:, representation.slices["dq"]] * stats.std[representation.slices["q"]], 0)
+    assert (representation.decode_with_dq(noisy, previous, 1e9) - integrated).abs().max() < 1e-5
+    with pytest.raises(ValueError, match="dq_weight"):
+        RoscoConfig.small(loss=LossConfig(dq_weight=0.0))
 
 
 def test_statistics_round_trip_beside_a_checkpoint(

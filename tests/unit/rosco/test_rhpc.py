@@ -22,7 +22,7 @@ def sampler(prefix: torch.Tensor, audio: torch.Tensor, generator: torch.Generato
     return sample_window(MODEL, SCHEDULE, prefix[None], audio[None], RHPC.window_frames, generator)[0]
 
 
-def decode(window: torch.Tensor) -> np.ndarray:
+def decode(window: torch.Tensor, previous: np.ndarray | None) -> np.ndarray:
     return window[:, :NQ].double().numpy()
 
 
