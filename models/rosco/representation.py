@@ -147,9 +147,9 @@ class MotionRepresentation:
     def decode_with_dq(self, x: Tensor, previous: Tensor | None, dq_weight: float) -> Tensor:
         """Joint positions ``[..., T, nq]`` fitting both the q and the Δq slice of normalized frames ``x``.
 
-        Why: a predicted q slice errs by a small, nearly independent amount per frame, which frame differences
-        turn into jitter (speed is what BC, BeatAlign and the motors see); the Δq slice, on the same scale
-        but ~30× smaller, is smooth. The least-squares fit of Σ‖q_t − q̂_t‖² + w Σ‖q_t − q_{t−1} − Δq̂_t‖²
+        Why: a predicted q slice errs by a small amount that changes from frame to frame, which frame differences
+        turn into jitter (speed is what BC, BeatAlign and the motors see); the Δq slice is smooth but
+        drifts when integrated. The least-squares fit of Σ‖q_t − q̂_t‖² + w Σ‖q_t − q_{t−1} − Δq̂_t‖²
         keeps q̂'s pose and Δq̂'s shape; q_{−1} is ``previous`` ``[..., nq]`` (the last executed pose), and
         without it the first difference is left out. w → 0 gives ``decode``; w → ∞ integrates Δq̂ from
         ``previous``. Differentiable: a loss can see what this decode will execute.
