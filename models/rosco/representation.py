@@ -147,8 +147,8 @@ class MotionRepresentation:
     def decode_with_dq(self, x: Tensor, previous: Tensor | None, dq_weight: float) -> Tensor:
         """Joint positions ``[..., T, nq]`` fitting both the q and the Δq slice of normalized frames ``x``.
 
-        Why: a predicted q slice errs by a small amount that changes from frame to frame, which frame differences
-        turn into jitter (speed is what BC, BeatAlign and the motors see); the Δq slice is smooth but
+        Why: a predicted q slice errs by a small amount that changes from frame to frame, which frame
+        differences turn into jitter (speed is what BC, BeatAlign and the motors see); the Δq slice is smooth but
         drifts when integrated. The least-squares fit of Σ‖q_t − q̂_t‖² + w Σ‖q_t − q_{t−1} − Δq̂_t‖²
         keeps q̂'s pose and Δq̂'s shape; q_{−1} is ``previous`` ``[..., nq]`` (the last executed pose), and
         without it the first difference is left out. w → 0 gives ``decode``; w → ∞ integrates Δq̂ from
@@ -156,14 +156,14 @@ class MotionRepresentation:
         """
         q_hat, dq_hat = self._denormalize(x, "q"), self._denormalize(x, "dq")
         frames = q_hat.shape[-2]
-        identity = torch.eye(frames, dtype=q_hat.dtype)
-        difference = identity - torch.diag(torch.ones(frames - 1, dtype=q_hat.dtype), -1)
+        identity = torch.eye(frames, dtype=q_hat.dtype, device=q_hat.device)
+        difference = identity - torch.diag(identity.new_ones(frames - 1), -1)
         wanted = dq_hat.clone()
         if previous is None:
             difference[0] = 0.0
             wanted[..., 0, :] = 0.0
         else:
-            wanted[..., 0, :] = wanted[..., 0, :] + torch.as_tensor(previous, dtype=q_hat.dtype)
+            wanted[..., 0, :] = wanted[..., 0, :] + torch.as_tensor(previous).to(q_hat)
         normal = identity + dq_weight * difference.T @ difference
         return torch.linalg.solve(normal, q_hat + dq_weight * difference.T @ wanted)
 
