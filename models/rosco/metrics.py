@@ -13,7 +13,9 @@ detail open, the choice is stated at the function that makes it and used everywh
   BC / BeatAlign (NaN) and is left out of the means.
 * `chunk_boundary_smoothness` is not in the paper: it checks RHPC's commit seams for streaming; nor is
   `mean_acceleration`, the jitter a sampler leaves (it also makes speed minima, i.e. beats, everywhere),
-  nor `onset_speed_dip`, whether the motion slows right at the onsets (what BeatAlign rewards).
+  nor `onset_speed_dip`, whether the motion slows right at the onsets (what BeatAlign rewards), nor
+  `beat_rate` and `hold_share`: how many beats any audio's onsets can find, and how much of the time
+  the motion holds still (the corpus's GT holds, so its beats are sparse and a shuffled track misses them).
 """
 
 from __future__ import annotations
@@ -57,6 +59,8 @@ FID_RATE_HZ = 30.0
 # Onset dip: speed samples just after vs just before each onset (the corpus's onset clock slows ~50 ms after one).
 ONSET_DIP_AFTER_FRAMES = (1, 2)
 ONSET_DIP_BEFORE_FRAMES = (-3, -1)
+# Hold: a speed sample below this share of the clip's mean speed.
+HOLD_SPEED_SHARE = 0.2
 
 # Onset detector: 32 ms Hann frames every 10 ms; peak-picking windows as librosa's `onset_detect`.
 ONSET_WINDOW_S = 0.032
@@ -248,6 +252,22 @@ def seam_beat_share(positions: np.ndarray, fps: float, commit_frames: int = 15, 
     return float(np.isin(phase, (commit_frames - 1, 0, 1)).mean())
 
 
+def beat_rate(positions: np.ndarray, fps: float) -> float:
+    """BeatAlign's motion beats per second. The more there are, the more onsets of any audio they cover."""
+    return len(_beat_align_beats(positions, fps)) * fps / (len(positions) - 1)
+
+
+def hold_share(positions: np.ndarray, fps: float) -> float:
+    """Share of speed samples below `HOLD_SPEED_SHARE` of the clip's mean joint speed; NaN for a still clip.
+
+    A hold is flat, so it gives BeatAlign at most one beat; motion that never holds has beats all along.
+    """
+    speed = _speeds(positions, fps).mean(axis=1)
+    if speed.mean() < STILL_SPEED_M_S:
+        return math.nan
+    return float(np.mean(speed < HOLD_SPEED_SHARE * speed.mean()))
+
+
 def mean_acceleration(positions: np.ndarray, fps: float) -> float:
     """Mean over frames and bodies of ‖p[t+1] − 2 p[t] + p[t−1]‖ · fps² (m/s²); NaN below three frames."""
     positions = np.asarray(positions, dtype=np.float64)
@@ -402,6 +422,8 @@ class _ClipResult:
     acceleration: float
     onset_dip: float
     seam_beats: float
+    beat_rate: float
+    hold_share: float
 
     @property
     def span_s(self) -> float:
@@ -432,6 +454,8 @@ def _evaluate_clip(clip: MotionClip, commit_frames: int) -> _ClipResult:
         acceleration=mean_acceleration(positions, clip.fps),
         onset_dip=onset_speed_dip(positions, clip.fps, onsets),
         seam_beats=seam_beat_share(positions, clip.fps, commit_frames),
+        beat_rate=beat_rate(positions, clip.fps),
+        hold_share=hold_share(positions, clip.fps),
     )
 
 
@@ -485,6 +509,8 @@ class MetricsRow:
     acceleration: float  # mean FK acceleration (m/s²) of the tracked bodies: jitter shows here first
     onset_dip: float  # relative speed change right after the audio onsets (negative: slows at onsets)
     seam_beats: float  # share of BeatAlign's beats on a commit seam (~0.2 when the motion ignores the RHPC clock)
+    beat_rate: float  # BeatAlign's motion beats per second
+    hold_share: float  # share of the time the motion holds (speed below 0.2 of its mean)
     bc_per_clip: tuple[float, ...] = ()  # in clip order: paired comparisons between methods on the same clips
     beat_align_per_clip: tuple[float, ...] = ()
 
@@ -510,6 +536,8 @@ def _row(method: str, results: list[_ClipResult], fid_g: float) -> MetricsRow:
         acceleration=_mean([result.acceleration for result in results]),
         onset_dip=_mean([result.onset_dip for result in results]),
         seam_beats=_mean([result.seam_beats for result in results]),
+        beat_rate=_mean([result.beat_rate for result in results]),
+        hold_share=_mean([result.hold_share for result in results]),
         bc_per_clip=tuple(result.bc for result in results),
         beat_align_per_clip=tuple(result.beat_align for result in results),
     )
@@ -543,7 +571,7 @@ class PairedMargin:
 
 
 def format_rows(rows: Sequence[MetricsRow]) -> str:
-    """Plain-text table in the paper's Table 2 layout, plus the seam, acceleration, onset-dip and seam-beat columns."""
+    """Plain-text table in the paper's Table 2 layout, plus the streaming and beat-timing diagnostics."""
 
     def number(value: float, spec: str) -> str:
         return format(value, spec) if math.isfinite(value) else "--"
@@ -558,6 +586,8 @@ def format_rows(rows: Sequence[MetricsRow]) -> str:
         "Accel m/s²",
         "Onset dip",
         "Seam beats",
+        "Beats/s",
+        "Holds",
     )
     lines = [header]
     for row in rows:
@@ -572,6 +602,8 @@ def format_rows(rows: Sequence[MetricsRow]) -> str:
                 number(row.acceleration, ".2f"),
                 number(row.onset_dip, "+.3f"),
                 number(row.seam_beats, ".2f"),
+                number(row.beat_rate, ".2f"),
+                number(row.hold_share, ".2f"),
             )
         )
     widths = [max(len(line[i]) for line in lines) for i in range(len(header))]

@@ -133,6 +133,9 @@ def test_eval_rosco_scores_every_method_through_the_same_metrics(tiny_checkpoint
     baselines = ["ROSCO, shuffled audio", "Procedural generator", "Random clip retrieval"]
     assert list(rows) == ["Ground Truth (GT)", "GT, shuffled audio", "ROSCO", *baselines]
     assert rows["GT, shuffled audio"]["fid_g"] == 0.0  # the same motion, other speech
+    for motion_only in ("beat_rate", "hold_share", "acceleration"):  # no audio in these: equal for the same motion
+        assert rows["GT, shuffled audio"][motion_only] == rows["Ground Truth (GT)"][motion_only]
+    assert rows["Ground Truth (GT)"]["beat_rate"] > 0.0
     assert all(row["collision_self"] is not None for row in rows.values())
     assert rows["ROSCO"]["fid_g"] is not None and rows["Ground Truth (GT)"]["fid_g"] is None
     margins = report["margins"]["held-out synthetic"]

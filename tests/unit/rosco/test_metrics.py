@@ -73,6 +73,14 @@ def gesture(robot: RobotDescription, shift_s: float = 0.0, amplitude: float = 1.
     return q
 
 
+def path_with_speed(speed: np.ndarray, step_m: float = 1 / 64) -> np.ndarray:
+    """One body moving along x with the given per-sample speeds (× step_m per frame): T+1 × 1 × 3 positions.
+
+    With binary-fraction steps the positions' differences are exact, so no rounding makes extra minima.
+    """
+    return np.concatenate([[0.0], np.cumsum(speed)])[:, None, None] * np.array([step_m, 0.0, 0.0])
+
+
 def crossed_arms(robot: RobotDescription) -> np.ndarray:
     """Both forearms swung across the chest until they pass through each other."""
     q = robot.home.copy()
@@ -273,7 +281,7 @@ def test_onset_dip_sees_motion_that_slows_at_the_onsets() -> None:
     speed = np.ones(frames - 1)
     samples = np.round(onsets * fps - 0.5).astype(int)
     speed[samples + 1] = speed[samples + 2] = 0.5  # half speed on the two samples after each onset
-    along = np.concatenate([[0.0], np.cumsum(speed)])[:, None, None] * np.array([0.01, 0.0, 0.0]) / 3
+    along = path_with_speed(speed, 0.01 / 3)
     dip = onset_speed_dip(along, fps, onsets)
     assert dip == pytest.approx(-0.5 / np.mean(speed), rel=1e-6)  # after − before, over the mean speed
     assert onset_speed_dip(along, fps, onsets + 0.25) == pytest.approx(0.0, abs=1e-9)  # other speech: no dip
@@ -288,8 +296,8 @@ def test_seam_beat_share_sees_motion_that_slows_at_every_commit_seam() -> None:
 
     def slowing_at(samples: np.ndarray) -> np.ndarray:
         speed = np.ones(frames - 1)
-        speed[samples] = 0.25  # binary fractions: the differences of the positions are exact, no rounding minima
-        return np.concatenate([[0.0], np.cumsum(speed)])[:, None, None] * np.array([1 / 64, 0.0, 0.0])
+        speed[samples] = 0.25
+        return path_with_speed(speed)
 
     seams = np.arange(commit, frames - 1, commit)
     assert seam_beat_share(slowing_at(seams - 1), fps, commit) == 1.0  # the step across each seam is slow
@@ -299,3 +307,21 @@ def test_seam_beat_share_sees_motion_that_slows_at_every_commit_seam() -> None:
     assert seam_beat_share(slowing_at(anywhere), fps, commit) == pytest.approx(3 / commit, abs=0.12)
     assert seam_beat_share(slowing_at(seams - 8), fps, commit, offset=8) == 1.0  # chunks starting at frame 8
     assert np.isnan(seam_beat_share(slowing_at(np.array([], dtype=int)), fps, commit))  # constant speed: no beats
+
+
+def test_beat_rate_and_hold_share_tell_strokes_with_holds_from_motion_that_never_stops() -> None:
+    from models.rosco.metrics import beat_rate, hold_share
+
+    fps = 30.0
+    # Ten 1-s blocks: moving 10 samples, holding 10, moving 10. Each hold is one flat minimum: one beat.
+    block = np.concatenate([np.ones(10), np.zeros(10), np.ones(10)])
+    strokes = path_with_speed(np.tile(block, 10))
+    assert beat_rate(strokes, fps) == pytest.approx(1.0)
+    assert hold_share(strokes, fps) == pytest.approx(1 / 3)
+    # Never still: a minimum every other sample, thinned by BeatAlign's 0.25 s gap to one per 8 samples.
+    wiggle = path_with_speed(np.tile([1.0, 0.5], 150))
+    assert beat_rate(wiggle, fps) == pytest.approx(len(range(1, 300, 8)) / 10.0)
+    assert hold_share(wiggle, fps) == 0.0
+    still = np.zeros((301, 1, 3))
+    assert beat_rate(still, fps) == 0.0
+    assert np.isnan(hold_share(still, fps))
