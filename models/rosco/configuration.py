@@ -50,6 +50,10 @@ class LossConfig:
     # signal share, over the schedule's mean). At high noise the best x0 is a blur of the possible strokes,
     # whose speed is flat; "signal" asks for the speed profile where x_t has already fixed the stroke.
     speed_weighting: Literal["uniform", "signal"] = "uniform"
+    # How the speed term compares speeds: "squared" = squared error over the batch's mean squared speed;
+    # "log" = squared error of log(speed + 0.1 × the batch's mean speed): moving where the target holds
+    # still costs as much as a stroke of the wrong size (squared, a hold at 0.3 of the mean costs ~0.09).
+    speed_error: Literal["squared", "log"] = "squared"
     # How the FK terms (position, clearance, speed) read q from a prediction: "q" = its q slice (the paper);
     # "q_dq" = fitted to its q and Δq slices, as `rosco.decode: q_dq` executes it (weight `dq_weight`).
     kinematics_decode: Literal["q", "q_dq"] = "q"

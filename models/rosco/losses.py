@@ -12,7 +12,8 @@
 - `speed` (not in the paper; weight 0 there): the per-frame mean body speed of FK(q̂) (BeatAlign's
   signal) against the target's, relative to the batch's mean squared speed. It rewards where the motion
   slows (onsets, stroke ends, pauses) without asking for the direction, which the audio does not decide.
-  Optionally weighted per sample by the timestep's signal share ᾱ_t (`speed_weighting`).
+  Optionally weighted per sample by the timestep's signal share ᾱ_t (`speed_weighting`), and compared in
+  log speed (`speed_error`), which charges motion where the target holds still.
 - `rollout`: the two-step autoregressive rollout — the first prediction, detached, becomes the next
   window's prefix (its Δq recomputed from its own q), as RHPC does H frames later.
 - `contrastive`: the same window under cyclically shuffled audio (batch rolled by one) must reconstruct
@@ -125,6 +126,7 @@ def velocity(prediction: Tensor, target: Tensor, representation: MotionRepresent
 
 
 SPEED_FLOOR_M = 1e-3  # m per frame (0.03 m/s): a batch at rest is judged against this speed
+LOG_SPEED_OFFSET = 0.1  # × the batch's mean target speed: log speed's offset (a hold is ~0, not −∞)
 _NORM_EPS_M = 1e-5  # keeps the norm's gradient finite at rest
 
 
@@ -135,14 +137,24 @@ def mean_body_speed(positions: Tensor) -> Tensor:
 
 
 def speed(
-    predicted: Kinematics, target: Tensor, representation: MotionRepresentation, weights: Tensor | None = None
+    predicted: Kinematics,
+    target: Tensor,
+    representation: MotionRepresentation,
+    weights: Tensor | None = None,
+    error: str = "squared",
 ) -> Tensor:
-    """Squared error of the mean body speed per frame over the target's mean squared speed (one scalar);
-    `weights` [B] weigh the samples (mean 1 keeps the scale), none: all alike."""
+    """Error of the mean body speed per frame (one scalar); `weights` [B] weigh the samples (mean 1 keeps
+    the scale), none: all alike. "squared": over the target's mean squared speed; "log": of
+    log(speed + `LOG_SPEED_OFFSET` × the target's mean speed), so a hold that moves is charged."""
     wanted = mean_body_speed(target_positions(target, representation))
-    spread = wanted.pow(2).mean().detach() + SPEED_FLOOR_M**2
-    error = ((mean_body_speed(predicted.positions).to(target) - wanted) ** 2).flatten(1).mean(1)
-    return (error if weights is None else error * weights.to(error)).mean() / spread
+    got = mean_body_speed(predicted.positions).to(target)
+    if error == "log":
+        offset = LOG_SPEED_OFFSET * (wanted.mean().detach() + SPEED_FLOOR_M)
+        per_sample = ((got + offset).log() - (wanted + offset).log()).pow(2).flatten(1).mean(1)
+    else:
+        spread = wanted.pow(2).mean().detach() + SPEED_FLOOR_M**2
+        per_sample = ((got - wanted) ** 2).flatten(1).mean(1) / spread
+    return (per_sample if weights is None else per_sample * weights.to(per_sample)).mean()
 
 
 def speed_weights(schedule: NoiseSchedule, t: Tensor, config: LossConfig) -> Tensor | None:
@@ -196,7 +208,7 @@ def training_loss(
     predicted = Kinematics.of(prediction, representation, config)
     position, clearance = kinematic(predicted, batch.target, representation, config)
     smoothness = velocity(prediction, batch.target, representation)
-    rhythm = speed(predicted, batch.target, representation, speed_weights(schedule, t, config))
+    rhythm = speed(predicted, batch.target, representation, speed_weights(schedule, t, config), config.speed_error)
     total = (
         config.rich * rich_loss
         + config.kinematic_position * position

@@ -302,3 +302,40 @@ def test_the_signal_weighted_speed_loss_weighs_each_sample_by_its_timesteps_sign
     assert speed(predicted, target, representation, torch.tensor([0.0, 2.0])).item() == 0.0
     with pytest.raises(ValueError, match="speed_weighting"):
         RoscoConfig.small(loss=LossConfig(speed_weighting="late"))  # type: ignore[arg-type]
+
+
+def test_the_log_speed_loss_charges_motion_where_the_target_holds_still() -> None:
+    from mira_common.robot import load_robot
+    from models.rosco.configuration import LossConfig, RoscoConfig
+    from models.rosco.losses import Kinematics, speed
+    from models.rosco.train import representation_for
+
+    nq = load_robot().nq
+    representation = representation_for(representation_for().fit_stats([np.zeros((4, nq)), np.ones((4, nq))]))
+    stats, part = representation.stats, representation.slices["p_local"]
+    assert stats is not None
+    frames, bodies = 21, len(representation.bodies)
+
+    def path(speeds: torch.Tensor) -> torch.Tensor:
+        positions = torch.zeros(1, frames, bodies, 3)
+        positions[:, 1:, :, 0] = speeds.cumsum(0)[None, :, None]
+        return positions
+
+    strokes_and_hold = torch.full((frames - 1,), 0.02)
+    strokes_and_hold[5:15] = 0.0  # the target holds still for half the window
+    target = torch.zeros(1, frames, representation.dim)
+    target[..., part] = (path(strokes_and_hold).flatten(-2) - stats.mean[part]) / stats.std[part]
+    q = torch.zeros(1, frames, nq)
+
+    def cost(speeds: torch.Tensor, error: str) -> float:
+        return speed(Kinematics(q, path(speeds)), target, representation, error=error).item()
+
+    assert cost(strokes_and_hold, "log") < 1e-6
+    drifting_hold = strokes_and_hold.clone()
+    drifting_hold[5:15] = 0.003  # moves at 0.3 of the mean where the target holds
+    weak_strokes = strokes_and_hold * 0.7  # holds, but its strokes are 30 % short
+    # Squared, the drifting hold is the cheaper miss; in log speed it is the dearer one.
+    assert cost(drifting_hold, "squared") < cost(weak_strokes, "squared")
+    assert cost(drifting_hold, "log") > cost(weak_strokes, "log")
+    with pytest.raises(ValueError, match="speed_error"):
+        RoscoConfig.small(loss=LossConfig(speed_error="cubed"))  # type: ignore[arg-type]
