@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
+import contextlib
 import os
 import socket
 import subprocess
 import sys
 import time
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -15,10 +16,17 @@ import httpx
 import pytest
 
 
+def free_ports(kinds: Sequence[int]) -> list[int]:
+    """One free loopback port per socket kind, distinct: each stays bound until all are chosen."""
+    with contextlib.ExitStack() as stack:
+        sockets = [stack.enter_context(socket.socket(socket.AF_INET, kind)) for kind in kinds]
+        for sock in sockets:
+            sock.bind(("127.0.0.1", 0))
+        return [sock.getsockname()[1] for sock in sockets]
+
+
 def free_port(kind: int = socket.SOCK_STREAM) -> int:
-    with socket.socket(socket.AF_INET, kind) as sock:
-        sock.bind(("127.0.0.1", 0))
-        return sock.getsockname()[1]
+    return free_ports([kind])[0]
 
 
 @dataclass
@@ -34,7 +42,8 @@ class Deployment:
     def fresh(cls, runs_dir: Path) -> Deployment:
         names = ["cortex", "behavior", "rosco", "bridge", "sim"]
         udp = ["bridge_motion_udp", "bridge_state_udp", "sim_command_udp"]
-        ports = {name: free_port() for name in names} | {name: free_port(socket.SOCK_DGRAM) for name in udp}
+        kinds = [socket.SOCK_STREAM] * len(names) + [socket.SOCK_DGRAM] * len(udp)
+        ports = dict(zip(names + udp, free_ports(kinds), strict=True))
         env = {f"MIRA_SERVICES__{name.upper()}__PORT": str(port) for name, port in ports.items()}
         env["MIRA_TRACING__RUNS_DIR"] = str(runs_dir)
         return cls(env, ports, runs_dir)
@@ -59,9 +68,11 @@ class ServiceProcess:
             if self.proc.poll() is not None:
                 pytest.fail(f"{self.name} exited with {self.proc.returncode}:\n{self.proc.stdout.read()}")
             try:
-                if httpx.get(f"{self.url}/healthz", timeout=1.0).status_code == 200:
+                response = httpx.get(f"{self.url}/healthz", timeout=1.0)
+                # Another process on this port (a port taken between choosing and binding) is not this service.
+                if response.status_code == 200 and response.json().get("service") == self.name:
                     return
-            except httpx.HTTPError:
+            except (httpx.HTTPError, ValueError):
                 pass
             time.sleep(0.1)
         pytest.fail(f"{self.name} not healthy after {timeout} s")
