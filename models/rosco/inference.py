@@ -124,12 +124,8 @@ class RoscoModel:
 
     def decode(self, window: torch.Tensor, previous: np.ndarray | None = None) -> np.ndarray:
         """Joint positions of normalized frames [T, D]; `previous` is the last executed pose (q_dq uses it)."""
-        frames = window.double()
-        if self.decoding == "q_dq":
-            last = None if previous is None else torch.from_numpy(np.asarray(previous, dtype=np.float64))
-            q = self.representation.decode_with_dq(frames, last, self.dq_weight).numpy()
-        else:
-            q = self.representation.decode(frames).numpy()
+        last = None if previous is None else torch.from_numpy(np.asarray(previous, dtype=np.float64))
+        q = self.representation.decode_as(window.double(), self.decoding, self.dq_weight, last).numpy()
         return np.clip(q, self.robot.lower, self.robot.upper)
 
     def normalize_audio(self, features: np.ndarray) -> np.ndarray:

@@ -81,10 +81,7 @@ class Kinematics:
 
     @classmethod
     def of(cls, prediction: Tensor, representation: MotionRepresentation, config: LossConfig) -> Kinematics:
-        if config.kinematics_decode == "q_dq":
-            q = representation.decode_with_dq(prediction, None, config.dq_weight)
-        else:
-            q = representation.decode(prediction)
+        q = representation.decode_as(prediction, config.kinematics_decode, config.dq_weight)
         q = q.to(representation.kinematics.dtype)
         return cls(q, representation.body_frames(q)[0])
 

@@ -167,6 +167,14 @@ class MotionRepresentation:
         normal = identity + dq_weight * difference.T @ difference
         return torch.linalg.solve(normal, q_hat + dq_weight * difference.T @ wanted)
 
+    def decode_as(self, x: Tensor, decoding: str, dq_weight: float, previous: Tensor | None = None) -> Tensor:
+        """Joint positions by a named decode: "q" is ``decode``, "q_dq" is ``decode_with_dq``."""
+        if decoding == "q":
+            return self.decode(x)
+        if decoding == "q_dq":
+            return self.decode_with_dq(x, previous, dq_weight)
+        raise ValueError(f"decode must be 'q' or 'q_dq', got {decoding!r}")
+
     def _denormalize(self, x: Tensor, component: str) -> Tensor:
         stats, part = self._stats(), self.slices[component]
         return x[..., part] * stats.std[part].to(x) + stats.mean[part].to(x)

@@ -171,6 +171,11 @@ def test_the_dq_decode_keeps_consistent_frames_and_smooths_a_jittery_q_slice(
     assert (representation.decode_with_dq(noisy, previous, 1e-9) - plain).abs().max() < 1e-6
     integrated = previous + torch.cumsum(x[:, representation.slices["dq"]] * stats.std[representation.slices["q"]], 0)
     assert (representation.decode_with_dq(noisy, previous, 1e9) - integrated).abs().max() < 1e-5
+    # The named decodes (`rosco.decode`, `loss.kinematics_decode`) are these two.
+    assert torch.equal(representation.decode_as(noisy, "q", 16.0, previous), plain)
+    assert torch.equal(representation.decode_as(noisy, "q_dq", 16.0, previous), fitted)
+    with pytest.raises(ValueError, match="decode"):
+        representation.decode_as(noisy, "dq", 16.0, previous)
     with pytest.raises(ValueError, match="dq_weight"):
         RoscoConfig.small(loss=LossConfig(dq_weight=0.0))
 
@@ -208,13 +213,35 @@ def test_encode_is_differentiable(representation: MotionRepresentation, stats: N
     assert q.grad is not None and torch.isfinite(q.grad).all()
 
 
-def test_the_velocity_loss_sees_jitter_that_per_frame_error_hides() -> None:
+def loss_representation() -> MotionRepresentation:
+    """The training representation, with statistics of a 0…1 joint range, for the loss terms' tests."""
     from mira_common.robot import load_robot
-    from models.rosco.losses import velocity
     from models.rosco.train import representation_for
 
     nq = load_robot().nq
-    representation = representation_for(representation_for().fit_stats([np.zeros((4, nq)), np.ones((4, nq))]))
+    return representation_for(representation_for().fit_stats([np.zeros((4, nq)), np.ones((4, nq))]))
+
+
+def moving_together(speeds: torch.Tensor, bodies: int, axis: int = 0) -> torch.Tensor:
+    """Positions [1, T + 1, bodies, 3] of bodies moving together along `axis`, `speeds` [T] per frame."""
+    positions = torch.zeros(1, len(speeds) + 1, bodies, 3)
+    positions[:, 1:, :, axis] = speeds.cumsum(0)[None, :, None]
+    return positions
+
+
+def target_with_positions(representation: MotionRepresentation, positions: torch.Tensor) -> torch.Tensor:
+    """A normalized target [B, T, D] whose body positions are `positions` [B, T, bodies, 3] (the rest 0)."""
+    stats, part = representation.stats, representation.slices["p_local"]
+    assert stats is not None
+    target = torch.zeros(*positions.shape[:2], representation.dim)
+    target[..., part] = (positions.flatten(-2) - stats.mean[part]) / stats.std[part]
+    return target
+
+
+def test_the_velocity_loss_sees_jitter_that_per_frame_error_hides() -> None:
+    from models.rosco.losses import velocity
+
+    representation = loss_representation()
     target = torch.zeros(1, 20, representation.dim)
     alternating = torch.tensor([(-1.0) ** t for t in range(20)])[None, :, None] * 0.1
     jitter, offset = target + alternating, target + 0.1  # the same per-frame error, 0.1
@@ -225,12 +252,9 @@ def test_the_velocity_loss_sees_jitter_that_per_frame_error_hides() -> None:
 
 def test_the_velocity_loss_is_relative_to_the_motions_own_speed() -> None:
     """Jitter of half a frame's motion costs the same in a slow motion as in a fast one."""
-    from mira_common.robot import load_robot
     from models.rosco.losses import VELOCITY_FLOOR, velocity
-    from models.rosco.train import representation_for
 
-    nq = load_robot().nq
-    representation = representation_for(representation_for().fit_stats([np.zeros((4, nq)), np.ones((4, nq))]))
+    representation = loss_representation()
     frames = torch.arange(30.0)[None, :, None]
     alternating = torch.tensor([(-1.0) ** t for t in range(30)])[None, :, None]
 
@@ -245,38 +269,26 @@ def test_the_velocity_loss_is_relative_to_the_motions_own_speed() -> None:
 
 
 def test_the_speed_loss_rewards_where_the_motion_slows_not_which_way_it_goes() -> None:
-    from mira_common.robot import load_robot
     from models.rosco.losses import Kinematics, speed
-    from models.rosco.train import representation_for
 
-    nq = load_robot().nq
-    representation = representation_for(representation_for().fit_stats([np.zeros((4, nq)), np.ones((4, nq))]))
-    stats, part = representation.stats, representation.slices["p_local"]
-    assert stats is not None
+    representation = loss_representation()
     frames, bodies = 24, len(representation.bodies)
     slowing = torch.full((frames - 1,), 0.01)
     slowing[8:11] = 0.002  # a dip, like the corpus's after an onset
 
-    def along(axis: int, speeds: torch.Tensor) -> torch.Tensor:
-        positions = torch.zeros(1, frames, bodies, 3)
-        positions[:, 1:, :, axis] = speeds.cumsum(0)[None, :, None]
-        return positions
-
-    target = torch.zeros(1, frames, representation.dim)
-    target[..., part] = (along(0, slowing).flatten(-2) - stats.mean[part]) / stats.std[part]
-    q = torch.zeros(1, frames, nq)
-    assert speed(Kinematics(q, along(0, slowing)), target, representation).item() < 1e-6
-    assert speed(Kinematics(q, along(1, slowing)), target, representation).item() < 1e-6  # another direction
+    target = target_with_positions(representation, moving_together(slowing, bodies))
+    q = torch.zeros(1, frames, representation.kinematics.nq)
+    assert speed(Kinematics(q, moving_together(slowing, bodies)), target, representation).item() < 1e-6
+    sideways = moving_together(slowing, bodies, axis=1)  # the same speeds in another direction
+    assert speed(Kinematics(q, sideways), target, representation).item() < 1e-6
     steady = torch.full((frames - 1,), float(slowing.mean()))
-    assert speed(Kinematics(q, along(0, steady)), target, representation).item() > 0.05  # misses the dip
+    assert speed(Kinematics(q, moving_together(steady, bodies)), target, representation).item() > 0.05  # misses the dip
 
 
 def test_the_signal_weighted_speed_loss_weighs_each_sample_by_its_timesteps_signal_share() -> None:
-    from mira_common.robot import load_robot
     from models.rosco.configuration import DiffusionConfig, LossConfig, RoscoConfig
     from models.rosco.diffusion import NoiseSchedule
     from models.rosco.losses import Kinematics, speed, speed_weights
-    from models.rosco.train import representation_for
 
     schedule = NoiseSchedule(DiffusionConfig())
     everything = torch.arange(schedule.steps)
@@ -286,16 +298,12 @@ def test_the_signal_weighted_speed_loss_weighs_each_sample_by_its_timesteps_sign
     assert float(signal.mean()) == pytest.approx(1.0, rel=1e-5)  # the term keeps its scale over t
     assert signal[0] > 1.9 and signal[-1] < 1e-3  # a clean sample counts ~2x, a pure-noise one not at all
 
-    nq = load_robot().nq
-    representation = representation_for(representation_for().fit_stats([np.zeros((4, nq)), np.ones((4, nq))]))
-    stats, part = representation.stats, representation.slices["p_local"]
-    assert stats is not None
+    representation = loss_representation()
     frames, bodies = 12, len(representation.bodies)
     moving = torch.zeros(2, frames, bodies, 3)
     moving[0, :, :, 0] = torch.arange(float(frames))[:, None] * 0.01  # sample 0 moves, sample 1 rests
-    target = torch.zeros(2, frames, representation.dim)
-    target[..., part] = (torch.zeros_like(moving).flatten(-2) - stats.mean[part]) / stats.std[part]  # both rest
-    predicted = Kinematics(torch.zeros(2, frames, nq), moving)
+    target = target_with_positions(representation, torch.zeros_like(moving))  # both rest
+    predicted = Kinematics(torch.zeros(2, frames, representation.kinematics.nq), moving)
     plain = speed(predicted, target, representation).item()
     assert plain > 0.0
     assert speed(predicted, target, representation, torch.tensor([2.0, 0.0])).item() == pytest.approx(2 * plain)
@@ -305,30 +313,18 @@ def test_the_signal_weighted_speed_loss_weighs_each_sample_by_its_timesteps_sign
 
 
 def test_the_log_speed_loss_charges_motion_where_the_target_holds_still() -> None:
-    from mira_common.robot import load_robot
     from models.rosco.configuration import LossConfig, RoscoConfig
     from models.rosco.losses import Kinematics, speed
-    from models.rosco.train import representation_for
 
-    nq = load_robot().nq
-    representation = representation_for(representation_for().fit_stats([np.zeros((4, nq)), np.ones((4, nq))]))
-    stats, part = representation.stats, representation.slices["p_local"]
-    assert stats is not None
+    representation = loss_representation()
     frames, bodies = 21, len(representation.bodies)
-
-    def path(speeds: torch.Tensor) -> torch.Tensor:
-        positions = torch.zeros(1, frames, bodies, 3)
-        positions[:, 1:, :, 0] = speeds.cumsum(0)[None, :, None]
-        return positions
-
     strokes_and_hold = torch.full((frames - 1,), 0.02)
     strokes_and_hold[5:15] = 0.0  # the target holds still for half the window
-    target = torch.zeros(1, frames, representation.dim)
-    target[..., part] = (path(strokes_and_hold).flatten(-2) - stats.mean[part]) / stats.std[part]
-    q = torch.zeros(1, frames, nq)
+    target = target_with_positions(representation, moving_together(strokes_and_hold, bodies))
+    q = torch.zeros(1, frames, representation.kinematics.nq)
 
     def cost(speeds: torch.Tensor, error: str) -> float:
-        return speed(Kinematics(q, path(speeds)), target, representation, error=error).item()
+        return speed(Kinematics(q, moving_together(speeds, bodies)), target, representation, error=error).item()
 
     assert cost(strokes_and_hold, "log") < 1e-6
     drifting_hold = strokes_and_hold.clone()
