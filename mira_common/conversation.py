@@ -26,6 +26,8 @@ from services.cortex.bench import user_speech
 MID_ANSWER_S = 1.0  # of the current reply played before a mid-answer turn begins
 MIN_LEFT_S = 1.0  # and at least this much of it still to play (or still being synthesized)
 IDLE_PAUSE_S = 0.8  # after the robot has finished, before the next idle turn
+DECISION_TIMEOUT_S = 20.0  # for a turn's decision after its speech was sent
+UNHEARD_S = 2.0  # after its speech was sent, a turn the VAD never opened is given up
 
 
 @dataclass(frozen=True)
@@ -137,9 +139,10 @@ class Conversation:
                 speech = user_speech(turn.says, self.rate_hz)
                 playing = self._wait_for(turn.timing)
                 decisions, sigma = len(self.client.of_type("decision")), self._latest_sigma()
+                heard = self._speech_starts()
                 records.append(TurnRecord(turn, time.monotonic(), interrupted=playing))
                 self.client.stream(speech)
-                self._settle(turn, decisions, sigma)
+                self._settle(turn, decisions, sigma, heard)
             self._wait_idle()
         finally:
             self.client.close()
@@ -183,10 +186,18 @@ class Conversation:
             time.sleep(0.05)
         time.sleep(IDLE_PAUSE_S)
 
-    def _settle(self, turn: Turn, decisions: int, sigma: int | None) -> None:
-        """Until the turn's decision is in (a filler may get none) and the reply it asks for has begun."""
-        deadline = time.monotonic() + (4.0 if turn.decision == "IGNORE" and not turn.early_abort else 20.0)
+    def _speech_starts(self) -> int:
+        return len(self.client.of_type("vad", state="speech_started"))
+
+    def _settle(self, turn: Turn, decisions: int, sigma: int | None, heard: int) -> None:
+        """Until the turn's decision is in and the reply it asks for has begun. Every utterance the VAD
+        opened gets a decision, however slow ASR is (else it would land in the next turn); speech it
+        never opened (a filler may be too short) gets none, so that wait ends `UNHEARD_S` after the speech."""
+        now = time.monotonic()
+        deadline, unheard_deadline = now + DECISION_TIMEOUT_S, now + UNHEARD_S
         while time.monotonic() < deadline and len(self.client.of_type("decision")) <= decisions:
+            if self._speech_starts() <= heard and time.monotonic() > unheard_deadline:
+                break
             time.sleep(0.05)
         if turn.route is not None or turn.continuation:
             deadline = time.monotonic() + 10.0

@@ -211,7 +211,7 @@ class InteractionController:
             case SpeechStarted():
                 return self._on_speech_started(event, now)
             case SpeechContinues():
-                return self._on_gate(self.gate.on_speech(now), now)
+                return self._on_gate(self.gate.on_speech(event.voiced_until_ms / 1e3, now), now)
             case SpeechEnded():
                 return self._on_speech_ended(event, now)
             case TranscriptPartial():
@@ -253,10 +253,12 @@ class InteractionController:
             self._trace(EventName.SPEECH_STARTED, now, utterance_id=event.utterance_id, during_playback=during),
             self._client(VadEvent, state=VadState.SPEECH_STARTED, at_ms=event.audio_ms),
         ]
-        return commands + self._on_gate(self.gate.on_speech_start(now), now)
+        return commands + self._on_gate(
+            self.gate.on_speech_start(event.audio_ms / 1e3, event.voiced_until_ms / 1e3, now), now
+        )
 
     def _on_speech_ended(self, event: SpeechEnded, now: float) -> list[Command]:
-        self.gate.on_speech_end(now)
+        self.gate.on_speech_end()
         self._speaking = None
         utterance = self.utterances.get(event.utterance_id)
         if utterance is not None:

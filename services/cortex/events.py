@@ -22,14 +22,16 @@ from services.cortex.arbiter import ArbiterDecision
 @dataclass(frozen=True)
 class SpeechStarted:
     utterance_id: int
-    audio_ms: float  # position in the session's input audio
+    audio_ms: float  # the speech onset's position in the session's input audio
+    voiced_until_ms: float  # the end of the chunk that opened the segment (VAD stabilization)
 
 
 @dataclass(frozen=True)
 class SpeechContinues:
-    """Sent once per VAD chunk while speech goes on."""
+    """Sent once per voiced VAD chunk while speech goes on."""
 
     utterance_id: int
+    voiced_until_ms: float  # the chunk's end in the session's input audio
 
 
 @dataclass(frozen=True)

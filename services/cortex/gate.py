@@ -1,10 +1,13 @@
 """Fast Interruption Gate (paper section 3.2): sustained user speech during robot playback → early abort.
 
-Pure and synchronous; times are seconds on the session's clock. Policy:
+Pure and synchronous. Two clocks: the session's clock (`now`, seconds) for playback, and the input
+audio's own clock (`audio_s`, seconds of microphone audio) for the speech. Policy:
 
 - The gate is armed only while playback is active and listening mode is off.
-- It measures the ongoing speech segment from VAD speech start, or from playback start when the user
-  was already speaking (speech before the robot talks is not an interruption of it).
+- Speech is measured on the audio clock, from the segment's VAD onset to the end of its latest voiced
+  chunk, so a stall in processing (chunks handled late, then in a burst) never stretches a filler into
+  an interruption. Speech that began before playback counts only from playback start (speech before
+  the robot talks is not an interruption of it): the count is the smaller of the two.
 - When that reaches `threshold_s` (450 ms), it fires once for the segment; shorter speech (a filler,
   a cough) never fires. Speech end re-arms it for the next segment.
 """
@@ -16,12 +19,19 @@ from dataclasses import dataclass
 
 @dataclass(frozen=True)
 class EarlyAbort:
-    speech_started_at: float  # the segment's VAD start
-    fired_at: float
+    sustained_s: float  # the speech counted against the threshold when the gate fired
+    fired_at: float  # session clock
+
+
+@dataclass
+class _Segment:
+    onset_audio_s: float
+    voiced_until_audio_s: float
+    fired: bool = False
 
     @property
-    def sustained_s(self) -> float:
-        return self.fired_at - self.speech_started_at
+    def speech_s(self) -> float:
+        return self.voiced_until_audio_s - self.onset_audio_s
 
 
 class InterruptionGate:
@@ -29,10 +39,9 @@ class InterruptionGate:
         if threshold_s <= 0:
             raise ValueError("threshold_s must be positive")
         self.threshold_s = threshold_s
-        self.speech_started_at: float | None = None
         self.playback_started_at: float | None = None
         self.listening = False
-        self._fired = False
+        self._segment: _Segment | None = None
 
     # --- inputs --------------------------------------------------------------------------------
 
@@ -46,19 +55,20 @@ class InterruptionGate:
     def set_listening(self, listening: bool) -> None:
         self.listening = listening
 
-    def on_speech_start(self, now: float) -> EarlyAbort | None:
-        if self.speech_started_at is None:
-            self.speech_started_at = now
-            self._fired = False
+    def on_speech_start(self, onset_audio_s: float, voiced_until_audio_s: float, now: float) -> EarlyAbort | None:
+        """VAD opened a segment that began at `onset_audio_s` and is voiced through `voiced_until_audio_s`."""
+        if self._segment is None:
+            self._segment = _Segment(onset_audio_s, voiced_until_audio_s)
         return self._check(now)
 
-    def on_speech(self, now: float) -> EarlyAbort | None:
-        """VAD reports speech continuing (once per audio chunk)."""
+    def on_speech(self, voiced_until_audio_s: float, now: float) -> EarlyAbort | None:
+        """VAD reports a voiced chunk ending at `voiced_until_audio_s` (once per chunk)."""
+        if self._segment is not None:
+            self._segment.voiced_until_audio_s = max(self._segment.voiced_until_audio_s, voiced_until_audio_s)
         return self._check(now)
 
-    def on_speech_end(self, now: float) -> None:
-        self.speech_started_at = None
-        self._fired = False
+    def on_speech_end(self) -> None:
+        self._segment = None
 
     # --- the decision --------------------------------------------------------------------------
 
@@ -67,11 +77,12 @@ class InterruptionGate:
         return self.playback_started_at is not None and not self.listening
 
     def _check(self, now: float) -> EarlyAbort | None:
-        if self._fired or self.speech_started_at is None or not self.armed:
+        segment = self._segment
+        if segment is None or segment.fired or not self.armed:
             return None
         assert self.playback_started_at is not None
-        counted_from = max(self.speech_started_at, self.playback_started_at)
-        if now - counted_from + 1e-9 < self.threshold_s:
+        counted = min(segment.speech_s, now - self.playback_started_at)
+        if counted + 1e-9 < self.threshold_s:
             return None
-        self._fired = True
-        return EarlyAbort(self.speech_started_at, now)
+        segment.fired = True
+        return EarlyAbort(counted, now)

@@ -95,15 +95,16 @@ class Listener:
         self._utterance = [history[-min(len(history), speech_samples + self.pre_roll) :]]
         self._since_partial = 0
         self._voiced_until_s, self._was_voiced = self.samples_in / self.rate, True
-        return [SpeechStarted(self._utterance_id, event.speech_from_s * 1e3)]
+        return [SpeechStarted(self._utterance_id, event.speech_from_s * 1e3, self._voiced_until_s * 1e3)]
 
     def _continue(self, chunk: np.ndarray, voiced: bool) -> list[ListenerOutput]:
         assert self._utterance is not None
         self._utterance.append(chunk)
         self._since_partial += len(chunk)
-        outputs: list[ListenerOutput] = [SpeechContinues(self._utterance_id)] if voiced else []
+        outputs: list[ListenerOutput] = []
         if voiced:
             self._voiced_until_s = self.samples_in / self.rate
+            outputs.append(SpeechContinues(self._utterance_id, self._voiced_until_s * 1e3))
         pause_began = self._was_voiced and not voiced
         self._was_voiced = voiced
         if self._since_partial >= self.partial_every or pause_began:

@@ -156,10 +156,10 @@ class Harness:
     def say(self, start: float, duration: float, text: str, affect: str | None = None) -> int:
         """The user speaks for `duration` s; VAD reports every chunk, ASR finalises after it ends."""
         utterance = next(self._utterances)
-        self.at(start, SpeechStarted(utterance, start * 1e3))
+        self.at(start, SpeechStarted(utterance, start * 1e3, start * 1e3))
         t = start + VAD_CHUNK_S
         while t < start + duration:
-            self.at(t, SpeechContinues(utterance))
+            self.at(t, SpeechContinues(utterance, t * 1e3))
             t += VAD_CHUNK_S
         self.at(start + duration, SpeechEnded(utterance, (start + duration) * 1e3))
         self.at(start + duration + self.asr_final_s, TranscriptFinal(utterance, text, affect))

@@ -124,3 +124,22 @@ def test_the_silence_that_ends_a_filler_does_not_count_as_speech() -> None:
     starts = [i for i, o in enumerate(outputs) if isinstance(o, SpeechStarted)]
     continues = [o for o in outputs[starts[0] :] if isinstance(o, SpeechContinues)]
     assert len(continues) <= round(0.3 / 0.032)  # voiced chunks only, not the 320 ms that close it
+    # The gate measures on the audio clock: the voiced span the listener reports is the filler's own.
+    start = outputs[starts[0]]
+    assert isinstance(start, SpeechStarted) and start.voiced_until_ms >= start.audio_ms
+    assert continues[-1].voiced_until_ms - start.audio_ms == pytest.approx(300, abs=2 * 32)
+
+
+def test_speech_positions_are_the_audio_clocks_however_late_the_audio_is_fed() -> None:
+    audio = np.concatenate([silence(0.5), voice(0.3), silence(0.8)])
+    on_time = listen(Listener(CONFIG, EnergyVad(), EchoGuard(CONFIG.echo, RATE)), audio)
+    late = Listener(CONFIG, EnergyVad(), EchoGuard(CONFIG.echo, RATE))
+    stalled = []
+    for i in range(0, len(audio), 320):  # each 20 ms frame handled 100 ms after the last: a stalled loop
+        stalled += late.feed(audio[i : i + 320], 10.0 + i / 320 * 0.1)
+    positions = [
+        (type(o).__name__, getattr(o, "voiced_until_ms", None)) for o in on_time if not isinstance(o, Transcribe)
+    ]
+    assert positions == [
+        (type(o).__name__, getattr(o, "voiced_until_ms", None)) for o in stalled if not isinstance(o, Transcribe)
+    ]
