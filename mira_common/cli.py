@@ -386,7 +386,11 @@ def build_parser() -> argparse.ArgumentParser:
     eval_motion.add_argument("--json", action="store_true", help="print one JSON object as the last line")
     eval_motion.set_defaults(func=cmd_eval_motion)
     eval_rosco = evaluate.add_parser("rosco", help="Table 2 for GT, ROSCO and baselines on held-out data")
-    eval_rosco.add_argument("--data", default="runs/data/synth-1h", help="corpus folder (test/ is scored)")
+    eval_rosco.add_argument("--data", default="runs/data/synth-1h", help="training corpus folder (test/ is scored)")
+    eval_rosco.add_argument(
+        "--held-out",
+        help="score these clips instead of <data>/test: e.g. a corpus of another seed, all of it unseen in training",
+    )
     eval_rosco.add_argument("--checkpoint", help="default: rosco.checkpoint")
     eval_rosco.add_argument("--ablation", help="a checkpoint trained without rollout")
     eval_rosco.add_argument("--beat", help="a retargeted BEAT clip or folder (mira data retarget)")

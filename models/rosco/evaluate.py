@@ -179,10 +179,12 @@ def command(args: argparse.Namespace) -> int:
     )
     data = Path(args.data)
     started = time.perf_counter()
-    held_out = load_clips(data / "test")[: args.clips]
+    held_out_folder = Path(args.held_out) if args.held_out else data / "test"
+    held_out = load_clips(held_out_folder)[: args.clips]
     pool = load_clips(data / "train")
     report: dict[str, Any] = {
         "checkpoint": str(checkpoint),
+        "held_out": str(held_out_folder),
         "sample_steps": model.sample_steps,
         "guidance": model.guidance,
         "temperature": model.temperature,

@@ -24,6 +24,7 @@ from mira_common.protocol.audio_frame import AudioFrame
 from mira_common.protocol.base import new_session_id
 from mira_common.robot import load_robot
 from mira_common.udp import Packet, PacketKind, UdpCodec
+from models.data.motion_file import load_clips
 from models.rosco.inference import RoscoModel
 from models.rosco.train import LOG_FIELDS
 from services.rosco.offline import stream_wav
@@ -141,6 +142,17 @@ def test_eval_rosco_scores_every_method_through_the_same_metrics(tiny_checkpoint
     margins = report["margins"]["held-out synthetic"]
     assert set(margins) == {"GT", "ROSCO"} and margins["ROSCO"]["bc"]["clips"] == 1
     assert margins["ROSCO"]["bc"]["standard_error"] is None  # one clip has no spread: null, not NaN
+
+
+def test_eval_rosco_scores_another_folder_as_held_out_when_given_one(tiny_checkpoint: Path, capsys) -> None:
+    data = tiny_checkpoint.parent / "data"
+    other = data / "val"  # in use: a corpus of another seed, every clip of it unseen in training
+    arguments = ["--data", str(data), "--held-out", str(other), "--checkpoint", str(tiny_checkpoint), "--steps", "2"]
+    assert main(["eval", "rosco", *arguments, "--clips", "1", "--json"]) == 0
+    report = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+    assert report["held_out"] == str(other)
+    [gt] = [row for row in report["sets"]["held-out synthetic"] if row["method"] == "Ground Truth (GT)"]
+    assert gt["frames"] == len(load_clips(other)[0].q)
 
 
 def test_the_paper_configuration_builds_trains_a_few_steps_and_samples(tiny_checkpoint: Path) -> None:
