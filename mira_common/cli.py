@@ -394,7 +394,7 @@ def build_parser() -> argparse.ArgumentParser:
     eval_rosco.add_argument("--checkpoint", help="default: rosco.checkpoint")
     eval_rosco.add_argument("--ablation", help="a checkpoint trained without rollout")
     eval_rosco.add_argument("--beat", help="a retargeted BEAT clip or folder (mira data retarget)")
-    eval_rosco.add_argument("--clips", type=int, default=12, help="held-out clips to score")
+    eval_rosco.add_argument("--clips", type=int, help="score at most this many held-out clips (default: all)")
     eval_rosco.add_argument("--steps", type=int, help="DDIM steps (default: rosco.sample_steps)")
     eval_rosco.add_argument("--guidance", type=float, help="audio guidance scale (default: rosco.guidance)")
     eval_rosco.add_argument("--temperature", type=float, help="sampler noise scale (default: rosco.temperature)")
