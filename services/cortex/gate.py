@@ -1,7 +1,7 @@
 """Fast Interruption Gate (paper section 3.2): sustained user speech during robot playback → early abort.
 
 Pure and synchronous. Two clocks: the session's clock (`now`, seconds) for playback, and the input
-audio's own clock (`audio_s`, seconds of microphone audio) for the speech. Policy:
+audio's own clock (the `…_audio_s` arguments, seconds into the microphone audio) for the speech. Policy:
 
 - The gate is armed only while playback is active and listening mode is off.
 - Speech is measured on the audio clock, from the segment's VAD onset to the end of its latest voiced
