@@ -112,6 +112,11 @@ class RoscoConfig:
     # Not in the paper: each frame's encoded audio is also added to its own motion token (zero-initialized),
     # so timing that follows the audio frame by frame need not wait for cross-attention to learn to find it.
     frame_audio: bool = False
+    # Not in the paper: motion frame t is conditioned on the audio of frame t + L (L frames ahead; 0 = the
+    # paper). Attention stays causal in the token index; the audio is shifted. A gesture's stroke starts
+    # before the syllable it lands on, so a model that hears only the past can react to an onset but
+    # cannot strike on it. RHPC then waits for L more frames of TTS audio before each step.
+    audio_lookahead_frames: int = 0
     diffusion: DiffusionConfig = field(default_factory=DiffusionConfig)
     loss: LossConfig = field(default_factory=LossConfig)
     train: TrainConfig = field(default_factory=TrainConfig)
@@ -137,6 +142,8 @@ class RoscoConfig:
             raise ValueError(f"output_taps {self.output_taps} must be non-empty and sum to 1 (keep a held pose)")
         if self.loss.dq_weight <= 0:
             raise ValueError(f"loss.dq_weight must be > 0, got {self.loss.dq_weight}")
+        if self.audio_lookahead_frames < 0:
+            raise ValueError(f"audio_lookahead_frames must be >= 0, got {self.audio_lookahead_frames}")
         _check_choices(self)
 
     def to_dict(self) -> dict[str, Any]:

@@ -16,7 +16,7 @@ import torch
 from torch import Tensor
 
 from models.data.motion_file import MotionClip
-from models.rosco.features import AudioFeatureConfig, extract_features
+from models.rosco.features import AudioFeatureConfig, extract_features, silence_features
 from models.rosco.representation import MotionRepresentation, NormalizationStats
 
 
@@ -60,9 +60,10 @@ class TrainingWindows:
         prefix_frames: int,
         target_frames: int,
         rollout_offset: int,
+        audio_lookahead: int = 0,
     ) -> None:
-        self.c, self.k, self.h = prefix_frames, target_frames, rollout_offset
-        silence = audio_stats.normalize(torch.from_numpy(extract_features(np.zeros(16_000, np.float32))[-1]))
+        self.c, self.k, self.h, self.lookahead = prefix_frames, target_frames, rollout_offset, audio_lookahead
+        silence = audio_stats.normalize(torch.from_numpy(silence_features(feature_config)))
         self.clips = [self._prepare(clip, representation, audio_stats, feature_config, silence) for clip in clips]
         self.clips = [clip for clip in self.clips if clip.frames > 0]
         if not self.clips:
@@ -80,14 +81,15 @@ class TrainingWindows:
     ) -> PreparedClip:
         features = clip_features(clip, feature_config)
         frames = min(len(features), len(clip.q))
+        heard = features[self.lookahead : frames + self.lookahead]  # frame t hears frame t + lookahead
         with torch.no_grad():
             motion = representation.encode(torch.as_tensor(clip.q[:frames], dtype=torch.float64)).float().numpy()
-            audio = audio_stats.normalize(torch.from_numpy(features[:frames]).double()).float().numpy()
+            audio = audio_stats.normalize(torch.from_numpy(heard).double()).float().numpy()
         pad = self.h + self.k
         motion = np.concatenate(
             [np.zeros((self.c, motion.shape[1]), np.float32), motion, np.repeat(motion[-1:], pad, 0)]
         )
-        silent = np.repeat(silence.float().numpy()[None], pad, 0)
+        silent = np.repeat(silence.float().numpy()[None], pad + frames - len(audio), 0)
         audio = np.concatenate([np.zeros((self.c, audio.shape[1]), np.float32), audio, silent])
         return PreparedClip(motion, audio, frames)
 

@@ -177,6 +177,12 @@ def extract_features(audio: np.ndarray, config: AudioFeatureConfig | None = None
     return np.concatenate(blocks)
 
 
+def silence_features(config: AudioFeatureConfig | None = None) -> np.ndarray:
+    """Features of one frame of digital silence: what a frame hears after its audio has ended."""
+    config = config or AudioFeatureConfig()
+    return extract_features(np.zeros(config.sample_rate_hz, np.float32), config)[-1]
+
+
 class StreamingFeatureExtractor:
     """Causal, incremental version of `extract_features`: same frames, emitted as soon as their audio arrives."""
 

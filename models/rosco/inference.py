@@ -17,6 +17,7 @@ from mira_common.paths import repo_root
 from mira_common.robot import RobotDescription, load_robot
 from models.rosco.checkpoint import load_checkpoint
 from models.rosco.diffusion import NoiseSchedule, sample_window
+from models.rosco.features import silence_features
 from models.rosco.kinematics import TorchKinematics
 from models.rosco.representation import MotionRepresentation
 from models.rosco.rhpc import RecedingHorizon, WindowRequest
@@ -145,4 +146,6 @@ class RoscoModel:
             seed,
             settle_frames,
             normalize_audio=self.normalize_audio,
+            audio_lookahead=self.config.audio_lookahead_frames,
+            silence=silence_features(),
         )

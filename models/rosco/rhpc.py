@@ -9,11 +9,13 @@ The loop, separate from the model (in the manner of diffusion_policy's inference
    prefix (the rich prediction itself, not a re-encoding), and the window advances by 15 frames. The
    committed frames are decoded to joint positions given the last executed pose (`rosco.decode`).
 
-Audio lookahead: with causal self- and cross-attention, committed frame t depends on audio only up to
-frame t. A step therefore needs audio features through the last *committed* frame, not the whole
-window: later window frames get zero audio, which changes only the uncommitted tail (a test checks
-that the committed frames are identical either way). So a step runs as soon as TTS has produced 0.5 s
-of audio past the commit start: there is no quality cost and no extra latency for the lookahead.
+What a step waits for: with causal self- and cross-attention, committed frame t depends on audio only
+up to frame t. A step therefore needs audio features through the last *committed* frame, not the
+whole window: later window frames get zero audio, which changes only the uncommitted tail (a test
+checks that the committed frames are identical either way). So a step runs as soon as TTS has produced
+0.5 s of audio past the commit start; the window's look past the commit costs neither quality nor
+latency. A model trained to hear L frames ahead (`audio_lookahead_frames`, not in the paper) conditions
+frame t on the audio of frame t + L, and its steps wait for L more frames of audio.
 
 At the end of the audio, the steps go on over silence until the whole audio is covered, then the
 motion settles to rest (`settle_frames` of minimum-jerk blending to the rest pose, in joint space).
@@ -65,9 +67,14 @@ class RecedingHorizon:
         seed: int = 0,
         settle_frames: int = 30,
         normalize_audio: Callable[[np.ndarray], np.ndarray] | None = None,
+        audio_lookahead: int = 0,
+        silence: np.ndarray | None = None,
     ) -> None:
         if config.prefix_frames > config.commit_frames:
             raise ValueError("the prefix is taken from the committed frames: prefix_frames <= commit_frames")
+        if audio_lookahead < 0:
+            raise ValueError("audio_lookahead must be >= 0")
+        self.audio_lookahead = audio_lookahead  # motion frame t is conditioned on the audio of frame t + this
         self.sampler = sampler
         self.decode = decode
         self.config = config
@@ -77,6 +84,9 @@ class RecedingHorizon:
         self.generator = torch.Generator().manual_seed(seed)
         self.prefix = torch.zeros(config.prefix_frames, motion_dim)
         self.audio = np.zeros((0, audio_dim), dtype=np.float32)  # features of frames 0, 1, … (audio clock)
+        # What frames past the end of the audio hear (raw features, e.g. `features.silence_features()`);
+        # training pads every clip with silence, so a horizon that knows it matches; None: zeros.
+        self.silence = np.zeros(audio_dim, np.float32) if silence is None else self._normalized(silence[None])[0]
         self.audio_ended = False
         self.next_frame = 0
         self.steps = 0
@@ -89,10 +99,13 @@ class RecedingHorizon:
         """Causal audio features of the next frames (models/rosco/features.py streams them)."""
         if self.audio_ended:
             raise RuntimeError("audio already ended")
+        self.audio = np.concatenate([self.audio, self._normalized(features)])
+
+    def _normalized(self, features: np.ndarray) -> np.ndarray:
         features = np.asarray(features, dtype=np.float32)
         if self.normalize_audio is not None and len(features):
             features = self.normalize_audio(features)
-        self.audio = np.concatenate([self.audio, features])
+        return features
 
     def end_audio(self) -> None:
         self.audio_ended = True
@@ -104,10 +117,12 @@ class RecedingHorizon:
         return self.settled
 
     def ready(self) -> bool:
-        """Is there audio for every frame the next commit covers (or has the audio ended)?"""
+        """Is there audio for every frame the next commit covers, `audio_lookahead` frames ahead (or has
+        the audio ended)?"""
         if self.settled:
             return False
-        return self.audio_ended or len(self.audio) >= self.next_frame + self.config.commit_frames
+        needed = self.next_frame + self.config.commit_frames + self.audio_lookahead
+        return self.audio_ended or len(self.audio) >= needed
 
     def step(self) -> Commit:
         """One RHPC step with this horizon's own sampler (a server may batch `request`/`accept` instead)."""
@@ -137,12 +152,17 @@ class RecedingHorizon:
         return commit
 
     def _audio_window(self) -> torch.Tensor:
-        """Audio of the prefix frames and the window frames; zeros before frame 0 and where none exists yet."""
+        """Audio heard by the prefix frames and the window frames (each `audio_lookahead` frames ahead);
+        zeros for frames before frame 0 (as in training: before the response nothing is heard) and where
+        no audio exists yet; silence past the end of ended audio."""
         config = self.config
-        start = self.next_frame - config.prefix_frames
+        start = self.next_frame - config.prefix_frames + self.audio_lookahead
         length = config.prefix_frames + config.window_frames
         window = np.zeros((length, self.audio.shape[1]), dtype=np.float32)
-        lo, hi = max(start, 0), min(start + length, len(self.audio))
+        if self.audio_ended:
+            heard_silence = max(len(self.audio), self.audio_lookahead) - start  # first row past the audio
+            window[max(heard_silence, 0) :] = self.silence
+        lo, hi = max(start, self.audio_lookahead), min(start + length, len(self.audio))
         if lo < hi:
             window[lo - start : hi - start] = self.audio[lo:hi]
         return torch.from_numpy(window)

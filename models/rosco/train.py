@@ -98,7 +98,14 @@ def prepare(
 
     def windows(clips: list) -> TrainingWindows:
         return TrainingWindows(
-            clips, representation, audio_stats, features, config.prefix_frames, config.target_frames, commit
+            clips,
+            representation,
+            audio_stats,
+            features,
+            config.prefix_frames,
+            config.target_frames,
+            commit,
+            config.audio_lookahead_frames,
         )
 
     return windows(train_clips), windows(val_clips), motion_stats, audio_stats

@@ -75,3 +75,81 @@ def test_pushing_after_the_end_is_refused() -> None:
     rhpc.end_audio()
     with pytest.raises(RuntimeError):
         rhpc.push_features(features(1))
+
+
+def recording_horizon(lookahead: int, silence: np.ndarray | None = None) -> tuple[RecedingHorizon, list[torch.Tensor]]:
+    """A horizon whose sampler keeps the audio window of every step."""
+    seen: list[torch.Tensor] = []
+
+    def record(prefix: torch.Tensor, audio: torch.Tensor, generator: torch.Generator) -> torch.Tensor:
+        seen.append(audio.clone())
+        return sampler(prefix, audio, generator)
+
+    rhpc = RecedingHorizon(
+        record,
+        decode,
+        RHPC,
+        CONFIG.motion_dim,
+        CONFIG.audio_dim,
+        np.zeros(NQ),
+        3,
+        normalize_audio=lambda f: 2.0 * f,
+        audio_lookahead=lookahead,
+        silence=silence,
+    )
+    return rhpc, seen
+
+
+def test_with_audio_lookahead_each_frame_hears_the_audio_that_many_frames_ahead() -> None:
+    lookahead, audio = 6, features(100)
+    rhpc, seen = recording_horizon(lookahead)
+    needed = RHPC.commit_frames + lookahead
+    rhpc.push_features(audio[: needed - 1])
+    assert not rhpc.ready()  # the commit's last frame hears frame commit + lookahead − 1
+    rhpc.push_features(audio[needed - 1 : needed])
+    assert rhpc.ready()
+    rhpc.step()
+    rhpc.push_features(audio[needed:])
+    rhpc.step()
+    for step, window in enumerate(seen):
+        first = step * RHPC.commit_frames - RHPC.prefix_frames + lookahead  # heard by the prefix's first frame
+        available = needed if step == 0 else len(audio)
+        expected = torch.zeros_like(window)
+        for row in range(len(window)):
+            if lookahead <= first + row < available:  # frames before frame 0 hear nothing, as in training
+                expected[row] = torch.from_numpy(2.0 * audio[first + row])
+        torch.testing.assert_close(window, expected, rtol=0, atol=0)
+
+
+@pytest.mark.parametrize("lookahead", [0, 6])
+def test_after_the_audio_ends_frames_hear_silence_as_in_training(lookahead: int) -> None:
+    silence, audio = np.full(CONFIG.audio_dim, 0.5, np.float32), features(20)
+    rhpc, seen = recording_horizon(lookahead, silence)
+    run_offline(rhpc, audio)
+    for step, window in enumerate(seen):
+        first = step * RHPC.commit_frames - RHPC.prefix_frames + lookahead
+        for row, heard in enumerate(window):
+            index = first + row
+            if index < lookahead:  # before frame 0
+                expected = np.zeros(CONFIG.audio_dim)
+            elif index < len(audio):
+                expected = 2.0 * audio[index]
+            else:
+                expected = 2.0 * silence  # normalized like every other frame
+            np.testing.assert_array_equal(heard.numpy(), expected)
+
+
+def test_with_audio_lookahead_a_commit_needs_no_audio_past_its_lookahead() -> None:
+    lookahead, audio = 6, features(100)
+    exact, _ = recording_horizon(lookahead)
+    exact.push_features(audio[: RHPC.commit_frames + lookahead])
+    more, _ = recording_horizon(lookahead)
+    more.push_features(audio)
+    np.testing.assert_array_equal(exact.step().q, more.step().q)
+
+
+def test_a_negative_audio_lookahead_is_refused() -> None:
+    with pytest.raises(ValueError):
+        recording_horizon(-1)
+    with pytest.raises(ValueError):
+        RoscoConfig.small(audio_lookahead_frames=-1)
