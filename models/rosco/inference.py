@@ -44,6 +44,7 @@ class RoscoModel:
         self.sampler, self.sample_steps = sampler, sample_steps
         self.robot = robot or load_robot()
         self.representation = MotionRepresentation(TorchKinematics.from_robot(self.robot), stats=motion_stats)
+        self.silence = silence_features()  # once, not at every response's start (~5 ms of feature extraction)
 
     @classmethod
     def load(
@@ -147,5 +148,5 @@ class RoscoModel:
             settle_frames,
             normalize_audio=self.normalize_audio,
             audio_lookahead=self.config.audio_lookahead_frames,
-            silence=silence_features(),
+            silence=self.silence,
         )
