@@ -153,6 +153,9 @@ rosco:                         # services/rosco: streaming co-speech motion (RHP
   sampler: ddim
   sample_steps: 10
   guidance: 1.0                # classifier-free audio guidance (1 = plain sampler; > 1 doubles the model passes)
+  timing_guidance: 0.0         # + w · (x0(audio) − x0(audio heard timing_shift_frames late)); 0 = off (paper)
+  timing_shift_frames: 8
+  timing_components: [dq]      # the speed profile only: moving the poses too walks the arms into the body
   temperature: 1.0             # scale of the sampler's noise (1 = plain sampler; 0 = one deterministic path)
   decode: q_dq                 # q: the q slice as is (paper); q_dq: fit to the q and Δq slices (less jitter)
   dq_weight: 16.0

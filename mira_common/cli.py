@@ -397,6 +397,9 @@ def build_parser() -> argparse.ArgumentParser:
     eval_rosco.add_argument("--clips", type=int, help="score at most this many held-out clips (default: all)")
     eval_rosco.add_argument("--steps", type=int, help="DDIM steps (default: rosco.sample_steps)")
     eval_rosco.add_argument("--guidance", type=float, help="audio guidance scale (default: rosco.guidance)")
+    eval_rosco.add_argument(
+        "--timing-guidance", type=float, help="weight of the delayed-audio contrast (default: rosco.timing_guidance)"
+    )
     eval_rosco.add_argument("--temperature", type=float, help="sampler noise scale (default: rosco.temperature)")
     eval_rosco.add_argument("--decode", choices=("q", "q_dq"), help="window decode (default: rosco.decode)")
     eval_rosco.add_argument("--seed", type=int, default=0)

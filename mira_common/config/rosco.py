@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Literal
 
 from pydantic import Field
 
@@ -15,6 +16,15 @@ class RoscoServiceConfig(Section):
     sample_steps: int = Field(10, ge=1, description="DDIM steps per window (see `mira bench rosco`)")
     guidance: float = Field(
         1.0, ge=0, description="classifier-free audio guidance scale; 1 = the paper's plain sampler, > 1 costs 2 passes"
+    )
+    timing_guidance: float = Field(
+        0.0,
+        description="weight on x0(audio) − x0(the same audio delayed): what the model ties to the timing of the speech;"
+        " 0 = off (the paper), else one more model pass",
+    )
+    timing_shift_frames: int = Field(8, ge=1, description="timing guidance: how late the contrasting audio is heard")
+    timing_components: list[Literal["q", "dq", "p_local", "r6d"]] = Field(
+        ["dq"], min_length=1, description="timing guidance moves these parts of the motion representation only"
     )
     temperature: float = Field(
         1.0, ge=0, description="scale of the sampler's noise; 1 = the paper's sampler, < 1 nearer the likeliest motion"

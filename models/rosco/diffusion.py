@@ -61,6 +61,9 @@ def sample_window(
     eta: float | None = None,
     guidance: float = 1.0,
     temperature: float = 1.0,
+    timing_guidance: float = 0.0,
+    timing_shift: int = 8,
+    timing_channels: Tensor | None = None,
 ) -> Tensor:
     """Sample `frames` clean target frames after `prefix` [B, C, D], given audio [B, C + frames, A].
 
@@ -70,6 +73,14 @@ def sample_window(
     `guidance` w ≠ 1 is classifier-free guidance on the audio: x0 = x0(no audio) + w · (x0(audio) − x0(no
     audio)), "no audio" being the zeroed features that condition corruption trains on. It costs a second
     model pass (batched with the first); w = 1 is the plain conditional sampler.
+
+    `timing_guidance` w_τ ≠ 0 (not in the paper) adds w_τ · (x0(audio) − x0(audio delayed by `timing_shift`
+    frames)): the same speech heard late has the same words and loudness, so the difference is what the
+    model ties to *when* things are said — the slow-down after an onset — and only that is amplified. The
+    delayed audio is the window's own, with zeros ("no audio") before its first frame; it is causal. A
+    further model pass, in the same batch. `timing_channels` (a boolean mask over D; None: all) limits the
+    term to some channels: RoscoModel gives it the Δq slice, since timing is where the motion slows, and
+    extrapolating the poses as well walks the arms into the body.
 
     `temperature` τ scales the starting noise (and DDPM's / DDIM-η's step noise): τ < 1 trades variety for
     motion nearer the model's most likely one (τ = 1 is the plain sampler).
@@ -83,7 +94,15 @@ def sample_window(
     alphas_bar = schedule.alphas_bar.to(prefix.device)
     for index, t in enumerate(steps):
         x0 = _predict(
-            model, prefix, x, torch.full((batch,), t, dtype=torch.long, device=prefix.device), audio, guidance
+            model,
+            prefix,
+            x,
+            torch.full((batch,), t, dtype=torch.long, device=prefix.device),
+            audio,
+            guidance,
+            timing_guidance,
+            timing_shift,
+            timing_channels,
         )
         t_prev = steps[index + 1] if index + 1 < len(steps) else -1
         a_t = alphas_bar[t]
@@ -103,14 +122,43 @@ def sample_window(
     return x
 
 
-def _predict(model: RoscoDiT, prefix: Tensor, x: Tensor, t: Tensor, audio: Tensor, guidance: float) -> Tensor:
-    if guidance == 1.0:
+def _predict(
+    model: RoscoDiT,
+    prefix: Tensor,
+    x: Tensor,
+    t: Tensor,
+    audio: Tensor,
+    guidance: float,
+    timing_guidance: float,
+    timing_shift: int,
+    timing_channels: Tensor | None,
+) -> Tensor:
+    conditions = [audio]
+    if guidance != 1.0:
+        conditions.append(torch.zeros_like(audio))
+    if timing_guidance != 0.0:
+        conditions.append(delayed(audio, timing_shift))
+    if len(conditions) == 1:
         return model(prefix, x, t, audio)
-    both = model(
-        torch.cat([prefix, prefix]), torch.cat([x, x]), torch.cat([t, t]), torch.cat([audio, torch.zeros_like(audio)])
-    )
-    conditional, unconditional = both.chunk(2)
-    return unconditional + guidance * (conditional - unconditional)
+    n = len(conditions)
+    predictions = model(torch.cat([prefix] * n), torch.cat([x] * n), torch.cat([t] * n), torch.cat(conditions)).chunk(n)
+    conditional = predictions[0]
+    x0 = conditional
+    if guidance != 1.0:
+        x0 = predictions[1] + guidance * (conditional - predictions[1])
+    if timing_guidance != 0.0:
+        timing = timing_guidance * (conditional - predictions[-1])
+        x0 = x0 + (timing if timing_channels is None else timing * timing_channels.to(timing.dtype))
+    return x0
+
+
+def delayed(audio: Tensor, frames: int) -> Tensor:
+    """audio [B, T, A] heard `frames` later: row t is row t − frames, zeros before the first."""
+    if frames <= 0:
+        raise ValueError(f"the delay must be at least one frame, got {frames}")
+    out = torch.zeros_like(audio)
+    out[:, frames:] = audio[:, : audio.shape[1] - frames]
+    return out
 
 
 def _noise(

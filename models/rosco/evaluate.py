@@ -162,6 +162,7 @@ def command(args: argparse.Namespace) -> int:
         args.guidance,
         args.temperature,
         args.decode,
+        args.timing_guidance,
     )
     checkpoint = model.folder
     ablation = (
@@ -173,6 +174,9 @@ def command(args: argparse.Namespace) -> int:
             model.temperature,
             model.decoding,
             model.dq_weight,
+            model.timing_guidance,
+            model.timing_shift,
+            model.timing_components,
         )
         if args.ablation
         else None
@@ -187,6 +191,9 @@ def command(args: argparse.Namespace) -> int:
         "held_out": str(held_out_folder),
         "sample_steps": model.sample_steps,
         "guidance": model.guidance,
+        "timing_guidance": model.timing_guidance,
+        "timing_shift": model.timing_shift,
+        "timing_components": list(model.timing_components),
         "temperature": model.temperature,
         "decode": model.decoding,
         "sets": {},

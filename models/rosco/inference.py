@@ -34,9 +34,13 @@ class RoscoModel:
         temperature: float = 1.0,
         decode: str = "q",
         dq_weight: float = 16.0,
+        timing_guidance: float = 0.0,
+        timing_shift: int = 8,
+        timing_components: tuple[str, ...] = ("dq",),
     ) -> None:
         self.folder = folder
         self.guidance, self.temperature = guidance, temperature
+        self.timing_guidance, self.timing_shift = timing_guidance, timing_shift
         self.decoding, self.dq_weight = decode, dq_weight
         self.model, motion_stats, self.audio_stats = load_checkpoint(folder)
         self.config = self.model.config
@@ -44,6 +48,10 @@ class RoscoModel:
         self.sampler, self.sample_steps = sampler, sample_steps
         self.robot = robot or load_robot()
         self.representation = MotionRepresentation(TorchKinematics.from_robot(self.robot), stats=motion_stats)
+        self.timing_components = tuple(timing_components)
+        self.timing_channels = torch.zeros(self.config.motion_dim, dtype=torch.bool)
+        for component in self.timing_components:
+            self.timing_channels[self.representation.slices[component]] = True
         self.silence = silence_features()  # once, not at every response's start (~5 ms of feature extraction)
 
     @classmethod
@@ -56,6 +64,9 @@ class RoscoModel:
         temperature: float = 1.0,
         decode: str = "q",
         dq_weight: float = 16.0,
+        timing_guidance: float = 0.0,
+        timing_shift: int = 8,
+        timing_components: tuple[str, ...] = ("dq",),
     ) -> RoscoModel:
         return cls(
             folder,
@@ -65,6 +76,9 @@ class RoscoModel:
             temperature=temperature,
             decode=decode,
             dq_weight=dq_weight,
+            timing_guidance=timing_guidance,
+            timing_shift=timing_shift,
+            timing_components=timing_components,
         )
 
     @classmethod
@@ -76,9 +90,10 @@ class RoscoModel:
         guidance: float | None = None,
         temperature: float | None = None,
         decode: str | None = None,
+        timing_guidance: float | None = None,
     ) -> RoscoModel:
         """The configured checkpoint (relative paths are the repository's), sampler, step count, guidance,
-        temperature and decode; an argument given overrides its config value."""
+        temperature, decode and timing guidance; an argument given overrides its config value."""
         folder = repo_root() / (checkpoint or config.checkpoint)
         return cls(
             folder,
@@ -88,6 +103,9 @@ class RoscoModel:
             temperature=config.temperature if temperature is None else temperature,
             decode=decode or config.decode,
             dq_weight=config.dq_weight,
+            timing_guidance=config.timing_guidance if timing_guidance is None else timing_guidance,
+            timing_shift=config.timing_shift_frames,
+            timing_components=tuple(config.timing_components),
         )
 
     def describe(self) -> dict[str, object]:
@@ -100,6 +118,9 @@ class RoscoModel:
             "sampler": self.sampler,
             "steps": self.sample_steps,
             "guidance": self.guidance,
+            "timing_guidance": self.timing_guidance,
+            "timing_shift": self.timing_shift,
+            "timing_components": list(self.timing_components),
             "temperature": self.temperature,
             "decode": self.decoding,
         }
@@ -121,6 +142,9 @@ class RoscoModel:
             self.sample_steps,
             guidance=self.guidance,
             temperature=self.temperature,
+            timing_guidance=self.timing_guidance,
+            timing_shift=self.timing_shift,
+            timing_channels=self.timing_channels,
         )
         return list(windows)
 

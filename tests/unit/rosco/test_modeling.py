@@ -6,7 +6,7 @@ import pytest
 import torch
 
 from models.rosco.configuration import DiffusionConfig, RoscoConfig
-from models.rosco.diffusion import NoiseSchedule, sample_window
+from models.rosco.diffusion import NoiseSchedule, delayed, sample_window
 from models.rosco.modeling import RoscoDiT, causal_fir
 
 torch.set_num_threads(1)
@@ -162,6 +162,54 @@ def test_audio_guidance_extrapolates_from_the_silent_prediction() -> None:
     # one DDIM step returns x0 itself, so the guided window is exactly the extrapolation
     assert torch.allclose(sample(audio, 3.0), silent + 3.0 * (plain - silent), atol=1e-4)
     assert not torch.allclose(plain, silent, atol=1e-3)
+
+
+def test_timing_guidance_contrasts_the_audio_with_itself_heard_late() -> None:
+    """w_τ = 0 is the plain sampler; otherwise x0 moves by w_τ · (x0(audio) − x0(audio delayed)), on top of
+    the audio guidance, in the chosen channels only."""
+    config = RoscoConfig.small(dropout=0.0)
+    model, schedule = randomized(config), NoiseSchedule(config.diffusion)
+    generator = torch.Generator().manual_seed(8)
+    prefix, audio = torch.randn(1, 10, 397, generator=generator), torch.randn(1, 60, 84, generator=generator)
+
+    def sample(audio: torch.Tensor, guidance: float = 1.0, timing: float = 0.0, **options: object) -> torch.Tensor:
+        return sample_window(
+            model,
+            schedule,
+            prefix,
+            audio,
+            50,
+            torch.Generator().manual_seed(5),
+            "ddim",
+            1,
+            guidance=guidance,
+            timing_guidance=timing,
+            timing_shift=4,
+            **options,
+        )
+
+    plain, late, silent = sample(audio), sample(delayed(audio, 4)), sample(torch.zeros_like(audio))
+    assert not torch.allclose(plain, late, atol=1e-3)
+    assert torch.equal(sample(audio, timing=0.0), plain)
+    # one DDIM step returns x0 itself, so the guided window is exactly the combination
+    term = 2.0 * (plain - late)
+    assert torch.allclose(sample(audio, timing=2.0), plain + term, atol=1e-4)
+    both = silent + 3.0 * (plain - silent) + term
+    assert torch.allclose(sample(audio, guidance=3.0, timing=2.0), both, atol=1e-4)
+    dq = torch.zeros(397, dtype=torch.bool)
+    dq[32:64] = True
+    only_dq = sample(audio, timing=2.0, timing_channels=dq)
+    assert torch.allclose(only_dq[..., dq], (plain + term)[..., dq], atol=1e-4)
+    assert torch.allclose(only_dq[..., ~dq], plain[..., ~dq], atol=1e-5)
+
+
+def test_delayed_audio_is_the_past_shifted_in() -> None:
+    audio = torch.arange(2 * 6 * 3, dtype=torch.float32).reshape(2, 6, 3)
+    late = delayed(audio, 2)
+    assert torch.equal(late[:, :2], torch.zeros(2, 2, 3))
+    assert torch.equal(late[:, 2:], audio[:, :4])
+    with pytest.raises(ValueError):
+        delayed(audio, 0)
 
 
 @pytest.mark.parametrize("sampler", ["ddim", "ddpm"])
