@@ -9,6 +9,7 @@ DDIM update with `eta = 0`). Sampling takes a `torch.Generator`, so a fixed seed
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import torch
 from torch import Tensor
@@ -92,18 +93,9 @@ def sample_window(
     batch, _, dim = prefix.shape
     x = temperature * _noise((batch, frames, dim), generator, prefix)
     alphas_bar = schedule.alphas_bar.to(prefix.device)
+    predict = _denoiser(model, prefix, audio, guidance, timing_guidance, timing_shift, timing_channels)
     for index, t in enumerate(steps):
-        x0 = _predict(
-            model,
-            prefix,
-            x,
-            torch.full((batch,), t, dtype=torch.long, device=prefix.device),
-            audio,
-            guidance,
-            timing_guidance,
-            timing_shift,
-            timing_channels,
-        )
+        x0 = predict(x, torch.full((batch,), t, dtype=torch.long, device=prefix.device))
         t_prev = steps[index + 1] if index + 1 < len(steps) else -1
         a_t = alphas_bar[t]
         a_prev = alphas_bar[t_prev] if t_prev >= 0 else torch.tensor(1.0, device=prefix.device)
@@ -122,34 +114,40 @@ def sample_window(
     return x
 
 
-def _predict(
+def _denoiser(
     model: RoscoDiT,
     prefix: Tensor,
-    x: Tensor,
-    t: Tensor,
     audio: Tensor,
     guidance: float,
     timing_guidance: float,
     timing_shift: int,
     timing_channels: Tensor | None,
-) -> Tensor:
+) -> Callable[[Tensor, Tensor], Tensor]:
+    """(x_t, t) → the guided x0. The conditions (audio, no audio, delayed audio) are fixed for the window, so
+    their batch is built once here, not at every denoising step."""
     conditions = [audio]
     if guidance != 1.0:
         conditions.append(torch.zeros_like(audio))
     if timing_guidance != 0.0:
         conditions.append(delayed(audio, timing_shift))
-    if len(conditions) == 1:
-        return model(prefix, x, t, audio)
     n = len(conditions)
-    predictions = model(torch.cat([prefix] * n), torch.cat([x] * n), torch.cat([t] * n), torch.cat(conditions)).chunk(n)
-    conditional = predictions[0]
-    x0 = conditional
-    if guidance != 1.0:
-        x0 = predictions[1] + guidance * (conditional - predictions[1])
-    if timing_guidance != 0.0:
-        timing = timing_guidance * (conditional - predictions[-1])
-        x0 = x0 + (timing if timing_channels is None else timing * timing_channels.to(timing.dtype))
-    return x0
+    if n == 1:
+        return lambda x, t: model(prefix, x, t, audio)
+    prefixes, audios = torch.cat([prefix] * n), torch.cat(conditions)
+    mask = None if timing_channels is None else timing_channels.to(prefix.dtype)
+
+    def predict(x: Tensor, t: Tensor) -> Tensor:
+        predictions = model(prefixes, torch.cat([x] * n), torch.cat([t] * n), audios).chunk(n)
+        conditional = predictions[0]
+        x0 = conditional
+        if guidance != 1.0:
+            x0 = predictions[1] + guidance * (conditional - predictions[1])
+        if timing_guidance != 0.0:
+            timing = timing_guidance * (conditional - predictions[-1])
+            x0 = x0 + (timing if mask is None else timing * mask)
+        return x0
+
+    return predict
 
 
 def delayed(audio: Tensor, frames: int) -> Tensor:

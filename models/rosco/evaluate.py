@@ -165,22 +165,7 @@ def command(args: argparse.Namespace) -> int:
         args.timing_guidance,
     )
     checkpoint = model.folder
-    ablation = (
-        RoscoModel.load(
-            Path(args.ablation),
-            config.rosco.sampler,
-            model.sample_steps,
-            model.guidance,
-            model.temperature,
-            model.decoding,
-            model.dq_weight,
-            model.timing_guidance,
-            model.timing_shift,
-            model.timing_components,
-        )
-        if args.ablation
-        else None
-    )
+    ablation = model.sibling(Path(args.ablation)) if args.ablation else None
     data = Path(args.data)
     started = time.perf_counter()
     held_out_folder = Path(args.held_out) if args.held_out else data / "test"

@@ -64,9 +64,6 @@ class RoscoModel:
         temperature: float = 1.0,
         decode: str = "q",
         dq_weight: float = 16.0,
-        timing_guidance: float = 0.0,
-        timing_shift: int = 8,
-        timing_components: tuple[str, ...] = ("dq",),
     ) -> RoscoModel:
         return cls(
             folder,
@@ -76,9 +73,22 @@ class RoscoModel:
             temperature=temperature,
             decode=decode,
             dq_weight=dq_weight,
-            timing_guidance=timing_guidance,
-            timing_shift=timing_shift,
-            timing_components=timing_components,
+        )
+
+    def sibling(self, folder: Path) -> RoscoModel:
+        """Another checkpoint under this one's sampler, guidance, temperature and decode (an ablation)."""
+        return RoscoModel(
+            folder,
+            self.sampler,
+            self.sample_steps,
+            self.robot,
+            guidance=self.guidance,
+            temperature=self.temperature,
+            decode=self.decoding,
+            dq_weight=self.dq_weight,
+            timing_guidance=self.timing_guidance,
+            timing_shift=self.timing_shift,
+            timing_components=self.timing_components,
         )
 
     @classmethod

@@ -148,10 +148,14 @@ def test_eval_rosco_scores_another_folder_as_held_out_when_given_one(tiny_checkp
     data = tiny_checkpoint.parent / "data"
     other = data / "val"  # in use: a corpus of another seed, every clip of it unseen in training
     arguments = ["--data", str(data), "--held-out", str(other), "--checkpoint", str(tiny_checkpoint), "--steps", "2"]
-    assert main(["eval", "rosco", *arguments, "--clips", "1", "--timing-guidance", "2", "--json"]) == 0
+    sampling = ["--timing-guidance", "2", "--ablation", str(tiny_checkpoint)]  # the ablation samples alike
+    assert main(["eval", "rosco", *arguments, "--clips", "1", *sampling, "--json"]) == 0
     report = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
     assert report["held_out"] == str(other)
     assert (report["timing_guidance"], report["timing_components"]) == (2.0, ["dq"])
+    rows = {row["method"]: row for row in report["sets"]["held-out synthetic"]}
+    # the same weights sampled the same way with the same seed: the ablation row is the ROSCO row
+    assert rows["ROSCO w/o rollout"]["beat_align_per_clip"] == rows["ROSCO"]["beat_align_per_clip"]
     [gt] = [row for row in report["sets"]["held-out synthetic"] if row["method"] == "Ground Truth (GT)"]
     assert gt["frames"] == len(load_clips(other)[0].q)
 
