@@ -158,11 +158,11 @@ def command(args: argparse.Namespace) -> int:
     model = RoscoModel.from_config(
         config.rosco,
         Path(args.checkpoint) if args.checkpoint else None,
-        args.steps,
-        args.guidance,
-        args.temperature,
-        args.decode,
-        args.timing_guidance,
+        sample_steps=args.steps,
+        guidance=args.guidance,
+        temperature=args.temperature,
+        decode=args.decode,
+        timing_guidance=args.timing_guidance,
     )
     checkpoint = model.folder
     ablation = model.sibling(Path(args.ablation)) if args.ablation else None
@@ -174,13 +174,7 @@ def command(args: argparse.Namespace) -> int:
     report: dict[str, Any] = {
         "checkpoint": str(checkpoint),
         "held_out": str(held_out_folder),
-        "sample_steps": model.sample_steps,
-        "guidance": model.guidance,
-        "timing_guidance": model.timing_guidance,
-        "timing_shift": model.timing_shift,
-        "timing_components": list(model.timing_components),
-        "temperature": model.temperature,
-        "decode": model.decoding,
+        **model.settings.as_dict(),
         "sets": {},
         "margins": {},
     }
@@ -220,8 +214,10 @@ def write_card(checkpoint: Path, tables: str, report: dict[str, Any]) -> None:
 - Model: d_model {config["d_model"]}, {config["n_blocks"]} Prefix-DiT blocks, FFN {config["ffn_dim"]},
   {config["n_heads"]} heads, dropout {config["dropout"]}; prefix C = {config["prefix_frames"]}, target K =
   {config["target_frames"]}; DDPM {config["diffusion"]["train_steps"]} steps ({config["diffusion"]["beta_schedule"]}),
-  sampled with DDIM {report["sample_steps"]} steps, audio guidance {report["guidance"]},
-  temperature {report["temperature"]}, decode {report["decode"]}.
+  audio lookahead {config.get("audio_lookahead_frames", 0)} frames; sampled with DDIM {report["sample_steps"]} steps,
+  audio guidance {report["guidance"]}, timing guidance {report["timing_guidance"]} (audio
+  {report["timing_shift"]} frames late, on {", ".join(report["timing_components"])}), temperature
+  {report["temperature"]}, decode {report["decode"]}.
 - Training: {last.get("step", "?")} optimizer steps in {float(last.get("time_s", 0)) / 60:.0f} min on a 2-core CPU
   (1 thread), batch {config["train"]["batch_size"]}; last training loss {last.get("total", "?")}.
 - Data: the synthetic co-speech corpus (`mira data synth`; TTS speech, rule-based gestures), not BEAT —

@@ -26,6 +26,7 @@ from mira_common.robot import load_robot
 from mira_common.udp import Packet, PacketKind, UdpCodec
 from models.data.motion_file import load_clips
 from models.rosco.inference import RoscoModel
+from models.rosco.sampling import SamplingSettings
 from models.rosco.train import LOG_FIELDS
 from services.rosco.offline import stream_wav
 from tests.integration.conftest import Deployment
@@ -149,9 +150,12 @@ def test_eval_rosco_scores_another_folder_as_held_out_when_given_one(tiny_checkp
     other = data / "val"  # in use: a corpus of another seed, every clip of it unseen in training
     arguments = ["--data", str(data), "--held-out", str(other), "--checkpoint", str(tiny_checkpoint), "--steps", "2"]
     sampling = ["--timing-guidance", "2", "--ablation", str(tiny_checkpoint)]  # the ablation samples alike
-    assert main(["eval", "rosco", *arguments, "--clips", "1", *sampling, "--json"]) == 0
+    assert main(["eval", "rosco", *arguments, "--clips", "1", *sampling, "--card", "--json"]) == 0
     report = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
     assert report["held_out"] == str(other)
+    card = (tiny_checkpoint / "MODEL_CARD.md").read_text()
+    assert "timing guidance 2.0 (audio 8 frames late, on dq)" in " ".join(card.split())
+    assert "ROSCO w/o rollout" in card
     assert (report["timing_guidance"], report["timing_components"]) == (2.0, ["dq"])
     rows = {row["method"]: row for row in report["sets"]["held-out synthetic"]}
     # the same weights sampled the same way with the same seed: the ablation row is the ROSCO row
@@ -171,7 +175,7 @@ def test_the_paper_configuration_builds_trains_a_few_steps_and_samples(tiny_chec
     out = tiny_checkpoint.parent / "paper"
     summary = train(config, tiny_checkpoint.parent / "data", out, progress=False)
     assert summary["steps"] == 2 and np.isfinite(summary["val_rich"])
-    model = RoscoModel.load(out, "ddim", 2)
+    model = RoscoModel(out, SamplingSettings(sample_steps=2))
     q = stream_wav(load_config(), model, speech(1.0), seed=0)
     assert q.shape[1] == load_robot().nq and np.isfinite(q).all()
 

@@ -1,0 +1,29 @@
+from __future__ import annotations
+
+import pytest
+
+from mira_common.config import load_config
+from models.rosco.sampling import SamplingSettings
+
+
+def test_settings_come_from_the_config_and_only_given_overrides_replace_them() -> None:
+    config = load_config().rosco
+    settings = SamplingSettings.from_config(config)
+    assert (settings.guidance, settings.decode, settings.timing_shift) == (
+        config.guidance,
+        config.decode,
+        config.timing_shift_frames,
+    )
+    changed = settings.overridden(guidance=5.0, sample_steps=None)
+    assert changed.guidance == 5.0 and changed.sample_steps == settings.sample_steps
+    assert settings.guidance == config.guidance  # frozen: the original is untouched
+
+
+def test_an_unknown_override_is_an_error_not_ignored() -> None:
+    with pytest.raises(TypeError, match="guidence"):
+        SamplingSettings().overridden(guidence=3.0)
+
+
+def test_the_report_form_is_plain_json_values() -> None:
+    report = SamplingSettings(timing_components=("dq", "q")).as_dict()
+    assert report["timing_components"] == ["dq", "q"] and report["sampler"] == "ddim"
