@@ -564,7 +564,8 @@ class PairedMargin:
         return cls(float(difference.mean()), spread, int((difference > 0).sum()), len(difference))
 
     def format(self) -> str:
-        return f"{self.mean:+.4f} ± {self.standard_error:.4f} (ahead on {self.ahead}/{self.clips} clips)"
+        spread = f" ± {self.standard_error:.4f}" if math.isfinite(self.standard_error) else " (one clip: no spread)"
+        return f"{self.mean:+.4f}{spread} (ahead on {self.ahead}/{self.clips} clips)"
 
     def as_dict(self) -> dict[str, Any]:
         return _json_ready(self)

@@ -252,3 +252,12 @@ def test_a_fine_tune_starts_from_a_checkpoints_weights_and_normalization(tiny_ch
         changed = [name for name in initial if not torch.equal(weights[name], initial[name])]
         assert bool(changed) == (steps > 0)
         assert model.frame_audio is not None and bool(model.frame_audio.weight.abs().sum() > 0) == (steps > 0)
+
+
+def test_the_shipped_checkpoint_samples_deterministically_under_a_seed() -> None:
+    config = load_config()
+    model = RoscoModel.from_config(config.rosco)  # the shipped weights under the service's sampling settings
+    audio = speech(2.0)
+    first, again, other = (stream_wav(config, model, audio, seed) for seed in (3, 3, 4))
+    np.testing.assert_array_equal(first, again)
+    assert np.isfinite(first).all() and np.abs(first - other).max() > 1e-3

@@ -269,6 +269,7 @@ def test_paired_margins_are_per_clip_differences_with_their_error() -> None:
     assert margin.mean == pytest.approx(0.2 / 3)
     assert margin.standard_error == pytest.approx(np.std([0.1, 0.2, -0.1], ddof=1) / np.sqrt(3))
     assert margin.format().startswith("+0.0667 ± ")
+    assert PairedMargin.of([0.5], [0.4]).format() == "+0.1000 (one clip: no spread) (ahead on 1/1 clips)"
     with pytest.raises(ValueError, match="same clips"):
         PairedMargin.of([0.1], [0.1, 0.2])
 
