@@ -204,6 +204,10 @@ def command(args: argparse.Namespace) -> int:
     return 0
 
 
+# Hand-written notes (how a fine-tune was made, what was tried) live below this line, kept across rewrites.
+CARD_NOTES = "<!-- notes: `mira eval rosco --card` rewrites the card above this line and keeps what follows -->"
+
+
 def write_card(checkpoint: Path, tables: str, report: dict[str, Any]) -> None:
     """MODEL_CARD.md: what the model is, what it was trained on, for how long, and how it scores."""
     config = json.loads((checkpoint / "config.json").read_text())
@@ -218,8 +222,9 @@ def write_card(checkpoint: Path, tables: str, report: dict[str, Any]) -> None:
   audio guidance {report["guidance"]}, timing guidance {report["timing_guidance"]} (audio
   {report["timing_shift"]} frames late, on {", ".join(report["timing_components"])}), temperature
   {report["temperature"]}, decode {report["decode"]}.
-- Training: {last.get("step", "?")} optimizer steps in {float(last.get("time_s", 0)) / 60:.0f} min on a 2-core CPU
-  (1 thread), batch {config["train"]["batch_size"]}; last training loss {last.get("total", "?")}.
+- Training (this folder's run; a fine-tune's earlier stages belong in the notes below): {last.get("step", "?")}
+  optimizer steps in {float(last.get("time_s", 0)) / 60:.0f} min on a 2-core CPU (1 thread), batch
+  {config["train"]["batch_size"]}; last training loss {last.get("total", "?")}.
 - Data: the synthetic co-speech corpus (`mira data synth`; TTS speech, rule-based gestures), not BEAT —
   see the README for training on real BEAT.
 
@@ -229,4 +234,7 @@ def write_card(checkpoint: Path, tables: str, report: dict[str, Any]) -> None:
 {tables}
 ```
 """
-    (checkpoint / "MODEL_CARD.md").write_text(card)
+    path = checkpoint / "MODEL_CARD.md"
+    earlier = path.read_text() if path.exists() else ""
+    notes = earlier[earlier.index(CARD_NOTES) :] if CARD_NOTES in earlier else CARD_NOTES + "\n"
+    path.write_text(f"{card}\n{notes}")
