@@ -152,8 +152,8 @@ rosco:                         # services/rosco: streaming co-speech motion (RHP
   checkpoint: models/checkpoints/rosco-s1
   sampler: ddim
   sample_steps: 10
-  guidance: 1.0                # classifier-free audio guidance (1 = plain sampler; > 1 doubles the model passes)
-  timing_guidance: 0.0         # + w · (x0(audio) − x0(audio heard timing_shift_frames late)); 0 = off (paper)
+  guidance: 3.0                # classifier-free audio guidance (1 = the paper's plain sampler; > 1 doubles the passes)
+  timing_guidance: 2.0         # + w · (x0(audio) − x0(audio heard timing_shift_frames late)); 0 = off (the paper)
   timing_shift_frames: 8
   timing_components: [dq]      # the speed profile only: moving the poses too walks the arms into the body
   temperature: 1.0             # scale of the sampler's noise (1 = plain sampler; 0 = one deterministic path)

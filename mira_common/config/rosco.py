@@ -15,10 +15,10 @@ class RoscoServiceConfig(Section):
     sampler: str = Field("ddim", pattern="^(ddim|ddpm)$")
     sample_steps: int = Field(10, ge=1, description="DDIM steps per window (see `mira bench rosco`)")
     guidance: float = Field(
-        1.0, ge=0, description="classifier-free audio guidance scale; 1 = the paper's plain sampler, > 1 costs 2 passes"
+        3.0, ge=0, description="classifier-free audio guidance scale; 1 = the paper's plain sampler, > 1 costs 2 passes"
     )
     timing_guidance: float = Field(
-        0.0,
+        2.0,
         description="weight on x0(audio) − x0(the same audio delayed): what the model ties to the timing of the speech;"
         " 0 = off (the paper), else one more model pass",
     )
