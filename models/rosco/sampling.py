@@ -5,7 +5,7 @@ A model and its ablation share one `SamplingSettings`, so an evaluation compares
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, fields, replace
+from dataclasses import asdict, dataclass, replace
 from typing import Any
 
 from mira_common.config import RoscoServiceConfig
@@ -26,22 +26,19 @@ class SamplingSettings:
     @classmethod
     def from_config(cls, config: RoscoServiceConfig) -> SamplingSettings:
         return cls(
-            config.sampler,
-            config.sample_steps,
-            config.guidance,
-            config.temperature,
-            config.decode,
-            config.dq_weight,
-            config.timing_guidance,
-            config.timing_shift_frames,
-            tuple(config.timing_components),
+            sampler=config.sampler,
+            sample_steps=config.sample_steps,
+            guidance=config.guidance,
+            temperature=config.temperature,
+            decode=config.decode,
+            dq_weight=config.dq_weight,
+            timing_guidance=config.timing_guidance,
+            timing_shift=config.timing_shift_frames,
+            timing_components=tuple(config.timing_components),
         )
 
     def overridden(self, **values: Any) -> SamplingSettings:
-        """These settings with every value given (not None) replaced."""
-        unknown = set(values) - {f.name for f in fields(self)}
-        if unknown:
-            raise TypeError(f"unknown sampling settings: {sorted(unknown)}")
+        """These settings with every value given (not None) replaced; an unknown name is a TypeError."""
         return replace(self, **{name: value for name, value in values.items() if value is not None})
 
     def as_dict(self) -> dict[str, Any]:
