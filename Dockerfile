@@ -23,6 +23,7 @@ ENV MIRA_HOME=/app \
 RUN pip install --no-cache-dir torch==2.13.0 --index-url https://download.pytorch.org/whl/cpu
 COPY pyproject.toml README.md ./
 COPY mira_common ./mira_common
+COPY mira ./mira
 COPY services ./services
 COPY --from=web /web/node_modules ./services/cortex/web/node_modules
 COPY models ./models

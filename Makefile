@@ -54,9 +54,11 @@ demo: setup
 up: setup
 	$(BIN)/mira up
 
+# lint-imports: the layer and independence contracts in pyproject.toml (docs/architecture.md).
 lint: venv
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
+	$(BIN)/lint-imports --no-cache
 
 format: venv
 	$(BIN)/ruff check --fix .

@@ -115,11 +115,11 @@ class CortexClient:
             event = json.loads(data)
             with self._lock:
                 self.events.append((now, event))
-                sigma = event.get("response_id")
+                response_id = event.get("response_id")
                 if event["type"] == "tts_end":
-                    self.playback.setdefault(sigma, Playback()).ended = True
+                    self.playback.setdefault(response_id, Playback()).ended = True
                 elif event["type"] == "tts_stop":
-                    self.playback.setdefault(sigma, Playback()).stopped = True
+                    self.playback.setdefault(response_id, Playback()).stopped = True
 
     def _play(self) -> None:
         """Real-time playback: each σ's playhead advances while it has audio; reports go back to CORTEX."""
@@ -131,7 +131,7 @@ class CortexClient:
             report = now - last_report >= 0.1
             with self._lock:
                 states = list(self.playback.items())
-            for sigma, state in states:
+            for response_id, state in states:
                 if state.done:
                     continue
                 if state.started is None:
@@ -140,7 +140,7 @@ class CortexClient:
                     elapsed_here = elapsed
                 state.played_s = min(state.received_s, state.played_s + elapsed_here)
                 finished = state.ended and state.played_s >= state.received_s
-                ids = {"session_id": self.session_id, "response_id": sigma, "played_ms": state.played_s * 1000}
+                ids = {"session_id": self.session_id, "response_id": response_id, "played_ms": state.played_s * 1000}
                 try:
                     if state.stopped or finished:
                         state.done = True

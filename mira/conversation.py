@@ -19,9 +19,9 @@ from typing import Any, Literal
 import numpy as np
 import websockets.sync.client
 
-from mira_common.client import CortexClient
+from mira.bench.cortex import user_speech
+from mira.client import CortexClient
 from mira_common.tracing import EventName, TraceEvent, read_events
-from services.cortex.bench import user_speech
 
 MID_ANSWER_S = 1.0  # of the current reply played before a mid-answer turn begins
 MIN_LEFT_S = 1.0  # and at least this much of it still to play (or still being synthesized)
@@ -138,11 +138,11 @@ class Conversation:
             for turn in script:
                 speech = user_speech(turn.says, self.rate_hz)
                 playing = self._wait_for(turn.timing)
-                decisions, sigma = len(self.client.of_type("decision")), self._latest_sigma()
+                decisions, response_id = len(self.client.of_type("decision")), self._latest_sigma()
                 heard = self._speech_starts()
                 records.append(TurnRecord(turn, time.monotonic(), interrupted=playing))
                 self.client.stream(speech)
-                self._settle(turn, decisions, sigma, heard)
+                self._settle(turn, decisions, response_id, heard)
             self._wait_idle()
         finally:
             self.client.close()
@@ -155,11 +155,11 @@ class Conversation:
         starts = self.client.of_type("response_start")
         return starts[-1]["response_id"] if starts else None
 
-    def _active(self, sigma: int | None) -> bool:
-        if sigma is None:
+    def _active(self, response_id: int | None) -> bool:
+        if response_id is None:
             return False
-        ended = self.client.of_type("response_end", response_id=sigma)
-        playback = self.client.playback.get(sigma)
+        ended = self.client.of_type("response_end", response_id=response_id)
+        playback = self.client.playback.get(response_id)
         return not ended or (playback is not None and not playback.done)
 
     def _wait_for(self, timing: str) -> int | None:
@@ -169,13 +169,13 @@ class Conversation:
             self._wait_idle()
             return None
         while time.monotonic() < deadline:
-            sigma = self._latest_sigma()
-            playback = self.client.playback.get(sigma) if sigma is not None else None
+            response_id = self._latest_sigma()
+            playback = self.client.playback.get(response_id) if response_id is not None else None
             if playback is not None and playback.played_s >= MID_ANSWER_S and not playback.done:
                 left = playback.received_s - playback.played_s
                 if left >= MIN_LEFT_S or not playback.ended:
-                    return sigma
-            if sigma is not None and not self._active(sigma):
+                    return response_id
+            if response_id is not None and not self._active(response_id):
                 return None  # the reply ended before the turn could interrupt it
             time.sleep(0.02)
         return None
@@ -189,7 +189,7 @@ class Conversation:
     def _speech_starts(self) -> int:
         return len(self.client.of_type("vad", state="speech_started"))
 
-    def _settle(self, turn: Turn, decisions: int, sigma: int | None, heard: int) -> None:
+    def _settle(self, turn: Turn, decisions: int, response_id: int | None, heard: int) -> None:
         """Until the turn's decision is in and the reply it asks for has begun. Every utterance the VAD
         opened gets a decision, however slow ASR is (else it would land in the next turn); speech it
         never opened (a filler may be too short) gets none, so that wait ends `UNHEARD_S` after the speech."""
@@ -201,7 +201,7 @@ class Conversation:
             time.sleep(0.05)
         if turn.route is not None or turn.continuation:
             deadline = time.monotonic() + 10.0
-            while time.monotonic() < deadline and self._latest_sigma() == sigma:
+            while time.monotonic() < deadline and self._latest_sigma() == response_id:
                 time.sleep(0.05)
 
     # --- what happened -----------------------------------------------------------------------------
@@ -223,23 +223,23 @@ class Conversation:
             record.checks = self._checks(record, window, events, end_s)
         return events
 
-    def _response(self, sigma: int, continuation: bool, events: list[TraceEvent]) -> dict[str, Any]:
+    def _response(self, response_id: int, continuation: bool, events: list[TraceEvent]) -> dict[str, Any]:
         of = self.client.of_type
-        cue = next(iter(of("cue", response_id=sigma)), {})
-        end = next(iter(of("response_end", response_id=sigma)), {})
-        started = self.client.when("response_start", response_id=sigma)
-        ended = self.client.when("response_end", response_id=sigma) if end else started
-        playback = self.client.playback.get(sigma)
+        cue = next(iter(of("cue", response_id=response_id)), {})
+        end = next(iter(of("response_end", response_id=response_id)), {})
+        started = self.client.when("response_start", response_id=response_id)
+        ended = self.client.when("response_end", response_id=response_id) if end else started
+        playback = self.client.playback.get(response_id)
         return {
-            "sigma": sigma,
+            "response_id": response_id,
             "continuation": continuation,
             "cue": cue.get("cue"),
             "route": cue.get("route"),
-            "said": "".join(e["text"] for e in of("text_delta", response_id=sigma)).strip(),
-            "tools": [{"name": e["name"], "result": e["result"]} for e in of("tool_call", response_id=sigma)],
+            "said": "".join(e["text"] for e in of("text_delta", response_id=response_id)).strip(),
+            "tools": [{"name": e["name"], "result": e["result"]} for e in of("tool_call", response_id=response_id)],
             "status": end.get("status", "?"),
             "audio_s": round(playback.played_s, 2) if playback else 0.0,
-            "motion_steps": sum(1 for e in events if e.name == EventName.MOTION_READY and e.response_id == sigma),
+            "motion_steps": sum(1 for e in events if e.name == EventName.MOTION_READY and e.response_id == response_id),
             "peak_speed": round(self.state.peak_speed(started, ended + 1.0), 3),
         }
 

@@ -1,6 +1,6 @@
 """`mira demo`: the whole stack on its embedded defaults, and a scripted spoken conversation with it.
 
-The script (`mira_common.conversation.DEMO_SCRIPT`): a greeting, an open question, an objection and a
+The script (`mira.conversation.DEMO_SCRIPT`): a greeting, an open question, an objection and a
 bystander remark mid-answer, a filler during speech, a weather request and a stop command. Per turn it
 prints what CORTEX heard and decided, what the robot said and how it moved, and whether that is what
 the turn should do; then the runtime table. Under `runs/demo-<time>/`: the services' traces, the
@@ -18,11 +18,11 @@ from pathlib import Path
 
 import numpy as np
 
+from mira.bench.e2e import converse, format_runtime, runtime_rows
+from mira.conversation import DEMO_SCRIPT, TurnRecord
+from mira.launcher import SERVICE_ORDER, running_stack
+from mira.report import write_report
 from mira_common.config import MiraConfig
-from mira_common.conversation import DEMO_SCRIPT, TurnRecord
-from mira_common.e2e import converse, format_runtime, runtime_rows
-from mira_common.launcher import SERVICE_ORDER, running_stack
-from mira_common.report import write_report
 from mira_common.robot import load_robot
 
 
@@ -34,9 +34,8 @@ def print_turns(records: list[TurnRecord]) -> None:
         for reply in record.responses:
             tools = "".join(f" [tool {t['name']} → {t['result']}]" for t in reply["tools"])
             kind = "continues" if reply["continuation"] else "replies"
-            print(
-                f"       σ{reply['sigma']} {kind} <{reply['cue']}> ({reply['route']}): {reply['said'][:140]!r}{tools}"
-            )
+            said = reply["said"][:140]
+            print(f"       σ{reply['response_id']} {kind} <{reply['cue']}> ({reply['route']}): {said!r}{tools}")
             moved = f"peak joint speed {reply['peak_speed']:.2f} rad/s, ROSCO steps {reply['motion_steps']}"
             print(f"          {reply['status']}, {reply['audio_s']:.1f} s of audio played, {moved}")
         for check in record.checks:
@@ -60,7 +59,9 @@ async def run_demo(config: MiraConfig, out_dir: Path) -> int:
     (out_dir / "turns.json").write_text(json.dumps([_record_dict(r) for r in records], indent=2, ensure_ascii=False))
     robot = load_robot()
     groups = {name: robot.groups[name] for name in ("left_arm", "right_arm", "head", "torso") if name in robot.groups}
-    starts = {sigma: p.started for sigma, p in conversation.client.playback.items() if p.started is not None}
+    starts = {
+        response_id: p.started for response_id, p in conversation.client.playback.items() if p.started is not None
+    }
     state = (t, q, conversation.state.joint_names)
     write_report(out_dir / "report.html", records, events, conversation.client.events, starts, state, groups, table)
     behaving = sum(record.ok for record in records)

@@ -130,9 +130,9 @@ def check_behaviors(config: MiraConfig) -> list[CheckResult]:
 
 def check_speech_models(config: MiraConfig) -> list[CheckResult]:
     """CORTEX's offline models: each must be on disk, from an installed package or a configured path."""
+    from mira_common.voices import piper_voice_files
     from services.cortex.backends.asr import whisper_model_dir
     from services.cortex.backends.llm import bundled_gguf
-    from services.cortex.backends.tts import piper_voice_files
     from services.cortex.backends.vad import bundled_model_path
 
     def locate(name: str, find: Callable[[], object], fix: str, required: bool = True) -> CheckResult:

@@ -51,7 +51,7 @@ def service_processes(config: MiraConfig, names: Sequence[str]) -> list[ServiceP
         processes.append(
             ServiceProcess(
                 name=name,
-                argv=(sys.executable, "-m", "mira_common.cli", name),
+                argv=(sys.executable, "-m", "mira", name),
                 health_url=f"{endpoint.http_url}/healthz",
                 urls=(endpoint.http_url,),
             )

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from mira_common.conversation import TurnRecord
+from mira.conversation import TurnRecord
 from mira_common.tracing import EventName, TraceEvent
 
 WIDTH, LANE, LEFT = 1100, 34, 120
@@ -109,9 +109,11 @@ def timeline_svg(
     audio = timeline.lane("robot audio")
     ends = {e["response_id"]: t for t, e in client_events if e["type"] in ("tts_stop", "response_end")}
     cues = {e["response_id"]: e["cue"] for _, e in client_events if e["type"] == "cue"}
-    for sigma, start in sorted(playback_starts.items()):
-        color = COLORS[sigma % len(COLORS)]
-        timeline.interval(audio, start, ends.get(sigma, start), color, f"σ{sigma} {cues.get(sigma, '')}")
+    for response_id, start in sorted(playback_starts.items()):
+        color = COLORS[response_id % len(COLORS)]
+        timeline.interval(
+            audio, start, ends.get(response_id, start), color, f"σ{response_id} {cues.get(response_id, '')}"
+        )
     motion = timeline.lane("joint speed")
     if len(state_t) > 2:
         speed = np.abs(np.diff(state_q, axis=0)).max(axis=1) / np.maximum(np.diff(state_t), 1e-3)
@@ -146,7 +148,7 @@ def turns_table(records: Sequence[TurnRecord]) -> str:
     for record in records:
         replies = "<br>".join(
             html.escape(
-                f"σ{r['sigma']} <{r['cue']}> {r['said'][:160]}" + (f" tools {r['tools']}" if r["tools"] else "")
+                f"σ{r['response_id']} <{r['cue']}> {r['said'][:160]}" + (f" tools {r['tools']}" if r["tools"] else "")
             )
             for r in record.responses
         )

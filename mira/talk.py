@@ -20,30 +20,32 @@ from typing import Any
 
 import numpy as np
 
+from mira.client import FRAME_S, CortexClient
 from mira_common.audio import read_wav, resample
-from mira_common.client import FRAME_S, CortexClient
 from mira_common.config import get_config
 from mira_common.protocol.audio_frame import AudioFrame
 
 
 def describe(event: dict[str, Any]) -> str | None:
     kind = event["type"]
-    sigma = event.get("response_id")
+    response_id = event.get("response_id")
     if kind == "transcript" and event["final"]:
         return f"heard      «{event['text']}»"
     if kind == "decision":
         rule = f", rule {event['rule']}" if event.get("rule") else ""
         return f"decided    {event['decision']} ({event['basis']}{rule}) {event.get('reason', '')}"
     if kind == "response_start":
-        return f"response   σ{sigma} starts" + (" (continuation)" if event.get("continuation") else "")
+        return f"response   σ{response_id} starts" + (" (continuation)" if event.get("continuation") else "")
     if kind == "cue":
-        return f"cue        σ{sigma} {event['cue']} → {event['route']}" + (" (fallback)" if event["fallback"] else "")
+        return f"cue        σ{response_id} {event['cue']} → {event['route']}" + (
+            " (fallback)" if event["fallback"] else ""
+        )
     if kind == "tool_call" and event.get("result") is not None:
-        return f"tool       σ{sigma} {event['name']}({event['arguments']}) → {event['result']}"
+        return f"tool       σ{response_id} {event['name']}({event['arguments']}) → {event['result']}"
     if kind == "tts_stop":
-        return f"stopped    σ{sigma} audio (barge-in)"
+        return f"stopped    σ{response_id} audio (barge-in)"
     if kind == "response_end":
-        return f"response   σ{sigma} {event['status']} {event.get('reason', '')}".rstrip()
+        return f"response   σ{response_id} {event['status']} {event.get('reason', '')}".rstrip()
     if kind == "error":
         return f"error      {event['code']}: {event['message']}"
     return None
@@ -52,9 +54,9 @@ def describe(event: dict[str, Any]) -> str | None:
 def save_replies(client: CortexClient, folder: Path) -> list[Path]:
     folder.mkdir(parents=True, exist_ok=True)
     paths = []
-    for sigma in sorted({frame.response_id for _, frame in client.audio}):
-        frames = [frame for _, frame in client.audio if frame.response_id == sigma]
-        path = folder / f"reply_{sigma}.wav"
+    for response_id in sorted({frame.response_id for _, frame in client.audio}):
+        frames = [frame for _, frame in client.audio if frame.response_id == response_id]
+        path = folder / f"reply_{response_id}.wav"
         with wave.open(str(path), "wb") as out:
             out.setnchannels(1)
             out.setsampwidth(2)

@@ -1,4 +1,5 @@
-"""MIRA shared building blocks: protocol, UDP codec, config, tracing, robot description, service shell."""
+"""MIRA shared leaf libraries: protocol, UDP codec, config, tracing, audio, voices, robot description, collision
+checking, the safety projection and its IK limits, the service shell. Imports nothing of models, services or mira."""
 
 import os as _os
 

@@ -7,10 +7,9 @@ processes on one host are directly comparable. Each service writes its own file 
 
 from __future__ import annotations
 
-import json
 from collections import defaultdict
 from collections.abc import Iterable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from enum import StrEnum
 from pathlib import Path
 from typing import IO, Any, Literal
@@ -72,6 +71,20 @@ def make_event(
     )
 
 
+@dataclass(frozen=True)
+class Trace:
+    """A core's command to record an event, decided at ``t_ns`` on its injected clock; its shell writes it.
+
+    ``session_id`` is None where the shell serves one session and knows it (CORTEX).
+    """
+
+    name: str
+    t_ns: int
+    session_id: str | None = None
+    response_id: int | None = None
+    attrs: dict[str, Any] = field(default_factory=dict)
+
+
 class TraceWriter:
     """Appends events as JSON lines, one file per (session, service); for service shells, not cores."""
 
@@ -91,6 +104,12 @@ class TraceWriter:
             path.parent.mkdir(parents=True, exist_ok=True)
             handle = self._files[key] = path.open("a", buffering=1)  # line-buffered: readable while live
         handle.write(event.model_dump_json() + "\n")
+
+    def record(self, trace: Trace, session_id: str | None = None) -> None:
+        """Write a core's `Trace` command; attributes that are None are left out."""
+        attrs = {key: value for key, value in trace.attrs.items() if value is not None}
+        session = trace.session_id if trace.session_id is not None else session_id
+        self.write(make_event(trace.name, trace.t_ns, self.service, session, trace.response_id, **attrs))
 
     def close_session(self, session_id: str) -> None:
         handle = self._files.pop(session_id, None)
@@ -217,8 +236,8 @@ def format_table(rows: list[WindowSummary]) -> str:
     return "\n".join(lines)
 
 
-def summary_json(rows: list[WindowSummary]) -> str:
+def summary_report(rows: list[WindowSummary]) -> dict[str, Any]:
     grouped: dict[str, list[dict[str, Any]]] = defaultdict(list)
     for row in rows:
         grouped[row.group].append(row.__dict__)
-    return json.dumps({"runtime_table": grouped}, ensure_ascii=False)
+    return {"runtime_table": grouped}

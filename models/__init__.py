@@ -1,0 +1,1 @@
+"""ROSCO (streaming co-speech diffusion) and the motion data it trains on; imports only mira_common."""

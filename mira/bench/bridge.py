@@ -7,44 +7,22 @@ Each measurement runs twice: on an idle machine, and with every core kept busy b
 from __future__ import annotations
 
 import asyncio
-import contextlib
 import json
-import multiprocessing
-import os
 import socket
 import time
-from collections.abc import Iterator
 
 import httpx
 import numpy as np
 import websockets
 
+from mira.bench.load import cpu_load
+from mira.launcher import running_stack
 from mira_common.config import MiraConfig
-from mira_common.launcher import running_stack
 from mira_common.protocol.base import new_session_id, session_id_bytes
 from mira_common.robot import load_robot
+from mira_common.safety import Outcome, SafetyProjector
 from mira_common.udp import Packet, PacketKind, UdpCodec
-from services.bridge.safety import Outcome, SafetyProjector
 from services.bridge.scenarios import adversarial_replay, gesture_stream
-
-
-def _spin() -> None:
-    while True:
-        pass
-
-
-@contextlib.contextmanager
-def cpu_load(busy: bool) -> Iterator[None]:
-    """Keep every core busy (one spinning process per core) while the block runs."""
-    workers = [multiprocessing.Process(target=_spin, daemon=True) for _ in range(os.cpu_count() or 1)] if busy else []
-    for worker in workers:
-        worker.start()
-    try:
-        yield
-    finally:
-        for worker in workers:
-            worker.kill()  # SIGKILL: a forked child inherits the event loop's SIGTERM handler
-            worker.join()
 
 
 def percentiles_ms(values: list[float]) -> dict[str, float]:
@@ -90,13 +68,13 @@ async def live_stack(config: MiraConfig, stream_s: float, aborts: int) -> dict[s
             httpx.AsyncClient(timeout=5.0) as http,
         ):
 
-            async def stream(sigma: int, seconds: float) -> None:
+            async def stream(response_id: int, seconds: float) -> None:
                 start = time.monotonic_ns() + 100_000_000
                 for k in range(int(seconds * rate)):
                     packet = Packet(
                         PacketKind.FRAME,
                         session_id_bytes(session),
-                        sigma,
+                        response_id,
                         k,
                         time.monotonic_ns(),
                         start + int(k / rate * 1e9),
@@ -105,23 +83,23 @@ async def live_stack(config: MiraConfig, stream_s: float, aborts: int) -> dict[s
                     sock.sendto(codec.encode(packet), motion)
                     await asyncio.sleep(1 / rate)
 
-            async def control(command: str, sigma: int, **extra: str) -> None:
-                await ws.send(json.dumps({"type": command, "session_id": session, "response_id": sigma, **extra}))
+            async def control(command: str, response_id: int, **extra: str) -> None:
+                await ws.send(json.dumps({"type": command, "session_id": session, "response_id": response_id, **extra}))
 
             await control("bridge_open", 1, kind="speak")
             await stream(1, 0.5)
             await http.post(f"{services.sim.http_url}/stats/reset")
             await stream(1, stream_s)
             ticks = (await http.get(f"{services.sim.http_url}/stats")).json()["telemetry"]
-            for sigma in range(2, aborts + 2):
-                await control("bridge_open", sigma, kind="speak")
-                await stream(sigma, 1.0)
+            for response_id in range(2, aborts + 2):
+                await control("bridge_open", response_id, kind="speak")
+                await stream(response_id, 1.0)
                 sent_ns = time.monotonic_ns()
-                await control("bridge_abort", sigma)
+                await control("bridge_abort", response_id)
                 deadline = time.monotonic() + 2.0
                 while time.monotonic() < deadline:
                     message = json.loads(await asyncio.wait_for(ws.recv(), timeout=2.0))
-                    if message.get("event") == "motion_halted" and message["response_id"] == sigma:
+                    if message.get("event") == "motion_halted" and message["response_id"] == response_id:
                         halted_ms.append((message["at_ns"] - sent_ns) / 1e6)
                         break
     return {

@@ -15,10 +15,10 @@ from typing import Any
 
 import numpy as np
 
+from mira.client import CortexClient
+from mira.launcher import running_stack
 from mira_common.audio import pcm16_to_float, resample
-from mira_common.client import CortexClient
 from mira_common.config import MiraConfig, TtsConfig
-from mira_common.launcher import running_stack
 from mira_common.tracing import RUNTIME_WINDOWS, EventName, read_events, window_durations_ms
 from services.cortex.backends.tts import EspeakSynthesizer
 

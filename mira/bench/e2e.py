@@ -19,19 +19,16 @@ that the system's own overhead shows without the model's.
 from __future__ import annotations
 
 import asyncio
-import json
 import os
-import sys
 import time
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from mira_common.client import CortexClient
+from mira.client import CortexClient
+from mira.conversation import DEMO_SCRIPT, Conversation, Turn, TurnRecord
+from mira.launcher import SERVICE_ORDER, running_stack
 from mira_common.config import MiraConfig
-from mira_common.conversation import DEMO_SCRIPT, Conversation, Turn, TurnRecord
-from mira_common.launcher import SERVICE_ORDER, running_stack
-from mira_common.paths import repo_root
 from mira_common.tracing import (
     EventName,
     TraceEvent,
@@ -159,26 +156,20 @@ async def _bench(config: MiraConfig, sessions: int) -> dict[str, Any]:
     }
 
 
-def print_bench(report: dict[str, Any], as_json: bool) -> None:
-    if as_json:
-        print(json.dumps({k: v for k, v in report.items() if k != "table"}))
-        return
-    print(
+def format_bench(report: dict[str, Any]) -> str:
+    lines = [
         f"{report['sessions']} session(s), LLM {report['llm']}; turns behaving as scripted {report['turns_behaving']}"
-    )
-    for failure in report["misbehaving"]:
-        print(f"  ✗ {failure}")
-    print(report["table"])
+    ]
+    lines += [f"  ✗ {failure}" for failure in report["misbehaving"]]
+    return "\n".join([*lines, report["table"]])
 
 
 def fixed_latency_llm(first_token_ms: float) -> Any:
-    """The loopback OpenAI-compatible peer of the test suite, scripted for DEMO_SCRIPT's turns.
+    """The loopback OpenAI-compatible peer (`mira.fake_llm`), scripted for DEMO_SCRIPT's turns.
 
     A benchmark fixture, not a dialogue model: each reply's first token comes `first_token_ms` after
     the request, the rest at 20 ms a word; the weather turn calls the tool, as a real model would."""
-    if str(repo_root()) not in sys.path:
-        sys.path.insert(0, str(repo_root()))  # the peer lives with the tests, in the repository checkout
-    from tests.fakes.openai_server import FakeOpenAI, ScriptedReply
+    from mira.fake_llm import FakeOpenAI, ScriptedReply
 
     delay = first_token_ms / 1000
 

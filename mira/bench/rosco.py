@@ -15,10 +15,10 @@ from typing import Any
 import numpy as np
 import torch
 
+from mira.bench.load import cpu_load
 from mira_common.config import MiraConfig
 from models.rosco.inference import RoscoModel
 from models.rosco.rhpc import WindowRequest
-from services.bridge.bench import cpu_load
 
 STREAMS = (1, 2, 4, 8)
 

@@ -9,12 +9,9 @@ only grows) or the peak allocated on the GPU.
 
 from __future__ import annotations
 
-import argparse
-import json
 import resource
 import time
 from collections.abc import Sequence
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -27,7 +24,7 @@ from models.rosco.dataset import Batch
 from models.rosco.diffusion import NoiseSchedule
 from models.rosco.modeling import RoscoDiT
 from models.rosco.representation import MotionRepresentation
-from models.rosco.train import read_config, representation_for, train_step, training_device
+from models.rosco.train import representation_for, train_step, training_device
 
 STEP_KINDS = {"matched pass": False, "full (+ shuffled, rollout)": True}
 
@@ -121,13 +118,3 @@ def format_report(report: dict[str, Any]) -> str:
             f"{row['samples_per_s']:>10.1f} {row['peak_memory_mib']:>9.0f}"
         )
     return "\n".join(lines)
-
-
-def command(args: argparse.Namespace) -> int:
-    config = read_config(Path(args.config), args.set)
-    threads = [int(count) for count in args.threads.split(",")]
-    report = run_bench(config, args.steps, threads)
-    print(format_report(report))
-    if args.json:
-        print(json.dumps(report))
-    return 0

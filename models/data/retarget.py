@@ -23,10 +23,8 @@ Per take:
 
 from __future__ import annotations
 
-import argparse
 import copy
 import struct
-import sys
 import time
 import wave
 from dataclasses import asdict, dataclass, replace
@@ -40,7 +38,8 @@ from mira_common.audio import read_wav, resample
 from mira_common.collision import SelfCollisionChecker
 from mira_common.config import get_config
 from mira_common.render import draw_segments, grid, project, render_frames, three_quarter_view, write_png
-from mira_common.robot import RobotDescription, load_robot
+from mira_common.robot import RobotDescription
+from mira_common.safety import _SeparatingCollisionLimit
 from models.data.bvh import (
     Motion,
     forward_kinematics,
@@ -52,7 +51,6 @@ from models.data.bvh import (
 )
 from models.data.bvh import resample as resample_motion
 from models.data.motion_file import AUDIO_RATE_HZ, MotionClip
-from services.bridge.safety import _SeparatingCollisionLimit
 
 SIDES = ("left", "right")
 TORSO_BODY = "astribot_torso_link_4"
@@ -635,34 +633,3 @@ def _wrist_chart(result: Retargeted, picks: np.ndarray, width: int, height: int)
             points = np.stack([x, y], axis=1)
             draw_segments(chart, points[:-1], points[1:], rgb, radius=radius)
     return chart
-
-
-def command(args: argparse.Namespace) -> int:
-    """``mira data retarget``: one take to DIR/<take>.npz, a summary table, and optionally the preview."""
-    bvh = Path(args.bvh)
-    out = Path(args.out)
-    retargeter = Retargeter(load_robot(), RetargetSettings.from_config())
-    take = retarget_take(retargeter, bvh, Path(args.wav) if args.wav else None)
-    path = take.clip.save(out / bvh.stem)
-    for note in take.notes:
-        print(f"note: {note}")
-    result = take.result
-    r = result.wrist_height_correlation()
-    print(
-        f"{'take':<24} {'frames':>6} {'duration_s':>10} {'ms/frame':>8} {'min_clear_mm':>12} {'below_clear':>11} "
-        f"{'colliding':>9} {'wrist_r L/R':>11}"
-    )
-    print(
-        f"{bvh.stem:<24} {len(result.q):>6} {take.clip.duration_s:>10.1f} {1000 * result.seconds_per_frame:>8.1f} "
-        f"{1000 * result.clearance_m.min():>12.1f} {result.frames_below_clearance:>11} {result.colliding_frames:>9} "
-        f"{r['left']:>5.2f}/{r['right']:.2f}"
-    )
-    print(path)
-    if args.preview:
-        preview = out / f"{bvh.stem}_preview.png"
-        render_preview(take, retargeter, preview)
-        print(preview)
-    if result.colliding_frames:
-        print(f"mira data retarget: {result.colliding_frames} frames in self-contact", file=sys.stderr)
-        return 1
-    return 0

@@ -21,7 +21,6 @@ import mira_common  # noqa: F401  (first: it sets MuJoCo's GL backend and BLAS t
 
 # isort: split
 
-import argparse
 import json
 import shutil
 import subprocess
@@ -38,10 +37,10 @@ import numpy as np
 
 from mira_common.audio import read_wav, resample
 from mira_common.robot import load_robot
+from mira_common.voices import SynthesizerError, load_piper_voice, piper_voice_files
 from models.data import text
-from models.data.gestures import ProceduralGestureGenerator
+from models.data.gestures.generator import ProceduralGestureGenerator
 from models.data.motion_file import AUDIO_RATE_HZ, MotionClip
-from services.cortex.backends.tts import SynthesizerError, load_piper_voice, piper_voice_files
 
 FPS = 30.0
 SPEECH_S = (3.0, 20.0)  # speech per clip (silence around it not counted)
@@ -331,14 +330,3 @@ def build_corpus(
     corpus = {key: value for key, value in asdict(summary).items() if not key.startswith("seconds_")}
     (out_dir / "corpus.json").write_text(json.dumps(corpus, indent=2) + "\n")
     return summary
-
-
-def command(args: argparse.Namespace) -> int:
-    """`mira data synth --hours H --seed S --out DIR`: build the corpus and print its summary table."""
-    try:
-        summary = build_corpus(Path(args.out), hours=float(args.hours), seed=int(args.seed))
-    except (FileExistsError, ValueError, SynthesizerError) as error:
-        print(f"mira data synth: {error}", file=sys.stderr)
-        return 2
-    print(summary.table())
-    return 0

@@ -21,22 +21,20 @@ With `--beat CLIP` the same rows are computed on a retargeted BEAT take (GT = it
 
 from __future__ import annotations
 
-import argparse
 import json
 import time
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-import torch
 
-from mira_common.config import get_config
+from mira_common.config import MiraConfig, get_config
 from mira_common.robot import load_robot
-from models.data.gestures import ProceduralGestureGenerator
-from models.data.motion_file import MotionClip, load_clips
+from models.data.gestures.generator import ProceduralGestureGenerator
+from models.data.motion_file import MotionClip
 from models.rosco.inference import RoscoModel
 from models.rosco.metrics import MetricsRow, PairedMargin, evaluate_clips, format_rows
-from services.rosco.offline import stream_wav
+from models.rosco.offline import stream_wav
 
 
 def _fit(q: np.ndarray, frames: int) -> np.ndarray:
@@ -152,38 +150,25 @@ def long_rollout(model: RoscoModel, clips: list[MotionClip], minutes: float, see
     }
 
 
-def command(args: argparse.Namespace) -> int:
-    config = get_config()
-    torch.set_num_threads(config.rosco.threads)
-    model = RoscoModel.from_config(
-        config.rosco,
-        Path(args.checkpoint) if args.checkpoint else None,
-        sample_steps=args.steps,
-        guidance=args.guidance,
-        temperature=args.temperature,
-        decode=args.decode,
-        timing_guidance=args.timing_guidance,
-    )
-    checkpoint = model.folder
-    ablation = model.sibling(Path(args.ablation)) if args.ablation else None
-    data = Path(args.data)
+def evaluate_checkpoint(
+    config: MiraConfig,
+    model: RoscoModel,
+    ablation: RoscoModel | None,
+    held_out: dict[str, list[MotionClip]],
+    pool: list[MotionClip],
+    seed: int,
+    long_minutes: float | None = None,
+) -> tuple[dict[str, Any], str]:
+    """Table 2 and the paired margins for each named set of held-out clips; the report and its text.
+
+    ``pool`` is the training clips random retrieval draws from; ``long_minutes`` also streams that much
+    speech (the first set's audio, looped) to check for NaN frames and collapse.
+    """
     started = time.perf_counter()
-    held_out_folder = Path(args.held_out) if args.held_out else data / "test"
-    held_out = load_clips(held_out_folder)[: args.clips]
-    pool = load_clips(data / "train")
-    report: dict[str, Any] = {
-        "checkpoint": str(checkpoint),
-        "held_out": str(held_out_folder),
-        **model.settings.as_dict(),
-        "sets": {},
-        "margins": {},
-    }
-    sets = {"held-out synthetic": held_out}
-    if args.beat:
-        sets["BEAT take (retargeted GT)"] = load_clips(Path(args.beat))
+    report: dict[str, Any] = {"checkpoint": str(model.folder), **model.settings.as_dict(), "sets": {}, "margins": {}}
     text = []
-    for name, clips in sets.items():
-        rows = table(methods(clips, pool, model, ablation, args.seed), config.rhpc.commit_frames)
+    for name, clips in held_out.items():
+        rows = table(methods(clips, pool, model, ablation, seed), config.rhpc.commit_frames)
         margins = paired_margins(rows)
         report["sets"][name] = [row.as_dict() for row in rows]
         report["margins"][name] = {
@@ -191,17 +176,11 @@ def command(args: argparse.Namespace) -> int:
         }
         minutes = sum(len(c.q) for c in clips) / 30 / 60
         text.append(f"{name} ({len(clips)} clips, {minutes:.1f} min)\n{format_rows(rows)}\n{format_margins(margins)}")
-    if args.long_minutes:
-        report["long_rollout"] = long_rollout(model, held_out, args.long_minutes, args.seed)
+    if long_minutes:
+        report["long_rollout"] = long_rollout(model, next(iter(held_out.values())), long_minutes, seed)
         text.append(f"long rollout: {json.dumps(report['long_rollout'])}")
     report["elapsed_s"] = round(time.perf_counter() - started, 1)
-    print("\n\n".join(text))
-    print(f"\n({report['elapsed_s']} s)")
-    if args.card:
-        write_card(checkpoint, "\n\n".join(text), report)
-    if args.json:
-        print(json.dumps(report))
-    return 0
+    return report, "\n\n".join(text)
 
 
 # Hand-written notes (how a fine-tune was made, what was tried) live below this line, kept across rewrites.

@@ -24,11 +24,8 @@ import mira_common  # noqa: F401  (first: it sets MuJoCo's GL backend and BLAS t
 
 # isort: split
 
-import argparse
 import functools
-import json
 import math
-import sys
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -40,7 +37,7 @@ from scipy.ndimage import maximum_filter1d, uniform_filter1d
 from scipy.signal import argrelextrema, find_peaks
 
 from mira_common.robot import load_robot
-from models.data.motion_file import AUDIO_RATE_HZ, MotionClip, load_clips
+from models.data.motion_file import AUDIO_RATE_HZ, MotionClip
 
 ROOT_BODY = "chassis_base"
 
@@ -649,21 +646,3 @@ def evaluate_clips(
     ref = [_evaluate_clip(clip, commit_frames) for clip in ref_clips]
     fid_g = frechet_distance(_features(pred, ref), _features(ref, pred))
     return MetricsTable(prediction=_row(method, pred, fid_g), reference=_row("Ground Truth (GT)", ref, math.nan))
-
-
-def command(args: argparse.Namespace) -> int:
-    """`mira eval motion --pred P [--ref R] [--json]`: print Table 2; with --json, one JSON object last."""
-    from mira_common.config import get_config
-
-    pred_path = Path(args.pred)
-    try:
-        pred = load_clips(pred_path)
-        ref = load_clips(Path(args.ref)) if args.ref else None
-        table = evaluate_clips(pred, ref, get_config().rhpc.commit_frames, method=pred_path.resolve().name)
-    except (FileNotFoundError, ValueError) as error:
-        print(f"mira eval motion: {error}", file=sys.stderr)
-        return 2
-    print(table.format())
-    if args.json:
-        print(json.dumps(table.as_dict()))
-    return 0

@@ -9,12 +9,10 @@ the averaged weights, so numbers compare across steps.
 
 from __future__ import annotations
 
-import argparse
 import csv
 import math
 import time
 from collections.abc import Sequence
-from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -309,17 +307,3 @@ def validate(
         losses.append(rich(prediction, batch.target, representation, config.loss).item())
     model.train(was_training)
     return float(np.mean(losses))
-
-
-def command(args: argparse.Namespace) -> int:
-    config = read_config(Path(args.config), args.set)
-    if args.max_steps is not None:
-        config = replace(config, train=replace(config.train, max_steps=args.max_steps))
-    budget = args.time_budget_min * 60 if args.time_budget_min else None
-    init = Path(args.init) if args.init else None
-    summary = train(config, Path(args.data), Path(args.out), args.resume, budget, not args.quiet, init)
-    print(
-        f"trained {summary['steps']} steps in {summary['elapsed_s'] / 60:.1f} min; "
-        f"val rich loss {summary['val_rich']:.4f}; checkpoint in {args.out}"
-    )
-    return 0

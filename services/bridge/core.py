@@ -22,7 +22,7 @@ Pure and synchronous with the time passed in (host-monotonic seconds). Policy:
 from __future__ import annotations
 
 from collections import Counter, deque
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -42,9 +42,9 @@ from mira_common.protocol.bridge import (
 )
 from mira_common.rejection import Rejection
 from mira_common.robot import RobotDescription
-from mira_common.tracing import EventName
+from mira_common.safety import Outcome, SafetyProjector
+from mira_common.tracing import EventName, Trace
 from mira_common.udp import NO_PLAY_TIME, Packet, PacketKind, PacketSequencer, UdpCodec
-from services.bridge.safety import Outcome, SafetyProjector
 from services.bridge.session_gate import SessionGate
 
 MIN_JERK_PEAK = 1.875  # peak / mean speed of a minimum-jerk move
@@ -60,15 +60,6 @@ class ToSim:
 class ToCortex:
     message: BridgeAck | BridgeEvent
     broadcast: bool = False  # events go to every control connection; acks to the requester
-
-
-@dataclass(frozen=True)
-class Trace:
-    name: str
-    t_ns: int  # when the core decided it, not when the shell writes it
-    session_id: str
-    response_id: int
-    attrs: dict[str, object] = field(default_factory=dict)
 
 
 Command = ToSim | ToCortex | Trace
@@ -128,10 +119,10 @@ class BridgeCore:
         if not isinstance(message, BridgeOpen | BridgeEnd | BridgeAbort | BridgePause | BridgeResume):
             return []
         session = session_id_bytes(message.session_id)
-        sigma = message.response_id
+        response_id = message.response_id
         commands: list[Command] = []
         if isinstance(message, BridgeOpen):
-            result = self.gate.open(session, sigma, message.kind)
+            result = self.gate.open(session, response_id, message.kind)
             if result.ok:
                 if result.closed is not None:  # superseded: its queued motion must not play on
                     self.counters["superseded"] += 1
@@ -139,25 +130,25 @@ class BridgeCore:
                     commands.append(self._to_sim(PacketKind.ABORT, closed.session_id, closed.response_id, now_ns))
                 self.timeline = ResponseTimeline(message.session_id)  # its first frame restarts the projector
         elif isinstance(message, BridgeEnd):
-            result = self.gate.end(session, sigma)
+            result = self.gate.end(session, response_id)
             if result.closed is not None:
-                commands.append(self._to_sim(PacketKind.END, session, sigma, now_ns))
-                self._finish(sigma)
+                commands.append(self._to_sim(PacketKind.END, session, response_id, now_ns))
+                self._finish(response_id)
         elif isinstance(message, BridgeAbort):
-            result = self.gate.abort(session, sigma)
-            commands.append(Trace(EventName.ABORT_CMD_RECEIVED, now_ns, message.session_id, sigma))
+            result = self.gate.abort(session, response_id)
+            commands.append(Trace(EventName.ABORT_CMD_RECEIVED, now_ns, message.session_id, response_id))
             if result.closed is not None:
-                commands += self._halt(session, sigma, message.session_id, now_ns)
+                commands += self._halt(session, response_id, message.session_id, now_ns)
         else:
             paused = isinstance(message, BridgePause)
-            result = self.gate.pause(session, sigma, paused)
+            result = self.gate.pause(session, response_id, paused)
             if result.ok and paused:
-                commands.append(self._to_sim(PacketKind.HOLD, session, sigma, now_ns))
+                commands.append(self._to_sim(PacketKind.HOLD, session, response_id, now_ns))
             elif result.ok and self.timeline is not None:
                 self.timeline.needs_transition = True
         ack = BridgeAck(
             session_id=message.session_id,
-            response_id=sigma,
+            response_id=response_id,
             command=message.type,
             ok=result.ok,
             reason=result.reason,
@@ -172,19 +163,19 @@ class BridgeCore:
             self.counters["unsafe_measured_pose"] += 1
         return self.projector.last_safe
 
-    def _finish(self, sigma: int) -> None:
+    def _finish(self, response_id: int) -> None:
         """The stream of σ is complete: report `motion_finished` once its last frame has played."""
         if self.timeline is not None and not self.timeline.ended:
             self.timeline.ended = True  # a finished stream running dry is not starvation
-            self.finishing = (sigma, self.timeline.session_hex, self.timeline.last_play_ns)
+            self.finishing = (response_id, self.timeline.session_hex, self.timeline.last_play_ns)
 
-    def _halt(self, session: bytes, sigma: int, session_hex: str, now_ns: int) -> list[Command]:
+    def _halt(self, session: bytes, response_id: int, session_hex: str, now_ns: int) -> list[Command]:
         self.timeline = None
         self.finishing = None
-        self.halting = (sigma, session_hex, now_ns)
+        self.halting = (response_id, session_hex, now_ns)
         return [
-            self._to_sim(PacketKind.ABORT, session, sigma, now_ns),
-            Trace(EventName.HOLD_STARTED, now_ns, session_hex, sigma),
+            self._to_sim(PacketKind.ABORT, session, response_id, now_ns),
+            Trace(EventName.HOLD_STARTED, now_ns, session_hex, response_id),
         ]
 
     # --- motion datagrams --------------------------------------------------------------------
@@ -211,7 +202,7 @@ class BridgeCore:
 
     def _on_frame(self, packet: Packet, timeline: ResponseTimeline, now_ns: int) -> list[Command]:
         commands: list[Command] = []
-        session, sigma = packet.session_id, packet.response_id
+        session, response_id = packet.session_id, packet.response_id
         target_q = packet.joints.astype(np.float64)
         clock_ns = packet.play_ns if packet.play_ns != NO_PLAY_TIME else now_ns  # σ's audio clock, if it has one
         if timeline.needs_transition:
@@ -236,20 +227,20 @@ class BridgeCore:
         self.projection_s.append(result.elapsed_s)
         if result.outcome is Outcome.HELD:
             self.counters[f"held_{result.reason}"] += 1
-            commands.append(ToCortex(self._event("fallback_hold", timeline, sigma, now_ns), broadcast=True))
+            commands.append(ToCortex(self._event("fallback_hold", timeline, response_id, now_ns), broadcast=True))
         delay_before = timeline.delay_ns
         play_ns = self._play_time(packet, timeline, now_ns)
         if timeline.delay_ns != delay_before:
-            commands.append(self._delay_trace(timeline, sigma, now_ns, "late frame"))
+            commands.append(self._delay_trace(timeline, response_id, now_ns, "late frame"))
         timeline.starved = False
-        commands.append(self._to_sim(PacketKind.FRAME, session, sigma, now_ns, play_ns, result.q))
+        commands.append(self._to_sim(PacketKind.FRAME, session, response_id, now_ns, play_ns, result.q))
         if packet.play_ns != NO_PLAY_TIME and timeline.frames % SYNC_TRACE_EVERY == 0:
             sync = {"audio_ns": packet.play_ns, "play_ns": play_ns}
-            commands.append(Trace(EventName.MOTION_SYNC, now_ns, timeline.session_hex, sigma, sync))
+            commands.append(Trace(EventName.MOTION_SYNC, now_ns, timeline.session_hex, response_id, sync))
         timeline.frames += 1
         if not timeline.motion_started:
             timeline.motion_started = True
-            commands.append(ToCortex(self._event("motion_started", timeline, sigma, now_ns), broadcast=True))
+            commands.append(ToCortex(self._event("motion_started", timeline, response_id, now_ns), broadcast=True))
         self.counters["frames_forwarded"] += 1
         return commands
 
@@ -259,10 +250,10 @@ class BridgeCore:
         return max(0, timeline.delay_ns - caught_up)
 
     @staticmethod
-    def _delay_trace(timeline: ResponseTimeline, sigma: int, now_ns: int, reason: str) -> Trace:
+    def _delay_trace(timeline: ResponseTimeline, response_id: int, now_ns: int, reason: str) -> Trace:
         delay_ms = round(timeline.delay_ns / 1e6, 1)
         return Trace(
-            EventName.MOTION_DELAY, now_ns, timeline.session_hex, sigma, {"delay_ms": delay_ms, "reason": reason}
+            EventName.MOTION_DELAY, now_ns, timeline.session_hex, response_id, {"delay_ms": delay_ms, "reason": reason}
         )
 
     def _transition_s(self, start: np.ndarray, target: np.ndarray) -> float:
@@ -304,12 +295,12 @@ class BridgeCore:
     def _check_halted(self, now_ns: int) -> list[Command]:
         if self.halting is None or self._last_state is None:
             return []
-        sigma, session_hex, abort_ns = self.halting
+        response_id, session_hex, abort_ns = self.halting
         if self._last_state.emit_ns <= abort_ns or float(np.max(self.measured_speed)) >= self.config.halted_speed_rad_s:
             return []  # only a state measured after the abort, and slow enough, counts
         self.halting = None
-        event = BridgeEvent(session_id=session_hex, response_id=sigma, event="motion_halted", at_ns=now_ns)
-        return [ToCortex(event, broadcast=True), Trace(EventName.MOTION_HALTED, now_ns, session_hex, sigma)]
+        event = BridgeEvent(session_id=session_hex, response_id=response_id, event="motion_halted", at_ns=now_ns)
+        return [ToCortex(event, broadcast=True), Trace(EventName.MOTION_HALTED, now_ns, session_hex, response_id)]
 
     # --- time ------------------------------------------------------------------------------------
 
@@ -326,24 +317,24 @@ class BridgeCore:
             timeline.starved = True
             self.counters["starved"] += 1
         if self.finishing is not None and now_ns >= self.finishing[2]:
-            sigma, session_hex, _ = self.finishing
+            response_id, session_hex, _ = self.finishing
             self.finishing = None
-            event = BridgeEvent(session_id=session_hex, response_id=sigma, event="motion_finished", at_ns=now_ns)
+            event = BridgeEvent(session_id=session_hex, response_id=response_id, event="motion_finished", at_ns=now_ns)
             commands.append(ToCortex(event, broadcast=True))
         return commands
 
     # --- helpers -----------------------------------------------------------------------------
 
-    def _event(self, name: BridgeEventName, timeline: ResponseTimeline, sigma: int, now_ns: int) -> BridgeEvent:
-        return BridgeEvent(session_id=timeline.session_hex, response_id=sigma, event=name, at_ns=now_ns)
+    def _event(self, name: BridgeEventName, timeline: ResponseTimeline, response_id: int, now_ns: int) -> BridgeEvent:
+        return BridgeEvent(session_id=timeline.session_hex, response_id=response_id, event=name, at_ns=now_ns)
 
     def _to_sim(
         self,
         kind: PacketKind,
         session: bytes,
-        sigma: int,
+        response_id: int,
         now_ns: int,
         play_ns: int = NO_PLAY_TIME,
         joints: np.ndarray | None = None,
     ) -> ToSim:
-        return ToSim(self._sequencer.packet(kind, session, sigma, now_ns, play_ns, joints))
+        return ToSim(self._sequencer.packet(kind, session, response_id, now_ns, play_ns, joints))

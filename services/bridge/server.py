@@ -16,9 +16,9 @@ from mira_common.protocol.base import ErrorMessage
 from mira_common.protocol.bridge import TO_BRIDGE
 from mira_common.robot import load_robot
 from mira_common.service import bind_udp, cancel_tasks, configure_logging, create_app, serve, udp_sender
-from mira_common.tracing import TraceWriter, make_event
+from mira_common.tracing import Trace, TraceWriter
 from mira_common.udp import UdpCodec
-from services.bridge.core import BridgeCore, Command, ToCortex, ToSim, Trace
+from services.bridge.core import BridgeCore, Command, ToCortex, ToSim
 
 log = logging.getLogger("mira.bridge")
 TICK_S = 0.02  # starvation and motion_finished checks at 50 Hz
@@ -66,11 +66,7 @@ class ExecutionBridge:
                 else:
                     self.connections.offer(reply, text)
             elif isinstance(command, Trace):
-                self.tracer.write(
-                    make_event(
-                        command.name, command.t_ns, "bridge", command.session_id, command.response_id, **command.attrs
-                    )
-                )
+                self.tracer.record(command)
         self._sync_counters()
 
     def _sync_counters(self) -> None:

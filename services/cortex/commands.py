@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 from mira_common.protocol.behavior import BehaviorPlay, BehaviorStop
@@ -22,6 +22,7 @@ from mira_common.protocol.client import (
     VadEvent,
 )
 from mira_common.protocol.rosco import CoSpeechAbort, CoSpeechAudioEnd, CoSpeechClock, CoSpeechOpen
+from mira_common.tracing import Trace
 from services.cortex.arbiter import TurnContext
 from services.cortex.dialogue import GenerationRequest
 
@@ -125,14 +126,6 @@ class RunTool:
 class CancelTool:
     response_id: int
     call_id: str
-
-
-@dataclass(frozen=True)
-class Trace:
-    name: str
-    t_ns: int
-    response_id: int | None = None
-    attrs: dict[str, Any] = field(default_factory=dict)
 
 
 Command = (

@@ -425,26 +425,26 @@ class InteractionController:
         return self._start_response(now, self._request(note=note, continuation=True), continuation_of=aborted.id)
 
     def _abort(self, response: Response, now: float, reason: str) -> list[Command]:
-        sigma = response.id
+        response_id = response.id
         spoken, unspoken = response.split_at_playhead(response.playhead_s(now))
         response.saved_context = (spoken, unspoken)
         response.text_complete = response.status is not Status.GENERATING
         response.status = Status.ABORTED
         response.held_audio.clear()
-        commands: list[Command] = [CancelGeneration(sigma), ClearTts(sigma)]
-        commands += [CancelTool(sigma, call_id) for call_id in response.pending_tools]
+        commands: list[Command] = [CancelGeneration(response_id), ClearTts(response_id)]
+        commands += [CancelTool(response_id, call_id) for call_id in response.pending_tools]
         response.pending_tools.clear()
         if response.has_audio:
-            commands.append(self._client(TtsStop, sigma))
+            commands.append(self._client(TtsStop, response_id))
         if response.route is CueRoute.ROSCO:
-            commands.append(ToRosco(self._scoped(CoSpeechAbort, sigma)))
+            commands.append(ToRosco(self._scoped(CoSpeechAbort, response_id)))
         elif response.route is CueRoute.BEHAVIOR:
-            commands.append(ToBehavior(self._scoped(BehaviorStop, sigma)))
+            commands.append(ToBehavior(self._scoped(BehaviorStop, response_id)))
         commands += [
-            ToBridge(self._scoped(BridgeAbort, sigma)),  # also invalidates a σ whose motion has not opened yet
-            self._trace(EventName.ABORT_CMD_SENT, now, sigma, reason=reason),
-            self._client(ResponseEnd, sigma, status="aborted", reason=reason),
-            self._trace(EventName.RESPONSE_END, now, sigma, status="aborted", spoken_words=len(spoken.split())),
+            ToBridge(self._scoped(BridgeAbort, response_id)),  # also invalidates a σ whose motion has not opened yet
+            self._trace(EventName.ABORT_CMD_SENT, now, response_id, reason=reason),
+            self._client(ResponseEnd, response_id, status="aborted", reason=reason),
+            self._trace(EventName.RESPONSE_END, now, response_id, status="aborted", spoken_words=len(spoken.split())),
         ]
         if spoken:
             self.history.add(ChatMessage("assistant", spoken, interrupted=True, cue=self._cue(response)))
@@ -524,20 +524,25 @@ class InteractionController:
         response.cue, response.route = decision, route
         response.listening = decision.cue in self.config.dialogue.listening_cues
         response.motion_open = True
-        sigma = response.id
+        response_id = response.id
         if route is CueRoute.ROSCO:
             kind, start = (
                 MotionKind.SPEAK,
-                ToRosco(self._scoped(CoSpeechOpen, sigma, sample_rate_hz=self.config.audio.sample_rate_hz)),
+                ToRosco(self._scoped(CoSpeechOpen, response_id, sample_rate_hz=self.config.audio.sample_rate_hz)),
             )
         else:
-            kind, start = MotionKind.BEHAVIOR, ToBehavior(self._scoped(BehaviorPlay, sigma, cue=decision.cue))
+            kind, start = MotionKind.BEHAVIOR, ToBehavior(self._scoped(BehaviorPlay, response_id, cue=decision.cue))
         return [
-            self._client(CueEvent, sigma, cue=decision.cue, route=route.value, fallback=decision.fallback),
+            self._client(CueEvent, response_id, cue=decision.cue, route=route.value, fallback=decision.fallback),
             self._trace(
-                EventName.CUE_PARSED, now, sigma, cue=decision.cue, fallback=decision.fallback, reason=decision.reason
+                EventName.CUE_PARSED,
+                now,
+                response_id,
+                cue=decision.cue,
+                fallback=decision.fallback,
+                reason=decision.reason,
             ),
-            ToBridge(self._scoped(BridgeOpen, sigma, kind=kind)),
+            ToBridge(self._scoped(BridgeOpen, response_id, kind=kind)),
             start,
         ]
 
@@ -702,8 +707,8 @@ class InteractionController:
 
     def _on_downstream(self, event: Event) -> list[Command]:
         kind = getattr(event, "type", type(event).__name__)
-        sigma = getattr(event, "response_id", None)
-        response = self.responses.get(sigma) if sigma is not None else None
+        response_id = getattr(event, "response_id", None)
+        response = self.responses.get(response_id) if response_id is not None else None
         if response is None or response.status is Status.ABORTED:
             self.counters[f"stale_{kind}"] += 1
         elif isinstance(event, BridgeAck) and not event.ok:
@@ -719,10 +724,10 @@ class InteractionController:
         response = self.response
         return response if response is not None and response.active and response.paused_at is not None else None
 
-    def _current(self, sigma: int, kind: str) -> Response | None:
+    def _current(self, response_id: int, kind: str) -> Response | None:
         """The active response σ, or None (counted as stale) for anything else."""
         response = self.response
-        if response is None or response.id != sigma or not response.active:
+        if response is None or response.id != response_id or not response.active:
             self.counters[f"stale_{kind}"] += 1
             return None
         return response
@@ -746,13 +751,13 @@ class InteractionController:
         self._gate_playback = active
         return self._on_gate(self.gate.on_playback(active, now), now)
 
-    def _scoped(self, message_type: type, sigma: int, **fields: Any) -> Any:
-        return message_type(session_id=self.session_id, response_id=sigma, **fields)
+    def _scoped(self, message_type: type, response_id: int, **fields: Any) -> Any:
+        return message_type(session_id=self.session_id, response_id=response_id, **fields)
 
-    def _client(self, message_type: type[ClientEvent], sigma: int | None = None, **fields: Any) -> ToClient:
-        if sigma is None:
+    def _client(self, message_type: type[ClientEvent], response_id: int | None = None, **fields: Any) -> ToClient:
+        if response_id is None:
             return ToClient(message_type(session_id=self.session_id, **fields))
-        return ToClient(self._scoped(message_type, sigma, **fields))
+        return ToClient(self._scoped(message_type, response_id, **fields))
 
-    def _trace(self, name: str, now: float, sigma: int | None = None, **attrs: Any) -> Trace:
-        return Trace(name, round(now * 1e9), sigma, attrs)
+    def _trace(self, name: str, now: float, response_id: int | None = None, **attrs: Any) -> Trace:
+        return Trace(name, round(now * 1e9), response_id=response_id, attrs=attrs)

@@ -21,7 +21,7 @@ from __future__ import annotations
 
 from collections import Counter
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 import torch
@@ -38,7 +38,7 @@ from mira_common.protocol.rosco import (
     MotionCommitted,
     ToRosco,
 )
-from mira_common.tracing import EventName
+from mira_common.tracing import EventName, Trace
 from mira_common.udp import Packet, PacketKind, PacketSequencer
 from models.rosco.features import StreamingFeatureExtractor
 from models.rosco.rhpc import Commit, RecedingHorizon, WindowRequest
@@ -57,15 +57,6 @@ class ToCortex:
     message: CoSpeechOpened | MotionCommitted | CoSpeechClosed | ErrorMessage
 
 
-@dataclass(frozen=True)
-class Trace:
-    name: str
-    t_ns: int
-    session_id: str
-    response_id: int
-    attrs: dict[str, object] = field(default_factory=dict)
-
-
 Command = ToBridge | ToCortex | Trace
 
 
@@ -80,7 +71,7 @@ class Due:
 class CoSpeechSession:
     connection: int
     session_id: str
-    sigma: int
+    response_id: int
     horizon: RecedingHorizon
     features: StreamingFeatureExtractor
     audio_start_ns: int | None = None
@@ -134,7 +125,7 @@ class RoscoCore:
     def on_audio(self, frame: AudioFrame, connection: int, now_ns: int) -> list[Command]:
         key = self.active.get(connection)
         session = self.sessions.get(key) if key is not None else None
-        if session is None or frame.response_id != session.sigma or session.horizon.audio_ended:
+        if session is None or frame.response_id != session.response_id or session.horizon.audio_ended:
             self.counters["stale_audio"] += 1
             return []
         if frame.sample_rate != self.audio_rate_hz:
@@ -203,7 +194,7 @@ class RoscoCore:
         return commands
 
     def _commit(self, session: CoSpeechSession, commit: Commit, now_ns: int, generation_ns: int) -> list[Command]:
-        key = (session.session_id, session.sigma)
+        key = (session.session_id, session.response_id)
         sid = session_id_bytes(session.session_id)
         first_play_ns = self.play_ns(session, commit.first_frame)
         missed = not commit.settling and first_play_ns - now_ns < self.deadline_margin_ns
@@ -216,7 +207,9 @@ class RoscoCore:
             commands.append(Trace(EventName.DEADLINE_MISSED, now_ns, key[0], key[1], {"step": commit.step}))
         for offset, q in enumerate(np.asarray(commit.q, dtype=np.float32)):
             play_ns = self.play_ns(session, commit.first_frame + offset)
-            commands.append(ToBridge(self._sequencer.packet(PacketKind.FRAME, sid, session.sigma, now_ns, play_ns, q)))
+            commands.append(
+                ToBridge(self._sequencer.packet(PacketKind.FRAME, sid, session.response_id, now_ns, play_ns, q))
+            )
         if not session.sent_frames and len(commit.q):
             session.sent_frames = True
             commands.append(Trace(EventName.FIRST_MOTION_UDP, now_ns, key[0], key[1]))
@@ -236,7 +229,7 @@ class RoscoCore:
             )
         )
         if commit.settling:
-            commands.append(ToBridge(self._sequencer.packet(PacketKind.END, sid, session.sigma, now_ns)))
+            commands.append(ToBridge(self._sequencer.packet(PacketKind.END, sid, session.response_id, now_ns)))
             commands += self._close(key, "completed", now_ns)
         return commands
 

@@ -27,12 +27,12 @@ from mira_common.protocol.rosco import TO_ROSCO
 from mira_common.rejection import Rejection
 from mira_common.robot import load_robot
 from mira_common.service import MotionSender, cancel_tasks, configure_logging, create_app, serve
-from mira_common.tracing import TraceWriter, make_event
+from mira_common.tracing import Trace, TraceWriter
 from mira_common.udp import UdpCodec
 from models.rosco.features import StreamingFeatureExtractor
 from models.rosco.inference import RoscoModel
 from models.rosco.rhpc import RecedingHorizon
-from services.rosco.core import Command, Due, RoscoCore, ToBridge, ToCortex, Trace
+from services.rosco.core import Command, Due, RoscoCore, ToBridge, ToCortex
 
 log = logging.getLogger("mira.rosco")
 SCHEDULE_S = 0.01  # how often due steps are looked for
@@ -80,10 +80,10 @@ class RoscoService:
         self.motion.close()
         self.tracer.close()
 
-    def _new_horizon(self, session_id: str, sigma: int) -> RecedingHorizon:
+    def _new_horizon(self, session_id: str, response_id: int) -> RecedingHorizon:
         assert self.model is not None
         rosco = self.config.rosco
-        seed = zlib.crc32(f"{rosco.seed}:{session_id}:{sigma}".encode())  # stable across processes
+        seed = zlib.crc32(f"{rosco.seed}:{session_id}:{response_id}".encode())  # stable across processes
         return self.model.horizon(self.config.rhpc, seed, rosco.settle_frames)
 
     def health(self) -> dict[str, Any]:
@@ -108,10 +108,7 @@ class RoscoService:
                 else:
                     self.events.labels(kind="cortex_message_dropped").inc()
             elif isinstance(command, Trace):
-                sigma = command.response_id
-                self.tracer.write(
-                    make_event(command.name, command.t_ns, "rosco", command.session_id, sigma, **command.attrs)
-                )
+                self.tracer.record(command)
 
     async def _schedule(self) -> None:
         assert self.core is not None and self.model is not None

@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 import soxr
 
+from mira.fake_llm import FakeOpenAI
 from mira_common.config import AsrConfig, load_config
 from services.cortex.backends.asr import (
     OPENAI_DEFAULT_MODEL,
@@ -29,7 +30,6 @@ from services.cortex.backends.asr import (
     normalize_words,
     word_error_rate,
 )
-from tests.fakes.openai_server import FakeOpenAI
 
 POCKETSPHINX_DATA = Path("/usr/share/pocketsphinx/test/data")  # Debian's pocketsphinx-testdata
 TRANSCRIPTIONS = ("cards/cards.transcription", "librivox/transcription")

@@ -11,6 +11,8 @@ from contextlib import closing, contextmanager
 
 import pytest
 
+from mira.fake_llm import FakeOpenAI, ScriptedReply
+
 # mira_common first: it sets the one-thread OpenMP environment before llama.cpp is loaded.
 from mira_common.config import LlmConfig, load_config
 from mira_common.protocol.client import Decision
@@ -27,7 +29,6 @@ from services.cortex.backends.llm import (
 )
 from services.cortex.cues import parse_reply
 from services.cortex.dialogue import ChatMessage, DialogueHistory, GenerationRequest, PromptBuilder, ToolCallRequest
-from tests.fakes.openai_server import FakeOpenAI, ScriptedReply
 
 CONFIG = load_config()
 CUES = CONFIG.cues.names()

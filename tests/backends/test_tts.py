@@ -11,7 +11,8 @@ import pytest
 
 from mira_common.audio import frame_bytes, pcm16_to_float
 from mira_common.config import MiraConfig, TtsConfig
-from services.cortex.backends.tts import EspeakSynthesizer, PiperSynthesizer, SynthesizerError, build_synthesizer
+from mira_common.voices import SynthesizerError
+from services.cortex.backends.tts import EspeakSynthesizer, PiperSynthesizer, build_synthesizer
 
 SENTENCE = "The weather in Berlin is mild today, with a little rain in the afternoon."
 PARAGRAPH = " ".join(

@@ -55,7 +55,7 @@ class ServiceProcess:
         self.name = name
         self.url = f"http://127.0.0.1:{deployment.ports[name]}"
         self.proc = subprocess.Popen(
-            [sys.executable, "-m", "mira_common.cli", name],
+            [sys.executable, "-m", "mira", name],
             env=env,
             stdout=subprocess.PIPE,
             stderr=subprocess.STDOUT,

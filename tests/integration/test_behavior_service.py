@@ -36,8 +36,8 @@ def test_every_cue_plays_through_the_bridge_unprojected(deployment: Deployment, 
         families = recv_until(library, "behavior_catalog")["cues"]
         assert len(families) >= 10 and all(len(clips) >= 3 for clips in families.values())
         played = []
-        for sigma, cue in enumerate(sorted(families), start=1):
-            ids = {"session_id": session, "response_id": sigma}
+        for response_id, cue in enumerate(sorted(families), start=1):
+            ids = {"session_id": session, "response_id": response_id}
             control.send(json.dumps({"type": "bridge_open", "kind": "behavior", **ids}))
             assert recv_until(control, "bridge_ack")["ok"]
             library.send(json.dumps({"type": "behavior_play", "cue": cue, **ids}))

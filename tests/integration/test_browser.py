@@ -16,10 +16,10 @@ import httpx
 import numpy as np
 import pytest
 
+from mira.fake_llm import FakeOpenAI, ScriptedReply
 from mira_common.audio import pcm16_to_float, resample
 from mira_common.config import TtsConfig
 from services.cortex.backends.tts import EspeakSynthesizer
-from tests.fakes.openai_server import FakeOpenAI, ScriptedReply
 from tests.integration.conftest import Deployment
 
 CHROMIUM = Path("/usr/bin/chromium")

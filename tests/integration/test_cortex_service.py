@@ -15,13 +15,13 @@ import httpx
 import numpy as np
 import pytest
 
+from mira.client import CortexClient
+from mira.fake_llm import FakeOpenAI, ScriptedReply
 from mira_common.audio import pcm16_to_float, resample
-from mira_common.client import CortexClient
 from mira_common.config import TtsConfig
 from mira_common.protocol.audio_frame import AudioFrame
 from mira_common.tracing import EventName, read_events
 from services.cortex.backends.tts import EspeakSynthesizer
-from tests.fakes.openai_server import FakeOpenAI, ScriptedReply
 from tests.integration.conftest import Deployment, ServiceProcess
 
 PROPOSAL = (
@@ -213,8 +213,8 @@ def test_mira_talk_speaks_a_wav_and_saves_the_reply(
 ) -> None:
     import wave
 
+    from mira.cli import main
     from mira_common.audio import float_to_pcm16
-    from mira_common.cli import main
 
     fake.transcription = "Can you present the plan for next week?"
     speech = tmp_path / "question.wav"

@@ -15,7 +15,7 @@ from tests.integration.conftest import Deployment
 def test_demo_holds_the_scripted_conversation_and_writes_its_report(deployment: Deployment) -> None:
     env = dict(os.environ, PYTHONUNBUFFERED="1", **deployment.env)
     result = subprocess.run(
-        [sys.executable, "-m", "mira_common.cli", "demo"], env=env, capture_output=True, text=True, timeout=900
+        [sys.executable, "-m", "mira", "demo"], env=env, capture_output=True, text=True, timeout=900
     )
     [folder] = deployment.runs_dir.glob("demo-*")
     turns = json.loads((folder / "turns.json").read_text())

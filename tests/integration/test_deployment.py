@@ -8,8 +8,8 @@ import subprocess
 import pytest
 import yaml
 
+from mira.launcher import available_services
 from mira_common.config import load_config
-from mira_common.launcher import available_services
 from mira_common.paths import repo_root
 
 

@@ -26,7 +26,7 @@ def start_launcher(services: list[tuple[str, list[str]]], grace_s: float = 2.0) 
     script = textwrap.dedent(
         f"""
         import sys
-        from mira_common.launcher import ServiceProcess, launch
+        from mira.launcher import ServiceProcess, launch
         sys.exit(launch([{", ".join(specs)}], health_timeout_s=20, stop_grace_s={grace_s}))
         """
     )
@@ -94,7 +94,7 @@ def test_mira_up_starts_and_stops_the_built_stack(deployment: Deployment) -> Non
 
     env = dict(os.environ, PYTHONUNBUFFERED="1", **deployment.env)
     proc = subprocess.Popen(
-        [sys.executable, "-m", "mira_common.cli", "up", "--services", "sim,bridge"],
+        [sys.executable, "-m", "mira", "up", "--services", "sim,bridge"],
         env=env,
         stdout=subprocess.PIPE,
         stderr=subprocess.STDOUT,

@@ -17,7 +17,7 @@ import pytest
 import torch
 import websockets.sync.client
 
-from mira_common.cli import main
+from mira.cli import main
 from mira_common.config import DEV_UDP_KEY, load_config
 from mira_common.paths import repo_root
 from mira_common.protocol.audio_frame import AudioFrame
@@ -26,9 +26,9 @@ from mira_common.robot import load_robot
 from mira_common.udp import Packet, PacketKind, UdpCodec
 from models.data.motion_file import load_clips
 from models.rosco.inference import RoscoModel
+from models.rosco.offline import stream_wav
 from models.rosco.sampling import SamplingSettings
 from models.rosco.train import LOG_FIELDS
-from services.rosco.offline import stream_wav
 from tests.integration.conftest import Deployment
 
 FPS = 30.0
@@ -66,8 +66,8 @@ class Bridge:
             assert isinstance(packet, Packet), packet
             self.packets.append((time.monotonic(), packet))
 
-    def of(self, sigma: int, kind: PacketKind = PacketKind.FRAME) -> list[Packet]:
-        return [p for _, p in self.packets if p.response_id == sigma and p.kind is kind]
+    def of(self, response_id: int, kind: PacketKind = PacketKind.FRAME) -> list[Packet]:
+        return [p for _, p in self.packets if p.response_id == response_id and p.kind is kind]
 
 
 def speech(seconds: float) -> np.ndarray:
@@ -75,12 +75,12 @@ def speech(seconds: float) -> np.ndarray:
     return (0.2 * np.sin(2 * np.pi * 180 * t) * (0.5 + 0.5 * np.sin(2 * np.pi * 3 * t) ** 2)).astype(np.float32)
 
 
-def open_stream(ws, session: str, sigma: int, audio: np.ndarray, start_ns: int, end: bool = True) -> None:
-    ids = {"session_id": session, "response_id": sigma}
+def open_stream(ws, session: str, response_id: int, audio: np.ndarray, start_ns: int, end: bool = True) -> None:
+    ids = {"session_id": session, "response_id": response_id}
     ws.send(json.dumps({"type": "cospeech_open", "sample_rate_hz": 16_000, **ids}))
     ws.send(json.dumps({"type": "cospeech_clock", "audio_start_ns": start_ns, **ids}))
     for index, offset in enumerate(range(0, len(audio), 1600)):
-        ws.send(AudioFrame.from_samples(audio[offset : offset + 1600], 16_000, sigma, index).encode())
+        ws.send(AudioFrame.from_samples(audio[offset : offset + 1600], 16_000, response_id, index).encode())
     if end:
         ws.send(json.dumps({"type": "cospeech_audio_end", **ids}))
 

@@ -6,7 +6,7 @@ import json
 
 import pytest
 
-from mira_common.cli import main
+from mira.cli import main
 
 
 def test_doctor_json_is_the_last_line(capsys: pytest.CaptureFixture[str]) -> None:

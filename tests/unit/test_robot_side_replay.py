@@ -52,11 +52,13 @@ class RobotSide:
     def control(self, message: object) -> None:
         self.deliver(self.bridge.on_control(message, self.t_ns))  # type: ignore[arg-type]
 
-    def produce(self, session: str, sigma: int, q: np.ndarray) -> None:
+    def produce(self, session: str, response_id: int, q: np.ndarray) -> None:
         """A producer frame; NaNs travel as the raw bytes a buggy producer would send."""
         self.seq += 1
         joints = np.asarray(q, dtype="<f4")
-        packet = Packet(PacketKind.FRAME, session_id_bytes(session), sigma, self.seq, self.t_ns, NO_PLAY_TIME, joints)
+        packet = Packet(
+            PacketKind.FRAME, session_id_bytes(session), response_id, self.seq, self.t_ns, NO_PLAY_TIME, joints
+        )
         self.deliver(self.bridge.on_motion(self.codec.encode(packet), self.t_ns))
 
     def run(self, seconds: float) -> None:
@@ -79,18 +81,18 @@ def test_adversarial_replay_yields_a_safe_simulated_trajectory(robot: RobotDescr
     session = new_session_id()
     frames = adversarial_replay(robot, seed=3, frames=1800)  # 60 s at 30 Hz
     aborted: set[int] = set()
-    sigma = 0
+    response_id = 0
     for k, frame in enumerate(frames):
         if k % 300 == 0:  # a new response every 10 s; every other one is aborted after 5 s
-            sigma += 1
-            side.control(BridgeOpen(session_id=session, response_id=sigma, kind=MotionKind.SPEAK))
-        if k % 300 == 150 and sigma % 2 == 0:
-            side.control(BridgeAbort(session_id=session, response_id=sigma))
-            aborted.add(sigma)
-            count_at_abort = side.frames_to_sim.get(sigma, 0)
-        side.produce(session, sigma, frame)
-        if sigma in aborted:
-            assert side.frames_to_sim.get(sigma, 0) == count_at_abort, "a frame of an aborted σ reached the sim"
+            response_id += 1
+            side.control(BridgeOpen(session_id=session, response_id=response_id, kind=MotionKind.SPEAK))
+        if k % 300 == 150 and response_id % 2 == 0:
+            side.control(BridgeAbort(session_id=session, response_id=response_id))
+            aborted.add(response_id)
+            count_at_abort = side.frames_to_sim.get(response_id, 0)
+        side.produce(session, response_id, frame)
+        if response_id in aborted:
+            assert side.frames_to_sim.get(response_id, 0) == count_at_abort, "a frame of an aborted σ reached the sim"
         side.run(1 / SOURCE)
     side.run(1.0)
 

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from mira_common.cli import main
-from mira_common.talk import microphone_problem
+from mira.cli import main
+from mira.talk import microphone_problem
 
 
 def test_the_microphone_without_a_sound_device(capsys: pytest.CaptureFixture[str]) -> None:

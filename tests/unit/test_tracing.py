@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from mira_common.cli import main
+from mira.cli import main
 from mira_common.tracing import (
     RUNTIME_WINDOWS,
     EventName,

@@ -29,12 +29,12 @@ class Rig:
     def control(self, message: object) -> list:
         return self.core.on_control(message, self.now)  # type: ignore[arg-type]
 
-    def open(self, sigma: int = 1) -> list:
-        return self.control(BridgeOpen(session_id=self.session, response_id=sigma, kind=MotionKind.SPEAK))
+    def open(self, response_id: int = 1) -> list:
+        return self.control(BridgeOpen(session_id=self.session, response_id=response_id, kind=MotionKind.SPEAK))
 
-    def frame(self, q: np.ndarray, sigma: int = 1, play_ns: int = NO_PLAY_TIME) -> list:
+    def frame(self, q: np.ndarray, response_id: int = 1, play_ns: int = NO_PLAY_TIME) -> list:
         self.seq += 1
-        packet = Packet(PacketKind.FRAME, session_id_bytes(self.session), sigma, self.seq, self.now, play_ns, q)
+        packet = Packet(PacketKind.FRAME, session_id_bytes(self.session), response_id, self.seq, self.now, play_ns, q)
         return self.core.on_motion(self.codec.encode(packet), self.now)
 
     def state(self, q: np.ndarray) -> list:
@@ -101,8 +101,8 @@ def test_late_frames_are_delayed_then_catch_up_with_their_audio_clock(robot: Rob
 def test_only_the_open_response_reaches_the_controller(robot: RobotDescription) -> None:
     rig = Rig(robot)
     assert to_sim(rig.frame(robot.home)) == []
-    rig.open(sigma=2)
-    assert to_sim(rig.frame(robot.home, sigma=1)) == []
+    rig.open(response_id=2)
+    assert to_sim(rig.frame(robot.home, response_id=1)) == []
     assert rig.core.counters["rejected_stale_response"] + rig.core.counters["rejected_not_active"] == 2
     assert rig.core.codec.decode(b"junk").reason == "too_short"
     assert rig.core.on_motion(b"junk", rig.now) == []
@@ -133,9 +133,9 @@ def test_abort_halts_and_rejects_everything_after(robot: RobotDescription) -> No
 
 def test_opening_a_new_response_aborts_the_previous_one_at_the_controller(robot: RobotDescription) -> None:
     rig = Rig(robot)
-    rig.open(sigma=1)
+    rig.open(response_id=1)
     rig.frame(nudged(robot, 0.02))
-    commands = rig.open(sigma=2)
+    commands = rig.open(response_id=2)
     [abort] = to_sim(commands)
     assert abort.kind is PacketKind.ABORT and abort.response_id == 1
 

@@ -225,13 +225,13 @@ class Harness:
         self.at(t, LlmDone(command.response_id), stream)
 
     def _synthesize(self, command: Synthesize) -> None:
-        sigma = command.response_id
-        t = max(self.now, self._tts_free_at.get(sigma, 0.0)) + self.tts_first_chunk_s
+        response_id = command.response_id
+        t = max(self.now, self._tts_free_at.get(response_id, 0.0)) + self.tts_first_chunk_s
         for pcm in self.tts.synthesize(command.text):
-            self.at(t, TtsAudio(sigma, command.segment, pcm, self.tts.sample_rate_hz), ("tts", sigma))
+            self.at(t, TtsAudio(response_id, command.segment, pcm, self.tts.sample_rate_hz), ("tts", response_id))
             t += self.tts.chunk_s / self.tts_speedup
-        self.at(t, TtsSegmentDone(sigma, command.segment), ("tts", sigma))
-        self._tts_free_at[sigma] = t
+        self.at(t, TtsSegmentDone(response_id, command.segment), ("tts", response_id))
+        self._tts_free_at[response_id] = t
 
     # --- the client ---------------------------------------------------------------------------------
 
@@ -262,14 +262,16 @@ class Harness:
             player.played_s = min(player.received_s, player.played_s + TICK_S)
             if not self.reports_playback:
                 continue
-            sigma = player.response_id
+            response_id = player.response_id
             if player.ended and player.played_s >= player.received_s - 1e-9:
                 player.done = True
-                message: Any = PlaybackDone(session_id=SESSION, response_id=sigma, played_ms=player.played_s * 1e3)
+                message: Any = PlaybackDone(
+                    session_id=SESSION, response_id=response_id, played_ms=player.played_s * 1e3
+                )
                 self._execute(self.controller.handle(message, self.now))
             elif self.now - player.last_report >= self.report_interval_s:
                 player.last_report = self.now
-                message = PlaybackProgress(session_id=SESSION, response_id=sigma, played_ms=player.played_s * 1e3)
+                message = PlaybackProgress(session_id=SESSION, response_id=response_id, played_ms=player.played_s * 1e3)
                 self._execute(self.controller.handle(message, self.now))
 
     # --- reading the log ------------------------------------------------------------------------------

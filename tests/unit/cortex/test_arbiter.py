@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from mira_common.cli import main
+from mira.cli import main
 from mira_common.config import load_config
 from mira_common.protocol.client import Decision
 from services.cortex.arbiter import ArbiterBackend, TurnArbiter, TurnContext

@@ -54,8 +54,8 @@ def decision(harness: Harness, utterance: int) -> DecisionEvent:
     return next(d for _, d in harness.commands(DecisionEvent) if d.utterance_id == utterance)
 
 
-def end_status(harness: Harness, sigma: int) -> str:
-    return harness.first(ResponseEnd, sigma)[1].status
+def end_status(harness: Harness, response_id: int) -> str:
+    return harness.first(ResponseEnd, response_id)[1].status
 
 
 # --- the paper's cases ----------------------------------------------------------------------------------
@@ -154,11 +154,13 @@ EFFECTS = (
 )
 
 
-def assert_silent_after_abort(harness: Harness, sigma: int) -> None:
-    abort_t = harness.first(BridgeAbort, sigma)[0]
-    late = [(t, type(c).__name__) for kind in EFFECTS for t, c in harness.commands(kind, sigma) if t > abort_t]
-    late += [(t, "tool result") for t, c in harness.commands(ToolCall, sigma) if t > abort_t and c.result is not None]
-    assert late == [], f"σ={sigma} still produced {late}"
+def assert_silent_after_abort(harness: Harness, response_id: int) -> None:
+    abort_t = harness.first(BridgeAbort, response_id)[0]
+    late = [(t, type(c).__name__) for kind in EFFECTS for t, c in harness.commands(kind, response_id) if t > abort_t]
+    late += [
+        (t, "tool result") for t, c in harness.commands(ToolCall, response_id) if t > abort_t and c.result is not None
+    ]
+    assert late == [], f"σ={response_id} still produced {late}"
 
 
 def test_no_audio_motion_or_text_of_an_aborted_response_after_the_abort() -> None:

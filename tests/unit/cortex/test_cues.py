@@ -10,7 +10,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from mira_common.cli import main
+from mira.cli import main
 from mira_common.config import load_config
 from services.cortex.cues import CueDecision, CueParser, TextChunk, parse_reply
 

@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 from scipy.io import wavfile
 
+from mira.cli import main
 from mira_common.audio import float_to_pcm16, resample
-from mira_common.cli import main
 from mira_common.collision import SelfCollisionChecker
 from mira_common.robot import RobotDescription
 from models.data.motion_file import AUDIO_RATE_HZ, MotionClip

@@ -7,7 +7,7 @@ import json
 import pytest
 import torch
 
-from mira_common.cli import main
+from mira.cli import main
 from mira_common.paths import repo_root
 from models.rosco.configuration import RoscoConfig, TrainConfig
 from models.rosco.train import training_device

@@ -21,8 +21,10 @@ config = load_config()
 
 
 def new_core() -> RoscoCore:
-    def horizon(session_id: str, sigma: int) -> RecedingHorizon:
-        return RecedingHorizon(sampler, decode, config.rhpc, CONFIG.motion_dim, CONFIG.audio_dim, np.zeros(NQ), sigma)
+    def horizon(session_id: str, response_id: int) -> RecedingHorizon:
+        return RecedingHorizon(
+            sampler, decode, config.rhpc, CONFIG.motion_dim, CONFIG.audio_dim, np.zeros(NQ), response_id
+        )
 
     return RoscoCore(horizon, StreamingFeatureExtractor, FPS, RATE, max_lead_s=1.0, deadline_margin_s=0.05)
 
@@ -40,20 +42,20 @@ def frames(commands: list[Command], kind: PacketKind = PacketKind.FRAME) -> list
     return [c.packet for c in commands if isinstance(c, ToBridge) and c.packet.kind is kind]
 
 
-def open_session(core: RoscoCore, sigma: int, start_ns: int) -> None:
-    ids = {"session_id": SESSION, "response_id": sigma}
+def open_session(core: RoscoCore, response_id: int, start_ns: int) -> None:
+    ids = {"session_id": SESSION, "response_id": response_id}
     core.on_control(CoSpeechOpen(**ids, sample_rate_hz=RATE), 1, 0)
     core.on_control(CoSpeechClock(**ids, audio_start_ns=start_ns), 1, 0)
 
 
-def stream(core: RoscoCore, sigma: int, seconds: float, until_s: float, end: bool = True) -> list[Command]:
+def stream(core: RoscoCore, response_id: int, seconds: float, until_s: float, end: bool = True) -> list[Command]:
     """σ's audio arrives at once (TTS runs far ahead of playback); the scheduler runs every 20 ms."""
-    audio = np.random.default_rng(sigma).normal(0, 0.1, int(seconds * RATE)).astype(np.float32)
+    audio = np.random.default_rng(response_id).normal(0, 0.1, int(seconds * RATE)).astype(np.float32)
     commands: list[Command] = []
     for index, start in enumerate(range(0, len(audio), 1600)):
-        commands += core.on_audio(AudioFrame.from_samples(audio[start : start + 1600], RATE, sigma, index), 1, 0)
+        commands += core.on_audio(AudioFrame.from_samples(audio[start : start + 1600], RATE, response_id, index), 1, 0)
     if end:
-        commands += core.on_control(CoSpeechAudioEnd(session_id=SESSION, response_id=sigma), 1, 0)
+        commands += core.on_control(CoSpeechAudioEnd(session_id=SESSION, response_id=response_id), 1, 0)
     for tick in range(int(until_s / 0.02)):
         commands += run(core, tick * 20_000_000)
     return commands

@@ -1,0 +1,5 @@
+import sys
+
+from mira.cli import main
+
+sys.exit(main())

@@ -1,0 +1,1 @@
+"""The `mira bench` measurements: each runs real services or models and returns a report."""

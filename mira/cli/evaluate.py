@@ -1,0 +1,93 @@
+"""`mira eval motion` (the paper's Table 2 for any clips) and `mira eval rosco` (GT, ROSCO and baselines)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from mira.cli.output import add_json_flag, emit
+
+
+def cmd_eval_motion(args: argparse.Namespace) -> int:
+    from mira_common.config import get_config
+    from models.data.motion_file import load_clips
+    from models.rosco.metrics import evaluate_clips
+
+    pred_path = Path(args.pred)
+    try:
+        pred = load_clips(pred_path)
+        ref = load_clips(Path(args.ref)) if args.ref else None
+        table = evaluate_clips(pred, ref, get_config().rhpc.commit_frames, method=pred_path.resolve().name)
+    except (FileNotFoundError, ValueError) as error:
+        print(f"mira eval motion: {error}", file=sys.stderr)
+        return 2
+    emit(table.format(), table.as_dict(), args.json)
+    return 0
+
+
+def cmd_eval_rosco(args: argparse.Namespace) -> int:
+    import torch
+
+    from mira_common.config import get_config
+    from models.data.motion_file import load_clips
+    from models.rosco.evaluate import evaluate_checkpoint, write_card
+    from models.rosco.inference import RoscoModel
+
+    config = get_config()
+    torch.set_num_threads(config.rosco.threads)
+    model = RoscoModel.from_config(
+        config.rosco,
+        Path(args.checkpoint) if args.checkpoint else None,
+        sample_steps=args.steps,
+        guidance=args.guidance,
+        temperature=args.temperature,
+        decode=args.decode,
+        timing_guidance=args.timing_guidance,
+    )
+    ablation = model.sibling(Path(args.ablation)) if args.ablation else None
+    data = Path(args.data)
+    held_out_folder = Path(args.held_out) if args.held_out else data / "test"
+    sets = {"held-out synthetic": load_clips(held_out_folder)[: args.clips]}
+    if args.beat:
+        sets["BEAT take (retargeted GT)"] = load_clips(Path(args.beat))
+    report, text = evaluate_checkpoint(
+        config, model, ablation, sets, load_clips(data / "train"), args.seed, args.long_minutes
+    )
+    report = {"held_out": str(held_out_folder), **report}
+    if args.card:
+        write_card(model.folder, text, report)
+    emit(f"{text}\n\n({report['elapsed_s']} s)", report, args.json)
+    return 0
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    evaluate = sub.add_parser("eval", help="evaluations that print tables").add_subparsers(dest="eval", required=True)
+    motion = evaluate.add_parser("motion", help="BC, BeatAlign, FID-G, collisions (paper Table 2)")
+    motion.add_argument("--pred", required=True, help="a mira-motion/1 clip or folder")
+    motion.add_argument("--ref", help="reference clips for FID-G")
+    add_json_flag(motion)
+    motion.set_defaults(func=cmd_eval_motion)
+
+    rosco = evaluate.add_parser("rosco", help="Table 2 for GT, ROSCO and baselines on held-out data")
+    rosco.add_argument("--data", default="runs/data/synth-1h", help="training corpus folder (test/ is scored)")
+    rosco.add_argument(
+        "--held-out",
+        help="score these clips instead of <data>/test: e.g. a corpus of another seed, all of it unseen in training",
+    )
+    rosco.add_argument("--checkpoint", help="default: rosco.checkpoint")
+    rosco.add_argument("--ablation", help="a checkpoint trained without rollout")
+    rosco.add_argument("--beat", help="a retargeted BEAT clip or folder (mira data retarget)")
+    rosco.add_argument("--clips", type=int, help="score at most this many held-out clips (default: all)")
+    rosco.add_argument("--steps", type=int, help="DDIM steps (default: rosco.sample_steps)")
+    rosco.add_argument("--guidance", type=float, help="audio guidance scale (default: rosco.guidance)")
+    rosco.add_argument(
+        "--timing-guidance", type=float, help="weight of the delayed-audio contrast (default: rosco.timing_guidance)"
+    )
+    rosco.add_argument("--temperature", type=float, help="sampler noise scale (default: rosco.temperature)")
+    rosco.add_argument("--decode", choices=("q", "q_dq"), help="window decode (default: rosco.decode)")
+    rosco.add_argument("--seed", type=int, default=0)
+    rosco.add_argument("--long-minutes", type=float, help="also stream this many minutes of speech: NaN/collapse")
+    rosco.add_argument("--card", action="store_true", help="write MODEL_CARD.md into the checkpoint")
+    add_json_flag(rosco)
+    rosco.set_defaults(func=cmd_eval_rosco)
