@@ -37,8 +37,9 @@ def create_app(
     health: HealthCheck | None = None,
     on_start: Hook | None = None,
     on_stop: Hook | None = None,
+    stats: Callable[[], dict[str, Any]] | None = None,
 ) -> FastAPI:
-    """A FastAPI app with `/healthz` (JSON, 200 when healthy, 503 otherwise) and `/metrics`.
+    """A FastAPI app with `/healthz` (JSON, 200 when healthy, 503 otherwise), `/metrics` and, given `stats`, `/stats`.
 
     `on_start`/`on_stop` run inside the server's event loop, before it serves and after it stops.
     """
@@ -68,6 +69,8 @@ def create_app(
     def metrics() -> Response:
         return Response(generate_latest(registry), media_type=CONTENT_TYPE_LATEST)
 
+    if stats is not None:
+        app.get("/stats")(stats)  # the service's counters as JSON, for people and `mira <service> stats`
     return app
 
 

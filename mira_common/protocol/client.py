@@ -163,9 +163,9 @@ class ResponseEnd(ResponseScoped):
     reason: str = ""
 
 
-ServerMessage = Annotated[
-    SessionStarted
-    | VadEvent
+# What CORTEX's controller says to the client during a session (the shell adds the rest).
+SessionEvent = (
+    VadEvent
     | TranscriptEvent
     | DecisionEvent
     | ResponseStart
@@ -177,9 +177,9 @@ ServerMessage = Annotated[
     | TtsPause
     | TtsResume
     | ResponseEnd
-    | ErrorMessage,
-    Field(discriminator="type"),
-]
+)
+
+ServerMessage = Annotated[SessionStarted | SessionEvent | ErrorMessage, Field(discriminator="type")]
 
 CLIENT_MESSAGE = TypeAdapter(ClientMessage)
 SERVER_MESSAGE = TypeAdapter(ServerMessage)

@@ -199,7 +199,7 @@ def write_card(checkpoint: Path, tables: str, report: dict[str, Any]) -> None:
   {config["target_frames"]}; DDPM {config["diffusion"]["train_steps"]} steps ({config["diffusion"]["beta_schedule"]}),
   audio lookahead {config.get("audio_lookahead_frames", 0)} frames; sampled with DDIM {report["sample_steps"]} steps,
   audio guidance {report["guidance"]}, timing guidance {report["timing_guidance"]} (audio
-  {report["timing_shift"]} frames late, on {", ".join(report["timing_components"])}), temperature
+  {report["timing_shift_frames"]} frames late, on {", ".join(report["timing_components"])}), temperature
   {report["temperature"]}, decode {report["decode"]}.
 - Training (this folder's run; a fine-tune's earlier stages belong in the notes below): {last.get("step", "?")}
   optimizer steps in {float(last.get("time_s", 0)) / 60:.0f} min on a 2-core CPU (1 thread), batch

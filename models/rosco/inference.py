@@ -81,7 +81,7 @@ class RoscoModel:
             guidance=self.settings.guidance,
             temperature=self.settings.temperature,
             timing_guidance=self.settings.timing_guidance,
-            timing_shift=self.settings.timing_shift,
+            timing_shift=self.settings.timing_shift_frames,
             timing_channels=self.timing_channels,
         )
         return list(windows)

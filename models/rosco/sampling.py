@@ -5,7 +5,7 @@ A model and its ablation share one `SamplingSettings`, so an evaluation compares
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, replace
+from dataclasses import asdict, dataclass, fields, replace
 from typing import Any
 
 from mira_common.config import RoscoServiceConfig
@@ -13,29 +13,25 @@ from mira_common.config import RoscoServiceConfig
 
 @dataclass(frozen=True)
 class SamplingSettings:
+    """Defaults are the paper's plain sampler; the service's (`RoscoServiceConfig`, same field names) may differ."""
+
     sampler: str = "ddim"
     sample_steps: int = 10
     guidance: float = 1.0  # classifier-free audio guidance; 1 = the plain sampler
     temperature: float = 1.0  # scale of the sampler's noise
     decode: str = "q"  # q: the window's q slice; q_dq: fitted to its q and Δq slices
     dq_weight: float = 16.0
-    timing_guidance: float = 0.0  # weight of x0(audio) − x0(audio heard timing_shift frames late)
-    timing_shift: int = 8
+    timing_guidance: float = 0.0  # weight of x0(audio) − x0(audio heard timing_shift_frames frames late)
+    timing_shift_frames: int = 8
     timing_components: tuple[str, ...] = ("dq",)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "timing_components", tuple(self.timing_components))  # frozen, hashable
 
     @classmethod
     def from_config(cls, config: RoscoServiceConfig) -> SamplingSettings:
-        return cls(
-            sampler=config.sampler,
-            sample_steps=config.sample_steps,
-            guidance=config.guidance,
-            temperature=config.temperature,
-            decode=config.decode,
-            dq_weight=config.dq_weight,
-            timing_guidance=config.timing_guidance,
-            timing_shift=config.timing_shift_frames,
-            timing_components=tuple(config.timing_components),
-        )
+        """The service's values of the fields of the same names."""
+        return cls(**{field.name: getattr(config, field.name) for field in fields(cls)})
 
     def overridden(self, **values: Any) -> SamplingSettings:
         """These settings with every value given (not None) replaced; an unknown name is a TypeError."""

@@ -21,8 +21,6 @@ from mira_common.udp import UdpCodec
 from services.bridge.core import BridgeCore, Command, ToCortex, ToSim
 
 log = logging.getLogger("mira.bridge")
-TICK_S = 0.02  # starvation and motion_finished checks at 50 Hz
-OUTBOX = 64  # messages buffered per control connection before it is dropped as too slow
 
 
 class BridgeMetrics:
@@ -46,7 +44,8 @@ class ExecutionBridge:
         self.metrics = BridgeMetrics(registry)
         self.tracer = TraceWriter(config.tracing.runs_dir, "bridge", config.tracing.enabled)
         self.connections = Connections(
-            OUTBOX, on_overflow=lambda: self.metrics.events.labels(kind="control_outbox_overflow").inc()
+            config.bridge.outbox_messages,
+            on_overflow=lambda: self.metrics.events.labels(kind="control_outbox_overflow").inc(),
         )
         self._sim_tx: asyncio.DatagramTransport | None = None
         self._transports: list[asyncio.BaseTransport] = []
@@ -97,7 +96,7 @@ class ExecutionBridge:
 
     async def _ticker(self) -> None:
         while True:
-            await asyncio.sleep(TICK_S)
+            await asyncio.sleep(self.config.bridge.tick_s)
             self.execute(self.core.on_tick(time.monotonic_ns()))
 
     async def stop(self) -> None:
@@ -119,6 +118,9 @@ class ExecutionBridge:
             return
         self.execute(self.core.on_control(message, time.monotonic_ns()), reply=outbox)
 
+    def stats(self) -> dict[str, object]:
+        return {"counters": dict(self.core.counters), "gate_rejected": dict(self.core.gate.rejected)}
+
     def health(self) -> dict[str, object]:
         active = self.core.gate.active
         return {
@@ -131,11 +133,9 @@ class ExecutionBridge:
 def build_app(config: MiraConfig) -> FastAPI:
     registry = CollectorRegistry()
     bridge = ExecutionBridge(config, registry)
-    app = create_app("bridge", registry, health=bridge.health, on_start=bridge.start, on_stop=bridge.stop)
-
-    @app.get("/stats")
-    def stats() -> dict[str, object]:
-        return {"counters": dict(bridge.core.counters), "gate_rejected": dict(bridge.core.gate.rejected)}
+    app = create_app(
+        "bridge", registry, health=bridge.health, on_start=bridge.start, on_stop=bridge.stop, stats=bridge.stats
+    )
 
     @app.websocket("/v1/control")
     async def control(websocket: WebSocket) -> None:

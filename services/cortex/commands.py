@@ -7,44 +7,16 @@ from typing import Any
 
 from mira_common.protocol.behavior import BehaviorPlay, BehaviorStop
 from mira_common.protocol.bridge import BridgeAbort, BridgeEnd, BridgeOpen, BridgePause, BridgeResume
-from mira_common.protocol.client import (
-    CueEvent,
-    DecisionEvent,
-    ResponseEnd,
-    ResponseStart,
-    TextDelta,
-    ToolCall,
-    TranscriptEvent,
-    TtsEnd,
-    TtsPause,
-    TtsResume,
-    TtsStop,
-    VadEvent,
-)
+from mira_common.protocol.client import SessionEvent
 from mira_common.protocol.rosco import CoSpeechAbort, CoSpeechAudioEnd, CoSpeechClock, CoSpeechOpen
 from mira_common.tracing import Trace
 from services.cortex.arbiter import TurnContext
 from services.cortex.dialogue import GenerationRequest
 
-ClientEvent = (
-    VadEvent
-    | TranscriptEvent
-    | DecisionEvent
-    | ResponseStart
-    | CueEvent
-    | TextDelta
-    | ToolCall
-    | TtsStop
-    | TtsEnd
-    | TtsPause
-    | TtsResume
-    | ResponseEnd
-)
-
 
 @dataclass(frozen=True)
 class ToClient:
-    message: ClientEvent
+    message: SessionEvent
 
 
 @dataclass(frozen=True)

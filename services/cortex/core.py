@@ -51,6 +51,7 @@ from mira_common.protocol.client import (
     PlaybackProgress,
     ResponseEnd,
     ResponseStart,
+    SessionEvent,
     TextDelta,
     ToolCall,
     TranscriptEvent,
@@ -70,7 +71,6 @@ from services.cortex.commands import (
     CancelTool,
     ClearTts,
     ClientAudio,
-    ClientEvent,
     Command,
     Generate,
     RoscoAudio,
@@ -754,7 +754,7 @@ class InteractionController:
     def _scoped(self, message_type: type, response_id: int, **fields: Any) -> Any:
         return message_type(session_id=self.session_id, response_id=response_id, **fields)
 
-    def _client(self, message_type: type[ClientEvent], response_id: int | None = None, **fields: Any) -> ToClient:
+    def _client(self, message_type: type[SessionEvent], response_id: int | None = None, **fields: Any) -> ToClient:
         if response_id is None:
             return ToClient(message_type(session_id=self.session_id, **fields))
         return ToClient(self._scoped(message_type, response_id, **fields))

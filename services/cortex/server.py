@@ -191,15 +191,13 @@ class CortexService:
 def build_app(config: MiraConfig) -> FastAPI:
     registry = CollectorRegistry()
     service = CortexService(config, registry)
-    app = create_app("cortex", registry, health=service.health, on_start=service.start, on_stop=service.stop)
+    app = create_app(
+        "cortex", registry, health=service.health, on_start=service.start, on_stop=service.stop, stats=service.stats
+    )
 
     @app.websocket("/v1/session")
     async def session(websocket: WebSocket) -> None:
         await service.serve_client(websocket)
-
-    @app.get("/stats")
-    def stats() -> dict[str, Any]:
-        return service.stats()
 
     mount_web_client(app, config)
     app.state.service = service

@@ -35,8 +35,6 @@ from models.rosco.rhpc import RecedingHorizon
 from services.rosco.core import Command, Due, RoscoCore, ToBridge, ToCortex
 
 log = logging.getLogger("mira.rosco")
-SCHEDULE_S = 0.01  # how often due steps are looked for
-OUTBOX = 256
 
 
 class RoscoService:
@@ -114,7 +112,7 @@ class RoscoService:
         assert self.core is not None and self.model is not None
         loop = asyncio.get_running_loop()
         while True:
-            await asyncio.sleep(SCHEDULE_S)
+            await asyncio.sleep(self.config.rosco.schedule_s)
             due, commands = self.core.due(time.monotonic_ns())
             self.execute(commands)
             for batch in _batches(due, self.config.rosco.max_batch):
@@ -128,7 +126,7 @@ class RoscoService:
             await websocket.close(code=1013, reason=self.load_error or "loading")
             return
         connection = next(self._connections)
-        outbox: asyncio.Queue[str] = asyncio.Queue(maxsize=OUTBOX)
+        outbox: asyncio.Queue[str] = asyncio.Queue(maxsize=self.config.rosco.outbox_messages)
         self.outboxes[connection] = outbox
         sender = asyncio.create_task(_send(websocket, outbox))
         try:
@@ -174,15 +172,13 @@ async def _send(websocket: WebSocket, outbox: asyncio.Queue[str]) -> None:
 def build_app(config: MiraConfig) -> FastAPI:
     registry = CollectorRegistry()
     service = RoscoService(config, registry)
-    app = create_app("rosco", registry, health=service.health, on_start=service.start, on_stop=service.stop)
+    app = create_app(
+        "rosco", registry, health=service.health, on_start=service.start, on_stop=service.stop, stats=service.stats
+    )
 
     @app.websocket("/v1/cospeech")
     async def cospeech(websocket: WebSocket) -> None:
         await service.serve(websocket)
-
-    @app.get("/stats")
-    def stats() -> dict[str, Any]:
-        return service.stats()
 
     return app
 

@@ -29,7 +29,6 @@ from services.sim.plant import Plant
 from services.sim.telemetry import TickTelemetry
 
 log = logging.getLogger("mira.sim")
-VIEWER_QUEUE = 8  # state messages buffered per viewer; a slow viewer loses the oldest
 
 
 class SimMetrics:
@@ -191,11 +190,8 @@ def build_app(config: MiraConfig) -> FastAPI:
         health=lambda: {"mode": sim.core.mode.value, "ticks": sim.telemetry.ticks},
         on_start=sim.start,
         on_stop=sim.stop,
+        stats=sim.stats,
     )
-
-    @app.get("/stats")
-    def stats() -> dict[str, object]:
-        return sim.stats()
 
     @app.post("/stats/reset")
     def reset_stats() -> dict[str, object]:
@@ -206,7 +202,7 @@ def build_app(config: MiraConfig) -> FastAPI:
     @app.websocket("/v1/state")
     async def state_stream(websocket: WebSocket) -> None:
         await websocket.accept()
-        queue: asyncio.Queue[str] = asyncio.Queue(maxsize=VIEWER_QUEUE)
+        queue: asyncio.Queue[str] = asyncio.Queue(maxsize=config.sim.viewer_queue_messages)
         sim.viewers.add(queue)
         try:
             await websocket.send_text(encode(sim.hello()))

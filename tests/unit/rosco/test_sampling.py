@@ -9,7 +9,7 @@ from models.rosco.sampling import SamplingSettings
 def test_settings_come_from_the_config_and_only_given_overrides_replace_them() -> None:
     config = load_config().rosco
     settings = SamplingSettings.from_config(config)
-    assert (settings.guidance, settings.decode, settings.timing_shift) == (
+    assert (settings.guidance, settings.decode, settings.timing_shift_frames) == (
         config.guidance,
         config.decode,
         config.timing_shift_frames,
@@ -27,3 +27,13 @@ def test_an_unknown_override_is_an_error_not_ignored() -> None:
 def test_the_report_form_is_plain_json_values() -> None:
     report = SamplingSettings(timing_components=("dq", "q")).as_dict()
     assert report["timing_components"] == ["dq", "q"] and report["sampler"] == "ddim"
+
+
+def test_every_setting_is_read_from_the_service_config_field_of_its_name() -> None:
+    config = load_config().rosco.model_copy(update={"timing_shift_frames": 5, "timing_components": ["q", "dq"]})
+    settings = SamplingSettings.from_config(config)
+    assert settings.timing_shift_frames == 5 and settings.timing_components == ("q", "dq")
+    assert {name: getattr(config, name) for name in settings.as_dict()} == {
+        **settings.as_dict(),
+        "timing_components": ["q", "dq"],
+    }
