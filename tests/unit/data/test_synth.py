@@ -8,16 +8,20 @@ import numpy as np
 import pytest
 from scipy.signal import argrelextrema
 
-from mira_common.cli import main
+from mira.cli import main
 from mira_common.collision import SelfCollisionChecker
 from mira_common.robot import RobotDescription
 from models.data import text
-from models.data.gestures import MIN_CLEARANCE_M, ONSET_DIP_DEPTH, ONSET_DIP_S, ProceduralGestureGenerator, onset_clock
+from models.data.gestures.generator import ProceduralGestureGenerator
+from models.data.gestures.safety import MIN_CLEARANCE_M
+from models.data.gestures.timing import ONSET_DIP_DEPTH, ONSET_DIP_S, onset_clock
 from models.data.motion_file import AUDIO_RATE_HZ, FORMAT, MotionClip, load_clips
 from models.data.synth import EspeakEngine, Voice, speak_clip
 from models.rosco.evaluate import shuffled_audio
 from models.rosco.features import ONSET, AudioFeatureConfig, extract_features
-from models.rosco.metrics import audio_onsets, beat_align, beat_consistency, robot_positions
+from models.rosco.metrics.beats import beat_align, beat_consistency
+from models.rosco.metrics.onsets import audio_onsets
+from models.rosco.metrics.replay import robot_positions
 
 FPS = 30.0
 TINY_HOURS = "0.003"
