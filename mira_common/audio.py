@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import struct
 import wave
 from collections.abc import Iterator
 from pathlib import Path
@@ -36,14 +37,44 @@ def resample_pcm16(pcm: bytes, from_hz: int, to_hz: int) -> bytes:
 
 
 def read_wav(path: str | Path) -> tuple[np.ndarray, int]:
-    """A 16-bit PCM WAV file as mono float32 (channels averaged) and its sample rate."""
-    with wave.open(str(path), "rb") as wav:
-        if wav.getsampwidth() != 2:
-            raise ValueError(f"{path}: only 16-bit PCM WAV is supported, got {8 * wav.getsampwidth()}-bit")
-        channels = wav.getnchannels()
-        rate = wav.getframerate()
-        data = wav.readframes(wav.getnframes())
+    """A 16-bit PCM or 32-bit float WAV file as mono float32 (channels averaged) and its sample rate."""
+    try:
+        with wave.open(str(path), "rb") as wav:
+            if wav.getsampwidth() != 2:
+                raise ValueError(f"{path}: only 16-bit PCM WAV is supported, got {8 * wav.getsampwidth()}-bit")
+            channels = wav.getnchannels()
+            rate = wav.getframerate()
+            data = wav.readframes(wav.getnframes())
+    except wave.Error:  # ``wave`` opens PCM only; BEAT's WAVs, for one, are 32-bit float
+        return _read_float_wav(Path(path))
     audio = pcm16_to_float(data).reshape(-1, channels).mean(axis=1, dtype=np.float32)
+    return audio, rate
+
+
+def _read_float_wav(path: Path) -> tuple[np.ndarray, int]:
+    """A 32-bit IEEE-float WAV (plain or WAVE_FORMAT_EXTENSIBLE) as mono float32 and its rate."""
+    data = path.read_bytes()
+    if data[:4] != b"RIFF" or data[8:12] != b"WAVE":
+        raise ValueError(f"{path}: not a RIFF/WAVE file")
+    fmt, samples, pos = None, None, 12
+    while pos + 8 <= len(data):
+        kind, size = data[pos : pos + 4], struct.unpack("<I", data[pos + 4 : pos + 8])[0]
+        body = data[pos + 8 : pos + 8 + size]
+        if kind == b"fmt ":
+            tag, channels, rate, _, _, bits = struct.unpack("<HHIIHH", body[:16])
+            if tag == 0xFFFE:  # extensible: the real format tag opens the sub-format GUID
+                tag = struct.unpack("<H", body[24:26])[0]
+            fmt = (tag, channels, rate, bits)
+        elif kind == b"data":
+            samples = body
+        pos += 8 + size + (size & 1)  # chunks are word-aligned
+    if fmt is None or samples is None:
+        raise ValueError(f"{path}: no fmt or data chunk")
+    tag, channels, rate, bits = fmt
+    if tag != 3 or bits != 32:
+        raise ValueError(f"{path}: only 16-bit PCM and 32-bit float WAV are supported (format {tag}, {bits}-bit)")
+    usable = len(samples) // (4 * channels) * 4 * channels
+    audio = np.frombuffer(samples[:usable], dtype="<f4").reshape(-1, channels).mean(axis=1, dtype=np.float32)
     return audio, rate
 
 

@@ -20,7 +20,7 @@ from mira.launcher import running_stack
 from mira_common.config import MiraConfig
 from mira_common.protocol.base import new_session_id, session_id_bytes
 from mira_common.robot import load_robot
-from mira_common.safety import Outcome, SafetyProjector
+from mira_common.safety.projector import Outcome, SafetyProjector
 from mira_common.udp import Packet, PacketKind, UdpCodec
 from services.bridge.scenarios import adversarial_replay, gesture_stream
 

@@ -10,7 +10,9 @@ from pathlib import Path
 def cmd_data_retarget(args: argparse.Namespace) -> int:
     """One take to DIR/<take>.npz, a summary table, and optionally the preview."""
     from mira_common.robot import load_robot
-    from models.data.retarget import Retargeter, RetargetSettings, render_preview, retarget_take
+    from models.data.retarget.preview import render_preview
+    from models.data.retarget.retargeter import Retargeter, RetargetSettings
+    from models.data.retarget.take import retarget_take
 
     bvh = Path(args.bvh)
     out = Path(args.out)

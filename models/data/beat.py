@@ -30,7 +30,8 @@ import numpy as np
 
 from mira_common.robot import load_robot
 from models.data.motion_file import AUDIO_RATE_HZ, MotionClip
-from models.data.retarget import Retargeter, RetargetSettings, retarget_take
+from models.data.retarget.retargeter import Retargeter, RetargetSettings
+from models.data.retarget.take import retarget_take
 
 WINDOWS_FORMAT = "mira-windows/1"
 PREFIX_FRAMES = 10

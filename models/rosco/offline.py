@@ -11,7 +11,7 @@ import numpy as np
 
 from mira_common.config import MiraConfig
 from mira_common.robot import load_robot
-from mira_common.safety import SafetyProjector
+from mira_common.safety.projector import SafetyProjector
 from models.rosco.features import StreamingFeatureExtractor
 from models.rosco.inference import RoscoModel
 

@@ -42,7 +42,7 @@ from mira_common.protocol.bridge import (
 )
 from mira_common.rejection import Rejection
 from mira_common.robot import RobotDescription
-from mira_common.safety import Outcome, SafetyProjector
+from mira_common.safety.projector import Outcome, SafetyProjector
 from mira_common.tracing import EventName, Trace
 from mira_common.udp import NO_PLAY_TIME, Packet, PacketKind, PacketSequencer, UdpCodec
 from services.bridge.session_gate import SessionGate

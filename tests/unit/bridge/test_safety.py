@@ -10,7 +10,7 @@ import pytest
 from mira_common.collision import SelfCollisionChecker
 from mira_common.config.bridge import SafetyConfig
 from mira_common.robot import RobotDescription
-from mira_common.safety import Outcome, ProjectionResult, SafetyProjector
+from mira_common.safety.projector import Outcome, ProjectionResult, SafetyProjector
 from services.bridge.scenarios import adversarial_replay, pose, unsafe_poses
 
 DT = 1 / 30

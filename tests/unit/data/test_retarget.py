@@ -11,21 +11,16 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
+from mira.cli.data import cmd_data_retarget
 from mira_common.collision import SelfCollisionChecker
 from mira_common.robot import RobotDescription
 from models.data.beat import build_dataset, cut_window, read_textgrid, window_starts
 from models.data.bvh import Motion, axis_quaternion, quat_multiply, read_bvh, resample, rest_pose, thinned_rate
 from models.data.motion_file import AUDIO_RATE_HZ, MotionClip
-from models.data.retarget import (
-    SKELETON_MAPS,
-    Retargeted,
-    Retargeter,
-    RetargetSettings,
-    command,
-    detect_skeleton_map,
-    human_pose,
-    read_speech,
-)
+from models.data.retarget.human import human_pose
+from models.data.retarget.retargeter import Retargeted, Retargeter, RetargetSettings
+from models.data.retarget.skeleton import SKELETON_MAPS, detect_skeleton_map
+from models.data.retarget.take import read_speech
 
 SHARED = Path(__file__).resolve().parents[3].parent / "shared"
 BEAT_SAMPLE = SHARED / "data" / "beat_sample"
@@ -55,10 +50,10 @@ def _check_clip(result: Retargeted, robot: RobotDescription, checker: SelfCollis
     assert np.all(q >= robot.lower) and np.all(q <= robot.upper)
     step = np.abs(np.diff(q, axis=0))
     assert np.all(step <= robot.velocity_limit / result.settings.fps + 1e-9)  # the robot's own limits
-    assert np.all(step <= result.settings.velocity_scale * robot.velocity_limit / result.settings.fps + 1e-9)
+    assert np.all(step <= result.settings.safety.velocity_scale * robot.velocity_limit / result.settings.fps + 1e-9)
     assert not any(checker.check(frame) for frame in q)
     assert result.colliding_frames == 0 and result.frames_below_clearance == 0
-    assert result.clearance_m.min() >= result.settings.min_clearance_m - 1e-6
+    assert result.clearance_m.min() >= result.settings.safety.min_clearance_m - 1e-6
     for side, r in result.wrist_height_correlation().items():
         assert r > MIN_WRIST_CORRELATION, side
 
@@ -126,14 +121,14 @@ def test_command_writes_clip_table_and_preview(
 ) -> None:
     bvh = _cmu_copy(tmp_path / "short.bvh", 120)  # 1 s at 120 fps
     args = argparse.Namespace(bvh=str(bvh), wav=None, out=str(tmp_path / "out"), preview=True)
-    assert command(args) == 0
+    assert cmd_data_retarget(args) == 0
     printed = capsys.readouterr().out
     assert "colliding" in printed and "short" in printed
     clip = MotionClip.load(tmp_path / "out" / "short.npz")
     assert clip.q.shape == (30, robot.nq) and clip.fps == 30.0 and clip.joint_names == robot.joint_names
     assert clip.source == "bvh:short.bvh" and clip.audio is None
     assert clip.meta["colliding_frames"] == 0 and len(clip.meta["min_clearance_m"]) == 30
-    assert clip.meta["retarget"]["min_clearance_m"] == pytest.approx(0.02)
+    assert clip.meta["retarget"]["safety"]["min_clearance_m"] == pytest.approx(0.02)
     png = (tmp_path / "out" / "short_preview.png").read_bytes()
     assert png.startswith(b"\x89PNG\r\n\x1a\n")
 

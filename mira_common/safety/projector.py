@@ -12,8 +12,9 @@ Policy, from the last safe frame ``q_safe``:
    the clearance;
 4. otherwise mink projects it: a posture task towards the clamped frame under the joint limits, the
    velocity limits and collision avoidance, solved ``ik_iterations`` times over ``dt / n`` each, so the
-   summed step stays within the velocity budget by construction. Each step is checked against the
-   real geometry and halved while it would end inside the clearance (see ``_solve``);
+   summed step stays within the velocity budget by construction (limits: ``mira_common.safety.limits``).
+   Each step is checked against the real geometry and halved while it would end inside the clearance
+   (``mira_common.safety.vetted_step``; the floor: see ``_solve``);
 5. of mink's iterates, made exact on limits and budget, the furthest with no self-contact (MuJoCo
    contacts at distance <= 0) and a contact-free straight path from ``q_safe`` is sent; with none, the
    frame is held.
@@ -27,15 +28,14 @@ from dataclasses import dataclass
 from enum import StrEnum
 
 import mink
-import mujoco
 import numpy as np
 
 from mira_common.collision import SelfCollisionChecker
 from mira_common.config.bridge import SafetyConfig
 from mira_common.robot import RobotDescription
+from mira_common.safety.limits import LimitStack
+from mira_common.safety.vetted_step import has_converged, vetted_step
 
-_MAX_STEP_HALVINGS = 3  # an IK step still unsafe at 1/8 of its length ends the projection there
-_CONVERGED_STEP_RAD = 1e-9
 # Path samples per radian of summed joint motion: <= 5 cm between samples at a 1 m lever, under the
 # 7-18 cm thickness of the arm capsules and the head (measured: 4 samples already find 50 of 56 such paths).
 _SWEEP_STEP_RAD = 0.05
@@ -57,31 +57,6 @@ class ProjectionResult:
     # "solver_failed", "blocked" (no step keeps the clearance), "still_colliding" (no iterate is reachable).
     reason: str
     elapsed_s: float
-
-
-class _SeparatingCollisionLimit(mink.CollisionAvoidanceLimit):
-    """mink's collision limit, except that pairs already inside the minimum distance must move apart.
-
-    mink only stops such pairs from approaching further, so linearisation errors add up frame after frame
-    (measured: an arm pushed against the pelvis slid from 6 mm to touching in 15 frames). Here the bound
-    ``gain × (d - d_min) / dt`` holds on both sides of ``d_min``.
-    """
-
-    def __init__(self, model: mujoco.MjModel, *args: object, **kwargs: object) -> None:
-        super().__init__(model, *args, **kwargs)
-        self._distance_fromto = np.empty(6)
-
-    def compute_qp_inequalities(self, configuration: mink.Configuration, dt: float) -> mink.Constraint:
-        constraint = super().compute_qp_inequalities(configuration, dt)
-        h = constraint.h
-        # mink gives exactly bound_relaxation to pairs at or inside d_min, strictly more to pairs outside.
-        for idx in np.flatnonzero(h == self.bound_relaxation).tolist():
-            g1, g2 = self.geom_id_pairs[idx]
-            dist = mujoco.mj_geomDistance(
-                self.model, configuration.data, g1, g2, self.collision_detection_distance, self._distance_fromto
-            )
-            h[idx] += self.gain * (dist - self.minimum_distance_from_collisions) / dt
-        return constraint
 
 
 class SafetyProjector:
@@ -112,29 +87,7 @@ class SafetyProjector:
         self._configuration = mink.Configuration(model)
         self._posture = mink.PostureTask(model, cost=1.0)
         self._tasks: list[mink.Task] = [self._posture]
-        by_first: dict[str, list[str]] = {}
-        for a, b in robot.collision_pairs:
-            by_first.setdefault(a, []).append(b)
-        box_limits: list[mink.Limit] = [
-            mink.ConfigurationLimit(model, min_distance_from_limits=margin),
-            mink.VelocityLimit(
-                model,
-                dict(zip(robot.joint_names, (config.velocity_scale * robot.velocity_limit).tolist(), strict=True)),
-            ),
-        ]
-        collision_args = {
-            # One group per first geom reproduces robot.yaml's pair list exactly (mink takes group products).
-            "geom_pairs": [([a], bs) for a, bs in by_first.items()],
-            # mink bounds a per-solve displacement by gain × gap / dt: a gain scaled by the solve's dt lets
-            # each solve close that fraction of the gap, whatever the frame rate.
-            "gain": config.collision_gain_per_dt * self._dt_iter,
-            "minimum_distance_from_collisions": config.min_clearance_m,
-            "collision_detection_distance": config.collision_detection_m,
-        }
-        self._limits = [*box_limits, _SeparatingCollisionLimit(model, **collision_args)]
-        # Pushing apart can be infeasible within the velocity limits (deep inside the clearance): then only
-        # forbid approaching, which standing still always satisfies.
-        self._fallback_limits = [*box_limits, mink.CollisionAvoidanceLimit(model, **collision_args)]
+        self._stack = LimitStack.build(model, robot, config, self._dt_iter, config.min_clearance_m, margin)
         self._q_safe = robot.home.copy()
         self.reset(robot.home)
 
@@ -195,10 +148,10 @@ class SafetyProjector:
             return self._accept(q, Outcome.CLAMPED, "joint_limits", start)
         reason = "self_collision" if too_close else "velocity" if not within_budget else "swept_collision"
         try:
-            iterates = self._solve(q, self._limits)
+            iterates = self._solve(q, self._stack.limits)
         except Exception:
             try:
-                iterates = self._solve(q, self._fallback_limits)
+                iterates = self._solve(q, self._stack.fallback)
             except Exception:  # whatever fails in the QP stack, the controller gets the last safe frame
                 return self._hold("solver_failed", start)
         if not iterates:
@@ -235,20 +188,15 @@ class SafetyProjector:
             step *= self._dt_iter
             if not np.isfinite(step).all():
                 raise mink.NoSolutionFound(self._solver)
-            if np.abs(step).max() < _CONVERGED_STEP_RAD:
+            if has_converged(step):
                 if not iterates:
                     iterates.append(q)  # the last safe frame is already the nearest one to the goal
                 break  # later solves from this configuration would return the same step
             floor = max(0.0, min(clearance, self._min_clearance - self._step_loss))
-            for _ in range(_MAX_STEP_HALVINGS + 1):
-                candidate = q + step
-                candidate_clearance = self._clearance(candidate)
-                if candidate_clearance >= floor:
-                    break
-                step *= 0.5
-            else:
-                break
-            q, clearance = candidate, candidate_clearance
+            vetted = vetted_step(q, step, floor, self._clearance)
+            if vetted is None:
+                break  # even 1/8 of this step would end below the floor
+            q, clearance = vetted
             iterates.append(q)
             configuration.update(q)
         return iterates
