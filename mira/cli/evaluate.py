@@ -12,7 +12,7 @@ from mira.cli.output import add_json_flag, emit
 def cmd_eval_motion(args: argparse.Namespace) -> int:
     from mira_common.config import get_config
     from models.data.motion_file import load_clips
-    from models.rosco.metrics import evaluate_clips
+    from models.rosco.metrics.evaluation import evaluate_clips
 
     pred_path = Path(args.pred)
     try:

@@ -33,7 +33,8 @@ from mira_common.robot import load_robot
 from models.data.gestures.generator import ProceduralGestureGenerator
 from models.data.motion_file import MotionClip
 from models.rosco.inference import RoscoModel
-from models.rosco.metrics import MetricsRow, PairedMargin, evaluate_clips, format_rows
+from models.rosco.metrics.evaluation import evaluate_clips
+from models.rosco.metrics.table import MetricsRow, PairedMargin, format_rows
 from models.rosco.offline import stream_wav
 
 

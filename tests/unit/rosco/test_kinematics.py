@@ -8,7 +8,7 @@ import pytest
 import torch
 
 from mira_common.robot import RobotDescription
-from models.rosco import kinematics
+from models.rosco import clearance
 from models.rosco.kinematics import TorchKinematics
 
 torch.set_num_threads(1)
@@ -211,7 +211,7 @@ def test_clearance_gradients(
     kin: TorchKinematics, model: mujoco.MjModel, robot: RobotDescription, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     # Finite differences need a search converged to rounding; the gradient itself never depends on it.
-    monkeypatch.setattr(kinematics, "_SEARCH_STEPS", 60)
+    monkeypatch.setattr(clearance, "_SEARCH_STEPS", 60)
     q = random_configurations(robot, 3, seed=7, spread=0.5)
     distances = kin.clearance(torch.tensor(q), distmax=float("inf")).numpy()
     close = torch.tensor((distances > 0.002) & (distances < 0.08))  # apart, away from kinks at contact

@@ -15,18 +15,12 @@ from mira_common.audio import float_to_pcm16, resample
 from mira_common.collision import SelfCollisionChecker
 from mira_common.robot import RobotDescription
 from models.data.motion_file import AUDIO_RATE_HZ, MotionClip
-from models.rosco.metrics import (
-    audio_onsets,
-    beat_align,
-    beat_consistency,
-    chunk_boundary_smoothness,
-    clip_statistics,
-    collision_rate,
-    evaluate_clips,
-    frechet_distance,
-    mean_acceleration,
-    robot_positions,
-)
+from models.rosco.metrics.beats import beat_align, beat_consistency
+from models.rosco.metrics.evaluation import evaluate_clips
+from models.rosco.metrics.fid import clip_statistics, frechet_distance
+from models.rosco.metrics.onsets import audio_onsets
+from models.rosco.metrics.replay import robot_positions
+from models.rosco.metrics.safety import chunk_boundary_smoothness, collision_rate, mean_acceleration
 
 BEAT_SAMPLE = Path(__file__).resolve().parents[3].parent / "shared" / "data" / "beat_sample"
 FPS = 30.0
@@ -262,7 +256,7 @@ def test_mean_acceleration_is_zero_for_constant_speed_and_sees_jitter() -> None:
 
 
 def test_paired_margins_are_per_clip_differences_with_their_error() -> None:
-    from models.rosco.metrics import PairedMargin
+    from models.rosco.metrics.table import PairedMargin
 
     margin = PairedMargin.of([0.5, 0.6, 0.7, np.nan], [0.4, 0.4, 0.8, 0.1])  # a clip without onsets drops out
     assert (margin.ahead, margin.clips) == (2, 3)
@@ -275,7 +269,7 @@ def test_paired_margins_are_per_clip_differences_with_their_error() -> None:
 
 
 def test_onset_dip_sees_motion_that_slows_at_the_onsets() -> None:
-    from models.rosco.metrics import onset_speed_dip
+    from models.rosco.metrics.beats import onset_speed_dip
 
     fps, frames = 30.0, 300
     onsets = np.arange(1.0, 9.0, 0.5)
@@ -291,7 +285,7 @@ def test_onset_dip_sees_motion_that_slows_at_the_onsets() -> None:
 
 
 def test_seam_beat_share_sees_motion_that_slows_at_every_commit_seam() -> None:
-    from models.rosco.metrics import seam_beat_share
+    from models.rosco.metrics.beats import seam_beat_share
 
     fps, frames, commit = 30.0, 301, 15
 
@@ -311,7 +305,7 @@ def test_seam_beat_share_sees_motion_that_slows_at_every_commit_seam() -> None:
 
 
 def test_beat_rate_and_hold_share_tell_strokes_with_holds_from_motion_that_never_stops() -> None:
-    from models.rosco.metrics import beat_rate, hold_share
+    from models.rosco.metrics.beats import beat_rate, hold_share
 
     fps = 30.0
     # Ten 1-s blocks: moving 10 samples, holding 10, moving 10. Each hold is one flat minimum: one beat.
