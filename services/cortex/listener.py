@@ -92,7 +92,11 @@ class Listener:
         self._utterance_id += 1
         history = np.concatenate(list(self._recent))
         speech_samples = round((self.samples_in / self.rate - event.speech_from_s) * self.rate)
-        self._utterance = [history[-min(len(history), speech_samples + self.pre_roll) :]]
+        wanted = speech_samples + self.pre_roll
+        # Speech right at the start of the stream has no pre-roll to take: silence stands in for it (whisper
+        # misheard "Hello, who are you?" with none, and heard it at every cut with 200 ms of lead-in).
+        lead_in = np.zeros(max(0, wanted - len(history)), dtype=np.float32)
+        self._utterance = [lead_in, history[-min(len(history), wanted) :]]
         self._since_partial = 0
         self._voiced_until_s, self._was_voiced = self.samples_in / self.rate, True
         return [SpeechStarted(self._utterance_id, event.speech_from_s * 1e3, self._voiced_until_s * 1e3)]

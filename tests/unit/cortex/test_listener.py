@@ -83,6 +83,15 @@ def test_an_utterance_goes_to_asr_with_pre_roll_partials_and_a_final() -> None:
     assert SpeechContinues in kinds
 
 
+def test_speech_at_the_very_start_of_the_stream_gets_silence_for_its_pre_roll() -> None:
+    listener = Listener(CONFIG, EnergyVad(), EchoGuard(CONFIG.echo, RATE))
+    speech = voice(1.2)
+    final = [o for o in listen(listener, np.concatenate([speech, silence(0.6)])) if isinstance(o, Transcribe)][-1]
+    lead_in = round(CONFIG.vad.pre_roll_ms / 1000 * RATE)
+    assert not final.audio[:lead_in].any()  # what whisper would have heard before the speech, had there been time
+    np.testing.assert_array_equal(final.audio[lead_in : lead_in + RATE], speech[:RATE])
+
+
 def test_the_robots_own_voice_is_not_speech_but_a_person_over_it_is() -> None:
     guard = EchoGuard(CONFIG.echo, RATE)
     listener = Listener(CONFIG, EnergyVad(), guard)

@@ -12,6 +12,7 @@ from services.cortex.transcription import (
     EmitPartial,
     ReportFailure,
     StartDecode,
+    TranscriptionCommand,
     TranscriptionScheduler,
 )
 
@@ -25,6 +26,12 @@ def queued(scheduler: TranscriptionScheduler, *requests: Transcribe) -> Transcri
     for item in requests:
         scheduler.requested(item)
     return scheduler
+
+
+def alone(scheduler: TranscriptionScheduler, item: Transcribe, text: str) -> list[TranscriptionCommand]:
+    """`item` reaches an idle decoder, is decoded at once and reads `text`: what that emits."""
+    assert queued(scheduler, item).turn() == [StartDecode(item)]
+    return scheduler.decoded(item, text)
 
 
 def test_a_request_waits_for_the_decoders_turn_and_one_decode_runs_at_a_time() -> None:
@@ -43,10 +50,7 @@ def test_while_the_decoder_keeps_up_every_partial_is_decoded_in_order() -> None:
     scheduler = TranscriptionScheduler()
     emitted = []
     for step in range(1, 5):  # each 0.5 s partial decoded before the next arrives
-        partial = request(1, step * 0.5)
-        scheduler.requested(partial)
-        assert scheduler.turn() == [StartDecode(partial)]
-        emitted += scheduler.decoded(partial, f"words {step}")
+        emitted += alone(scheduler, request(1, step * 0.5), f"words {step}")
     assert emitted == [EmitPartial(1, f"words {step}") for step in range(1, 5)]
 
 
@@ -73,34 +77,23 @@ def test_another_utterances_request_does_not_make_a_partial_stale() -> None:
 
 def test_the_pause_decode_is_reused_for_the_final_when_nothing_was_voiced_since() -> None:
     scheduler = TranscriptionScheduler()
-    pause = request(1, 1.6)
+    assert alone(scheduler, request(1, 1.6), "turn on the lights") == [EmitPartial(1, "turn on the lights")]
     final = request(1, 1.6, final=True)  # 320 ms of silence later: more audio, but no more voice
-    scheduler.requested(pause)
-    assert scheduler.turn() == [StartDecode(pause)]
-    assert scheduler.decoded(pause, "turn on the lights") == [EmitPartial(1, "turn on the lights")]
-    scheduler.requested(final)
-    assert scheduler.turn() == [Count("asr_final_from_pause"), EmitFinal(final, "turn on the lights")]
+    assert queued(scheduler, final).turn() == [Count("asr_final_from_pause"), EmitFinal(final, "turn on the lights")]
 
 
 def test_a_silent_pause_decode_is_reused_as_an_empty_final() -> None:
     scheduler = TranscriptionScheduler()
-    pause, final = request(1, 0.4), request(1, 0.4, final=True)
-    scheduler.requested(pause)
-    scheduler.turn()
-    assert scheduler.decoded(pause, "") == []  # a partial without words is not emitted
-    scheduler.requested(final)
-    assert scheduler.turn() == [Count("asr_final_from_pause"), EmitFinal(final, "")]
+    assert alone(scheduler, request(1, 0.4), "") == []  # a partial without words is not emitted
+    final = request(1, 0.4, final=True)
+    assert queued(scheduler, final).turn() == [Count("asr_final_from_pause"), EmitFinal(final, "")]
 
 
 def test_a_final_is_decoded_when_the_voice_went_on_after_the_pause() -> None:
     scheduler = TranscriptionScheduler()
-    pause, final = request(1, 1.0), request(1, 1.8, final=True)
-    scheduler.requested(pause)
-    scheduler.turn()
-    scheduler.decoded(pause, "turn on")
-    scheduler.requested(final)
-    assert scheduler.turn() == [StartDecode(final)]
-    assert scheduler.decoded(final, "turn on the lights") == [EmitFinal(final, "turn on the lights")]
+    alone(scheduler, request(1, 1.0), "turn on")
+    final = request(1, 1.8, final=True)
+    assert alone(scheduler, final, "turn on the lights") == [EmitFinal(final, "turn on the lights")]
 
 
 def test_a_segment_that_ends_during_the_pause_decode_reuses_it() -> None:
@@ -129,37 +122,26 @@ def test_a_segment_that_ends_during_an_earlier_decode_skips_the_pause_and_decode
 
 def test_only_the_utterances_own_last_decode_is_reused() -> None:
     scheduler = TranscriptionScheduler()
-    pause = request(1, 2.0)
-    scheduler.requested(pause)
-    scheduler.turn()
-    scheduler.decoded(pause, "first")
+    alone(scheduler, request(1, 2.0), "first")
     other_final = request(2, 2.0, final=True)  # another utterance at the same audio position
-    scheduler.requested(other_final)
-    assert scheduler.turn() == [StartDecode(other_final)]
+    assert queued(scheduler, other_final).turn() == [StartDecode(other_final)]
 
 
 def test_the_reused_decode_is_the_latest_one() -> None:
     scheduler = TranscriptionScheduler()
-    pause, resumed, final = request(1, 1.0), request(1, 1.5), request(1, 1.0, final=True)
-    for item in (pause, resumed):
-        scheduler.requested(item)
-        scheduler.turn()
-        scheduler.decoded(item, f"at {item.voiced_until_s}")
-    scheduler.requested(final)  # matches the older decode only: decoded afresh
-    assert scheduler.turn() == [StartDecode(final)]
+    alone(scheduler, request(1, 1.0), "paused")
+    alone(scheduler, request(1, 1.5), "resumed")
+    final = request(1, 1.0, final=True)  # matches the older decode only: decoded afresh
+    assert queued(scheduler, final).turn() == [StartDecode(final)]
 
 
 def test_after_the_final_the_utterance_is_forgotten() -> None:
     scheduler = TranscriptionScheduler()
-    pause, final = request(1, 1.0), request(1, 1.0, final=True)
-    scheduler.requested(pause)
-    scheduler.turn()
-    scheduler.decoded(pause, "yes")
-    scheduler.requested(final)
-    assert scheduler.turn() == [Count("asr_final_from_pause"), EmitFinal(final, "yes")]
+    alone(scheduler, request(1, 1.0), "yes")
+    final = request(1, 1.0, final=True)
+    assert queued(scheduler, final).turn() == [Count("asr_final_from_pause"), EmitFinal(final, "yes")]
     again = request(1, 1.0, final=True)  # nothing of utterance 1 is remembered to reuse
-    scheduler.requested(again)
-    assert scheduler.turn() == [StartDecode(again)]
+    assert queued(scheduler, again).turn() == [StartDecode(again)]
 
 
 def test_a_failed_partial_is_reported_and_not_remembered() -> None:
