@@ -18,7 +18,7 @@ import numpy as np
 from mira.client import CortexClient
 from mira.launcher import running_stack
 from mira_common.audio import pcm16_to_float, resample
-from mira_common.config import MiraConfig, TtsConfig
+from mira_common.config import BenchConfig, MiraConfig, TtsConfig, get_config
 from mira_common.tracing import RUNTIME_WINDOWS, EventName, read_events, window_durations_ms
 from services.cortex.backends.tts import EspeakSynthesizer
 
@@ -37,20 +37,21 @@ PAPER_MS = {
 }
 
 
-def user_speech(text: str, rate_hz: int) -> np.ndarray:
-    """The user's turn in a voice unlike the robot's, then enough silence to end the utterance."""
-    synthesizer = EspeakSynthesizer(TtsConfig(voice="en-gb+m3", rate_wpm=160))
+def user_speech(text: str, rate_hz: int, user: BenchConfig | None = None) -> np.ndarray:
+    """The user's turn in a voice unlike the robot's (`bench.user_voice`), then enough silence to end the utterance."""
+    user = user or get_config().bench
+    synthesizer = EspeakSynthesizer(TtsConfig(voice=user.user_voice, rate_wpm=user.user_rate_wpm))
     speech = resample(pcm16_to_float(b"".join(synthesizer.synthesize(text))), synthesizer.sample_rate_hz, rate_hz)
     return np.concatenate([speech, np.zeros(rate_hz, dtype=np.float32)])
 
 
-def talk(url: str, turns: int, timeout_s: float, rate_hz: int) -> str:
+def talk(url: str, turns: int, timeout_s: float, rate_hz: int, user: BenchConfig) -> str:
     client = CortexClient(url)
     session = client.hello()["session_id"]
     try:
         for index in range(turns):
             text = TURNS[index % len(TURNS)]
-            client.stream(user_speech(text, rate_hz))
+            client.stream(user_speech(text, rate_hz, user))
             deadline = time.monotonic() + timeout_s
             while time.monotonic() < deadline:  # wait until this turn's response has finished (or none came)
                 starts = client.of_type("response_start")
@@ -69,7 +70,7 @@ async def run_bench(config: MiraConfig, turns: int, timeout_s: float) -> dict[st
     endpoint = config.services.cortex
     async with running_stack(config, ["cortex"]):
         url = f"ws://{endpoint.host}:{endpoint.port}/v1/session"
-        session = await asyncio.to_thread(talk, url, turns, timeout_s, config.audio.sample_rate_hz)
+        session = await asyncio.to_thread(talk, url, turns, timeout_s, config.audio.sample_rate_hz, config.bench)
     events = read_events(Path(config.tracing.runs_dir) / "traces" / session)
     rows: dict[str, Any] = {}
     for window in RUNTIME_WINDOWS:

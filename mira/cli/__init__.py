@@ -9,9 +9,9 @@ from __future__ import annotations
 import argparse
 from collections.abc import Sequence
 
-from mira.cli import bench, conversation, data, dialogue, evaluate, stack, tools
+from mira.cli import bench, config, conversation, data, dialogue, evaluate, stack, tools
 
-GROUPS = (stack, conversation, bench, data, evaluate, dialogue, tools)
+GROUPS = (stack, conversation, bench, data, evaluate, dialogue, tools, config)
 
 
 def build_parser() -> argparse.ArgumentParser:

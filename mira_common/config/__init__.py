@@ -18,6 +18,7 @@ from pydantic import model_validator
 from pydantic_settings import BaseSettings, PydanticBaseSettingsSource, SettingsConfigDict
 
 from mira_common.config.behavior import BehaviorConfig, ClipValidationConfig
+from mira_common.config.bench import BenchConfig
 from mira_common.config.bridge import BridgeConfig, SafetyConfig
 from mira_common.config.cortex import (
     AffectConfig,
@@ -60,10 +61,7 @@ class YamlFilesSource(PydanticBaseSettingsSource):
         super().__init__(settings_cls)
         self._data: dict[str, Any] = {}
         for path in files:
-            loaded = yaml.safe_load(path.read_text()) or {}
-            if not isinstance(loaded, dict):
-                raise ValueError(f"{path}: top level must be a mapping, got {type(loaded).__name__}")
-            self._data = deep_merge(self._data, loaded)
+            self._data = deep_merge(self._data, read_yaml(path))
 
     def get_field_value(self, field: Any, field_name: str) -> tuple[Any, str, bool]:
         return self._data.get(field_name), field_name, False
@@ -100,6 +98,7 @@ class MiraConfig(BaseSettings):
     llm: LlmConfig = LlmConfig()
     affect: AffectConfig = AffectConfig()
     rosco: RoscoServiceConfig = RoscoServiceConfig()
+    bench: BenchConfig = BenchConfig()
 
     @model_validator(mode="after")
     def _no_dev_key_off_loopback(self) -> Self:
@@ -123,6 +122,14 @@ class MiraConfig(BaseSettings):
         file_secret_settings: PydanticBaseSettingsSource,
     ) -> tuple[PydanticBaseSettingsSource, ...]:
         return init_settings, env_settings, YamlFilesSource(settings_cls, config_files())
+
+
+def read_yaml(path: Path) -> dict[str, Any]:
+    """One configuration file's settings (an empty file is none)."""
+    loaded = yaml.safe_load(path.read_text()) or {}
+    if not isinstance(loaded, dict):
+        raise ValueError(f"{path}: top level must be a mapping, got {type(loaded).__name__}")
+    return loaded
 
 
 def deep_merge(base: Mapping[str, Any], overlay: Mapping[str, Any]) -> dict[str, Any]:
@@ -166,6 +173,7 @@ __all__ = [
     "AsrConfig",
     "AudioConfig",
     "BehaviorConfig",
+    "BenchConfig",
     "BridgeConfig",
     "ClipValidationConfig",
     "CortexConfig",

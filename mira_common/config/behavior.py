@@ -29,4 +29,10 @@ class BehaviorConfig(Section):
         ("listen",),
         description="families that hold their most expressive pose until stopped (listen while the user speaks)",
     )
+    tick_s: float = Field(
+        0.005, gt=0, le=0.03, description="frame clock: 30 Hz frames leave within this long of their send time"
+    )
+    outbox_messages: int = Field(
+        64, ge=8, description="messages buffered per CORTEX connection before it is dropped as too slow"
+    )
     validation: ClipValidationConfig = ClipValidationConfig()

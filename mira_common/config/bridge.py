@@ -40,4 +40,10 @@ class BridgeConfig(Section):
     min_lead_s: float = Field(0.02, ge=0, description="a frame due sooner than this is late and is moved later")
     halted_speed_rad_s: float = Field(0.05, gt=0, description="abort: motion_halted once every joint is slower")
     max_control_message_bytes: int = Field(16_384, gt=0)
+    tick_s: float = Field(
+        0.02, gt=0, le=0.1, description="starvation and motion_finished checks (50 Hz: within a 30 Hz frame period)"
+    )
+    outbox_messages: int = Field(
+        64, ge=8, description="messages buffered per control connection before it is dropped as too slow"
+    )
     safety: SafetyConfig = SafetyConfig()

@@ -185,6 +185,12 @@ class LlmConfig(Section):
     n_ctx: int = Field(2048, ge=256)
     n_threads: int = Field(1, ge=1, description="llama.cpp: 2 threads stall on this 2-core machine")
     temperature: float = Field(0.6, ge=0)
+    repeat_penalty: float = Field(
+        1.1,
+        ge=1.0,
+        le=2.0,
+        description="llama_cpp: llama.cpp's own CLI default; without it the 135M model loops on one phrase",
+    )
     seed: int = Field(0, ge=-1, description="llama_cpp: sampling seed (-1: a random one per start)")
     max_tokens: int = Field(160, ge=1)
     grammar: bool = Field(True, description="llama_cpp: a GBNF grammar makes every reply start with a valid cue")
@@ -204,6 +210,19 @@ class CortexConfig(Section):
     auth_token: SecretStr = Field(SecretStr(""), description="required in `hello` when CORTEX binds beyond loopback")
     max_message_bytes: int = Field(65_536, ge=1024, description="larger client messages get an error event")
     max_input_frame_ms: float = Field(100.0, gt=0, description="longest microphone frame accepted")
-    outbox_messages: int = Field(512, ge=16, description="per-client queue; when full, TTS audio is dropped first")
+    outbox_messages: int = Field(
+        512, ge=16, description="per-client queue; when full, TTS audio is dropped first (mira_common/outbox.py)"
+    )
+    link_outbox_messages: int = Field(
+        512,
+        ge=16,
+        description="per ROSCO/behavior/bridge link; when full, audio is dropped first (mira_common/outbox.py)",
+    )
     tick_ms: float = Field(20.0, gt=0, description="controller tick: timers, playback estimates")
     link_retry_s: float = Field(1.0, gt=0, description="reconnect delay of the ROSCO/behavior/bridge links")
+    client_drain_ms: float = Field(
+        500.0, gt=0, description="a closing client connection sends what is still queued for at most this long"
+    )
+    close_flush_ms: float = Field(
+        50.0, gt=0, description="a closing session waits this long for its last abort to reach the bridge"
+    )

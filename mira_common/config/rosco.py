@@ -47,3 +47,9 @@ class RoscoServiceConfig(Section):
     settle_frames: int = Field(
         30, ge=1, description="after the audio: minimum-jerk blend to rest over this many frames"
     )
+    schedule_s: float = Field(
+        0.01, gt=0, le=0.05, description="how often due RHPC steps are looked for (a step starts up to this late)"
+    )
+    outbox_messages: int = Field(
+        256, ge=8, description="messages buffered per CORTEX connection; when full, further ones are dropped"
+    )

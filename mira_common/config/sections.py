@@ -19,7 +19,7 @@ class Section(BaseModel):
 class AudioConfig(Section):
     """Audio formats on the wire (paper section 5.1: ROSCO consumes 16 kHz mono)."""
 
-    sample_rate_hz: int = Field(16_000, gt=0)
+    sample_rate_hz: int = Field(16_000, gt=0)  # paper 5.1: ROSCO and ASR consume 16 kHz mono
     client_frame_ms: int = Field(20, ge=10, le=100, description="Client PCM frame length (20-32 ms)")
     vad_chunk_samples: int = Field(512, gt=0, description="Silero VAD chunk at 16 kHz (32 ms)")
 
@@ -27,8 +27,8 @@ class AudioConfig(Section):
 class MotionConfig(Section):
     """Motion rates (paper section 3.4): 30 Hz source frames, 250 Hz joint-position control."""
 
-    source_rate_hz: float = Field(30.0, gt=0)
-    control_rate_hz: float = Field(250.0, gt=0)
+    source_rate_hz: float = Field(30.0, gt=0)  # paper 3.4: generated/retrieved frames at 30 Hz
+    control_rate_hz: float = Field(250.0, gt=0)  # paper 3.4: joint-position control loop at 250 Hz
 
     @model_validator(mode="after")
     def _control_faster_than_source(self) -> Self:
@@ -40,9 +40,9 @@ class MotionConfig(Section):
 class RhpcConfig(Section):
     """Receding-Horizon Prefix Commitment (paper section 4.4): predict 50, commit 15, keep 10 as prefix."""
 
-    window_frames: int = Field(50, gt=0)
-    commit_frames: int = Field(15, gt=0)
-    prefix_frames: int = Field(10, ge=0)
+    window_frames: int = Field(50, gt=0)  # paper 4.4: predicted horizon per step
+    commit_frames: int = Field(15, gt=0)  # paper 4.4: frames committed per step (0.5 s at 30 Hz)
+    prefix_frames: int = Field(10, ge=0)  # paper 4.4: latest committed frames reused as the next prefix
 
     @model_validator(mode="after")
     def _fits_window(self) -> Self:
@@ -56,7 +56,7 @@ class RhpcConfig(Section):
 class InterruptionConfig(Section):
     """Fast Interruption Gate (paper section 3.2): sustained speech this long during playback aborts."""
 
-    threshold_ms: float = Field(450.0, gt=0)
+    threshold_ms: float = Field(450.0, gt=0)  # paper 3.2: sustained speech during playback that aborts
     false_interruption: Literal["abort", "resume"] = Field(
         "abort",
         description="abort: the paper's early abort (IGNORE then continues in a new response); resume "

@@ -25,3 +25,6 @@ class SimConfig(Section):
     state_udp_rate_hz: float = Field(100.0, ge=50, description="state datagrams to the bridge")
     state_ws_rate_hz: float = Field(50.0, ge=1, description="state messages to viewers")
     telemetry_window: int = Field(15_000, gt=0, description="ticks kept for period-error percentiles (60 s)")
+    viewer_queue_messages: int = Field(
+        8, ge=1, description="state messages buffered per viewer; a slow viewer loses the oldest"
+    )

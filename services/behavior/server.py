@@ -20,8 +20,6 @@ from services.behavior.core import BehaviorCore, Command, ToBridge, ToCortex
 from services.behavior.library import check_library
 
 log = logging.getLogger("mira.behavior")
-TICK_S = 0.005  # frame clock: 30 Hz frames leave within 5 ms of their send time
-OUTBOX = 64  # messages buffered per CORTEX connection before it is dropped as too slow
 
 
 class BehaviorService:
@@ -32,7 +30,9 @@ class BehaviorService:
         self.core = BehaviorCore(check_library(config.behavior, robot).require_valid(), config.behavior)
         self.motion = MotionSender(UdpCodec(config.udp.key_bytes, robot.nq), config.services.bridge_motion_udp)
         self.events = Counter("mira_behavior_events", "behavior decisions by kind", ["kind"], registry=registry)
-        self.connections = Connections(OUTBOX, on_overflow=lambda: self.events.labels(kind="outbox_overflow").inc())
+        self.connections = Connections(
+            config.behavior.outbox_messages, on_drop=lambda kind: self.events.labels(kind=f"outbox_{kind}").inc()
+        )
         self._tasks: list[asyncio.Task[None]] = []
 
     def execute(self, commands: list[Command], reply: Outbox | None = None) -> None:
@@ -58,7 +58,7 @@ class BehaviorService:
 
     async def _clock(self) -> None:
         while True:
-            await asyncio.sleep(TICK_S)
+            await asyncio.sleep(self.config.behavior.tick_s)
             self.execute(self.core.on_tick(time.monotonic_ns()))
 
     def on_text(self, raw: str, outbox: Outbox) -> None:

@@ -198,10 +198,6 @@ def plain_messages(request: GenerationRequest) -> list[dict[str, str]]:
     return messages
 
 
-# llama.cpp's own command-line default; without it the 135M model loops on one phrase until max_tokens.
-REPEAT_PENALTY = 1.1
-
-
 class LlamaCppModel:
     """The embedded default: SmolLM2-135M-Instruct (or any GGUF) through llama-cpp-python, in the caller's thread.
 
@@ -241,7 +237,7 @@ class LlamaCppModel:
                 stream=True,
                 temperature=self.config.temperature,
                 max_tokens=self.config.max_tokens,
-                repeat_penalty=REPEAT_PENALTY,
+                repeat_penalty=self.config.repeat_penalty,
                 grammar=self._grammar(request.cues or self.cues),
             )
             with closing(chunks):
