@@ -1,33 +1,24 @@
-"""WebSocket peers of a service, each with a bounded outbox: a slow peer is dropped, never buffered
-without bound, and never allowed to stall the event loop that also drives motion."""
+"""The WebSocket peers of a service, each with its `Outbox`: replies to one peer, events broadcast to all."""
 
 from __future__ import annotations
 
 import asyncio
-import contextlib
 from collections.abc import Awaitable, Callable
 
 from fastapi import WebSocket, WebSocketDisconnect
 
-Outbox = asyncio.Queue[str]
-CLOSE = ""  # the sentinel that tells a connection's sender to close it
+from mira_common.outbox import Outbox, send_until_closed
 
 
 class Connections:
-    def __init__(self, outbox_size: int, on_overflow: Callable[[], None] = lambda: None) -> None:
+    def __init__(self, outbox_size: int, on_drop: Callable[[str], None] = lambda kind: None) -> None:
         self.outbox_size = outbox_size
-        self.on_overflow = on_overflow
+        self.on_drop = on_drop
         self.open: set[Outbox] = set()
 
     def offer(self, outbox: Outbox, text: str) -> None:
-        if outbox.full():
-            self.on_overflow()
+        if not outbox.offer(text):
             self.open.discard(outbox)
-            while not outbox.empty():
-                outbox.get_nowait()
-            outbox.put_nowait(CLOSE)
-            return
-        outbox.put_nowait(text)
 
     def broadcast(self, text: str) -> None:
         for outbox in list(self.open):
@@ -36,9 +27,9 @@ class Connections:
     async def serve(self, websocket: WebSocket, on_text: Callable[[str, Outbox], Awaitable[None] | None]) -> None:
         """Accept, then hand every text message to `on_text` with this peer's outbox, until it leaves."""
         await websocket.accept()
-        outbox: Outbox = asyncio.Queue(maxsize=self.outbox_size)
+        outbox = Outbox(self.outbox_size, self.on_drop)
         self.open.add(outbox)
-        sender = asyncio.create_task(self._send(websocket, outbox))
+        sender = asyncio.create_task(send_until_closed(websocket, outbox))
         try:
             while True:
                 result = on_text(await websocket.receive_text(), outbox)
@@ -49,10 +40,3 @@ class Connections:
         finally:
             self.open.discard(outbox)
             sender.cancel()
-
-    @staticmethod
-    async def _send(websocket: WebSocket, outbox: Outbox) -> None:
-        with contextlib.suppress(WebSocketDisconnect, RuntimeError):
-            while (text := await outbox.get()) != CLOSE:
-                await websocket.send_text(text)
-            await websocket.close(code=1013, reason="too slow: outbox overflowed")

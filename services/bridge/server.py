@@ -45,7 +45,7 @@ class ExecutionBridge:
         self.tracer = TraceWriter(config.tracing.runs_dir, "bridge", config.tracing.enabled)
         self.connections = Connections(
             config.bridge.outbox_messages,
-            on_overflow=lambda: self.metrics.events.labels(kind="control_outbox_overflow").inc(),
+            on_drop=lambda kind: self.metrics.events.labels(kind=f"control_outbox_{kind}").inc(),
         )
         self._sim_tx: asyncio.DatagramTransport | None = None
         self._transports: list[asyncio.BaseTransport] = []

@@ -2,7 +2,9 @@
 
 Each link keeps reconnecting in the background. While it is down, what CORTEX sends on it is dropped
 and counted, and the owner is told once per outage — speech goes on without that part of the body.
-A bounded outbox keeps a stalled peer from growing memory; when full, the newest message is dropped.
+Each connection has an `Outbox` with the policy of every peer (mira_common/outbox.py): audio is dropped
+first when the peer falls behind, and a control message that finds it full closes the link, which
+reconnects.
 """
 
 from __future__ import annotations
@@ -15,6 +17,8 @@ from collections.abc import Callable
 
 from websockets.asyncio.client import ClientConnection, connect
 from websockets.exceptions import WebSocketException
+
+from mira_common.outbox import Closing, Outbox
 
 log = logging.getLogger("mira.cortex.links")
 
@@ -29,7 +33,7 @@ class Link:
         retry_s: float,
         on_message: Callable[[Payload], None],
         on_state: Callable[[Link], None],
-        outbox: int = 512,
+        outbox_size: int,
     ) -> None:
         self.name = name
         self.url = url
@@ -40,7 +44,8 @@ class Link:
         self.counters: Counter[str] = Counter()
         self.last_error = ""
         self._outage_reported = False
-        self._outbox: asyncio.Queue[Payload] = asyncio.Queue(maxsize=outbox)
+        self._outbox_size = outbox_size
+        self._outbox = self._new_outbox()
         self._task: asyncio.Task[None] | None = None
 
     def start(self) -> None:
@@ -56,12 +61,10 @@ class Link:
         if not self.up:
             self.counters["dropped_link_down"] += 1
             return False
-        try:
-            self._outbox.put_nowait(payload)
-        except asyncio.QueueFull:
-            self.counters["dropped_outbox_full"] += 1
-            return False
-        return True
+        return self._outbox.offer(payload)
+
+    def _new_outbox(self) -> Outbox:
+        return Outbox(self._outbox_size, lambda kind: self.counters.update([f"dropped_outbox_{kind}"]))
 
     async def _run(self) -> None:
         while True:
@@ -85,14 +88,15 @@ class Link:
             self._set_up(False, "connection closed")
 
     async def _send_all(self, ws: ClientConnection) -> None:
-        while True:
-            await ws.send(await self._outbox.get())
+        while not isinstance(item := await self._outbox.next(), Closing):
+            await ws.send(item)
+        await ws.close(item.code, item.reason)
 
     def _set_up(self, up: bool, error: str) -> None:
         """Record the link state; the owner hears of each change, and of each outage once."""
-        while not up and not self._outbox.empty():
-            self._outbox.get_nowait()
-            self.counters["dropped_link_down"] += 1
+        if not up and (self._outbox.closed or self._outbox.pending()):  # a connection's outbox dies with it
+            self.counters["dropped_link_down"] += self._outbox.pending()
+            self._outbox = self._new_outbox()
         if up == self.up and (up or self._outage_reported):
             return
         self.up, self.last_error, self._outage_reported = up, error, not up

@@ -23,6 +23,7 @@ from prometheus_client import CollectorRegistry, Gauge
 from prometheus_client import Counter as PromCounter
 
 from mira_common.config import MiraConfig
+from mira_common.outbox import Outbox, send_until_closed
 from mira_common.protocol import ProtocolError, encode, parse
 from mira_common.protocol.audio_frame import decode_audio_frame
 from mira_common.protocol.base import ErrorMessage, new_session_id
@@ -33,7 +34,7 @@ from mira_common.service import configure_logging, create_app, serve
 from mira_common.tracing import TraceWriter
 from services.cortex.components import Components
 from services.cortex.robot_model import robot_model
-from services.cortex.session import ClientChannel, Session, SessionEnded
+from services.cortex.session import Session, SessionEnded
 
 log = logging.getLogger("mira.cortex")
 WEB_ROOT = Path(__file__).parent / "web"
@@ -92,15 +93,15 @@ class CortexService:
     async def serve_client(self, websocket: WebSocket) -> None:
         await websocket.accept()
         counters: Counter[str] = Counter()
-        channel = ClientChannel(self.config.cortex.outbox_messages, counters)
-        sender = asyncio.create_task(self._send(websocket, channel))
+        channel = Outbox(self.config.cortex.outbox_messages, lambda kind: counters.update([f"client_{kind}_dropped"]))
+        sender = asyncio.create_task(send_until_closed(websocket, channel))
         session: Session | None = None
         try:
             hello = await self._await_hello(websocket, channel)
             if hello is None:
                 return
             if self.components is None:
-                channel.send(encode(ErrorMessage(code="not_ready", message=self.health().get("error", ""))))
+                channel.offer(encode(ErrorMessage(code="not_ready", message=self.health().get("error", ""))))
                 return
             session_id = new_session_id()
             session = Session(
@@ -125,12 +126,11 @@ class CortexService:
                 await session.close()
                 self.sessions.pop(session.session_id, None)
                 self.active.set(len(self.sessions))
-            await asyncio.sleep(0.05)  # flush the last events
-            sender.cancel()
-            with contextlib.suppress(asyncio.CancelledError):
-                await sender
+            channel.finish()  # the last events (an error, a response's end), then close
+            with contextlib.suppress(TimeoutError, asyncio.CancelledError):
+                await asyncio.wait_for(sender, self.config.cortex.client_drain_ms / 1000)
 
-    async def _await_hello(self, websocket: WebSocket, channel: ClientChannel) -> Hello | None:
+    async def _await_hello(self, websocket: WebSocket, channel: Outbox) -> Hello | None:
         while True:
             received = await websocket.receive()
             if received["type"] == "websocket.disconnect":
@@ -172,20 +172,10 @@ class CortexService:
                 continue
             session.on_audio(frame)
 
-    def _refuse(self, channel: ClientChannel, code: str, message: str) -> None:
+    def _refuse(self, channel: Outbox, code: str, message: str) -> None:
         self.refusals.labels(code=code).inc()
         self.counters[f"refused_{code}"] += 1
-        channel.send(encode(ErrorMessage(code=code, message=message)))
-
-    @staticmethod
-    async def _send(websocket: WebSocket, channel: ClientChannel) -> None:
-        with contextlib.suppress(WebSocketDisconnect, RuntimeError):
-            while True:
-                item = await channel.queue.get()
-                if isinstance(item, bytes):
-                    await websocket.send_bytes(item)
-                else:
-                    await websocket.send_text(item)
+        channel.offer(encode(ErrorMessage(code=code, message=message)))
 
 
 def build_app(config: MiraConfig) -> FastAPI:

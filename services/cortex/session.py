@@ -19,6 +19,7 @@ from typing import Any
 
 from mira_common.audio import pcm16_to_float, resample, resample_pcm16
 from mira_common.config import MiraConfig
+from mira_common.outbox import Outbox
 from mira_common.protocol import ProtocolError, encode, parse
 from mira_common.protocol.audio_frame import AudioFrame
 from mira_common.protocol.base import ErrorMessage
@@ -37,7 +38,7 @@ from mira_common.protocol.client import (
     TtsStop,
 )
 from mira_common.protocol.rosco import FROM_ROSCO
-from mira_common.tracing import TraceWriter, make_event
+from mira_common.tracing import TraceWriter
 from services.cortex.backends.base import TextPiece
 from services.cortex.commands import (
     Arbitrate,
@@ -76,25 +77,17 @@ from services.cortex.events import (
 )
 from services.cortex.links import Link, Payload
 from services.cortex.listener import Listener, Transcribe
+from services.cortex.transcription import (
+    Count,
+    EmitFinal,
+    EmitPartial,
+    ReportFailure,
+    StartDecode,
+    TranscriptionCommand,
+    TranscriptionScheduler,
+)
 
 log = logging.getLogger("mira.cortex.session")
-
-
-class ClientChannel:
-    """The client's bounded outbox. When it is full, TTS audio is dropped first, then events; both counted."""
-
-    def __init__(self, size: int, counters: Counter[str]) -> None:
-        self.queue: asyncio.Queue[str | bytes] = asyncio.Queue(maxsize=size)
-        self.counters = counters
-
-    def send(self, item: str | bytes) -> None:
-        if self.queue.full():
-            self.counters["client_audio_dropped" if isinstance(item, bytes) else "client_events_dropped"] += 1
-            return
-        if isinstance(item, bytes) and self.queue.qsize() >= self.queue.maxsize * 3 // 4:
-            self.counters["client_audio_dropped"] += 1  # keep room for events when the client is slow
-            return
-        self.queue.put_nowait(item)
 
 
 class Stream:
@@ -122,7 +115,7 @@ class Session:
         session_id: str,
         config: MiraConfig,
         components: Components,
-        client: ClientChannel,
+        client: Outbox,
         capabilities: tuple[str, ...],
         input_audio: AudioSpec,
         tracer: TraceWriter,
@@ -148,8 +141,8 @@ class Session:
         self.loop = asyncio.get_running_loop()
         self._streams: dict[tuple[str, int], Stream] = {}  # ("llm" | "tts", σ) → running stream
         self._tts_queue: asyncio.Queue[Synthesize] = asyncio.Queue()
-        self._asr_queue: asyncio.Queue[Transcribe] = asyncio.Queue()
-        self._asr_waiting: Counter[int] = Counter()  # queued requests per utterance
+        self.transcription = TranscriptionScheduler()
+        self._asr_turn = asyncio.Event()  # set when a transcription request is queued
         self._cleared_tts: set[int] = set()
         self._tasks: list[asyncio.Task[None]] = []
         self.links = {
@@ -159,6 +152,7 @@ class Session:
                 config.cortex.link_retry_s,
                 lambda payload, name=name: self._downstream(name, payload),
                 self._link_state,
+                config.cortex.link_outbox_messages,
             )
             for name, endpoint, path in (
                 ("rosco", config.services.rosco, "/v1/cospeech"),
@@ -171,7 +165,7 @@ class Session:
 
     def start(self) -> None:
         tts_rate = self.components.synthesizer.sample_rate_hz
-        self.client.send(
+        self.client.offer(
             encode(SessionStarted(session_id=self.session_id, output_audio=AudioSpec(sample_rate_hz=tts_rate)))
         )
         for link in self.links.values():
@@ -184,7 +178,7 @@ class Session:
 
     async def close(self) -> None:
         self.execute(self.controller.close(time.monotonic()))
-        await asyncio.sleep(0.05)  # let the abort reach the bridge before the links go
+        await asyncio.sleep(self.config.cortex.close_flush_ms / 1000)  # let the abort reach the bridge
         for stream in self._streams.values():
             stream.cancelled.set()
         for task in self._tasks:
@@ -232,8 +226,8 @@ class Session:
         audio = resample(frame.samples(), frame.sample_rate, self.config.audio.sample_rate_hz)
         for output in self.listener.feed(audio, time.monotonic()):
             if isinstance(output, Transcribe):
-                self._asr_waiting[output.utterance_id] += 1
-                self._asr_queue.put_nowait(output)
+                self.transcription.requested(output)
+                self._asr_turn.set()
             else:
                 self.handle(output)
 
@@ -243,7 +237,7 @@ class Session:
         for command in commands:
             match command:
                 case ToClient(message=message):
-                    self.client.send(encode(message))
+                    self.client.offer(encode(message))
                     if isinstance(message, TtsStop | TtsPause):
                         self.echo.stop(time.monotonic())
                 case ClientAudio():
@@ -271,15 +265,11 @@ class Session:
                 case CancelTool():
                     pass  # tools are short; the controller never acts on the result of a cancelled call
                 case Trace():
-                    attrs = {k: v for k, v in command.attrs.items() if v is not None}
-                    event = make_event(
-                        command.name, command.t_ns, "cortex", self.session_id, command.response_id, **attrs
-                    )
-                    self.tracer.write(event)
+                    self.tracer.record(command, self.session_id)
 
     def _client_audio(self, command: ClientAudio) -> None:
         frame = AudioFrame(command.response_id, command.seq, command.sample_rate_hz, command.pcm)
-        self.client.send(frame.encode())
+        self.client.offer(frame.encode())
         reference = resample(pcm16_to_float(command.pcm), command.sample_rate_hz, self.config.audio.sample_rate_hz)
         self.echo.played(reference, command.plays_at)
 
@@ -359,36 +349,41 @@ class Session:
             self._streams.pop(("tts", sigma), None)
 
     async def _asr_worker(self) -> None:
+        """The TranscriptionScheduler's decodes, one at a time on the ASR thread."""
         recognizer = self.components.recognizer
-        latest: dict[int, tuple[float, str]] = {}  # utterance → (voiced_until_s, transcript) of its last decode
         while True:
-            request = await self._asr_queue.get()
-            self._asr_waiting[request.utterance_id] -= 1
-            if not request.final and self._asr_waiting[request.utterance_id] > 0:
-                continue  # a newer view of this utterance is already waiting: skip the stale partial
-            known = latest.get(request.utterance_id)
-            if request.final and known is not None and known[0] == request.voiced_until_s:
-                text = known[1]  # decoded when the voice paused; only silence came since
-                self.counters["asr_final_from_pause"] += 1
-            else:
+            await self._asr_turn.wait()
+            self._asr_turn.clear()
+            request = self._transcription(self.transcription.turn())
+            while request is not None:
                 try:
                     text = await self.loop.run_in_executor(
                         self.components.asr_pool, recognizer.transcribe, request.audio, request.final
                     )
                 except Exception as exc:
-                    self._error("asr_failed", f"{recognizer.name}: {type(exc).__name__}: {exc}")
-                    if not request.final:
-                        continue
-                    text = ""
-                latest[request.utterance_id] = (request.voiced_until_s, text)
-            if request.final:
-                latest.pop(request.utterance_id, None)
-                self._asr_waiting.pop(request.utterance_id, None)  # the final is an utterance's last request
-                estimate = self.affect.estimate(request.audio, text) if self.config.affect.enabled else None
-                affect = estimate.describe() if estimate is not None else None
-                self.handle(TranscriptFinal(request.utterance_id, text, affect))
-            elif text:
-                self.handle(TranscriptPartial(request.utterance_id, text))
+                    commands = self.transcription.failed(request, f"{type(exc).__name__}: {exc}")
+                else:
+                    commands = self.transcription.decoded(request, text)
+                request = self._transcription(commands)
+
+    def _transcription(self, commands: list[TranscriptionCommand]) -> Transcribe | None:
+        """Carries out the scheduler's commands; returns the request to decode next, if any."""
+        decode: Transcribe | None = None
+        for command in commands:
+            match command:
+                case StartDecode(request=request):
+                    decode = request
+                case EmitPartial(utterance_id=utterance_id, text=text):
+                    self.handle(TranscriptPartial(utterance_id, text))
+                case EmitFinal(request=request, text=text):
+                    estimate = self.affect.estimate(request.audio, text) if self.config.affect.enabled else None
+                    affect = estimate.describe() if estimate is not None else None
+                    self.handle(TranscriptFinal(request.utterance_id, text, affect))
+                case ReportFailure(detail=detail):
+                    self._error("asr_failed", f"{self.components.recognizer.name}: {detail}")
+                case Count(counter=counter):
+                    self.counters[counter] += 1
+        return decode
 
     async def _ticks(self) -> None:
         period = self.config.cortex.tick_ms / 1000
@@ -425,7 +420,7 @@ class Session:
 
     def _error(self, code: str, message: str) -> None:
         self.counters[f"error_{code}"] += 1
-        self.client.send(encode(ErrorMessage(code=code, message=message, session_id=self.session_id)))
+        self.client.offer(encode(ErrorMessage(code=code, message=message, session_id=self.session_id)))
 
 
 class SessionEnded(Exception):

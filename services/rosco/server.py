@@ -21,6 +21,7 @@ from fastapi import FastAPI, WebSocket, WebSocketDisconnect
 from prometheus_client import CollectorRegistry, Counter
 
 from mira_common.config import MiraConfig
+from mira_common.outbox import Outbox, send_until_closed
 from mira_common.protocol import ProtocolError, encode, parse
 from mira_common.protocol.audio_frame import decode_audio_frame
 from mira_common.protocol.rosco import TO_ROSCO
@@ -45,7 +46,7 @@ class RoscoService:
         self.motion = MotionSender(UdpCodec(config.udp.key_bytes, load_robot().nq), config.services.bridge_motion_udp)
         self.tracer = TraceWriter(Path(config.tracing.runs_dir), "rosco", config.tracing.enabled)
         self.events = Counter("mira_rosco_events", "ROSCO decisions by kind", ["kind"], registry=registry)
-        self.outboxes: dict[int, asyncio.Queue[str]] = {}
+        self.outboxes: dict[int, Outbox] = {}
         self._connections = itertools.count(1)
         self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="rosco-inference")
         self._tasks: list[asyncio.Task[None]] = []
@@ -101,10 +102,8 @@ class RoscoService:
                 self.events.labels(kind=f"datagram_{command.packet.kind.name.lower()}").inc()
             elif isinstance(command, ToCortex):
                 outbox = self.outboxes.get(command.connection)
-                if outbox is not None and not outbox.full():
-                    outbox.put_nowait(encode(command.message))
-                else:
-                    self.events.labels(kind="cortex_message_dropped").inc()
+                if outbox is not None:
+                    outbox.offer(encode(command.message))
             elif isinstance(command, Trace):
                 self.tracer.record(command)
 
@@ -126,9 +125,9 @@ class RoscoService:
             await websocket.close(code=1013, reason=self.load_error or "loading")
             return
         connection = next(self._connections)
-        outbox: asyncio.Queue[str] = asyncio.Queue(maxsize=self.config.rosco.outbox_messages)
+        outbox = Outbox(self.config.rosco.outbox_messages, lambda kind: self.events.labels(kind=f"outbox_{kind}").inc())
         self.outboxes[connection] = outbox
-        sender = asyncio.create_task(_send(websocket, outbox))
+        sender = asyncio.create_task(send_until_closed(websocket, outbox))
         try:
             while True:
                 received = await websocket.receive()
@@ -146,7 +145,7 @@ class RoscoService:
                     message = parse(TO_ROSCO, received.get("text") or "")
                 except ProtocolError as exc:
                     self.events.labels(kind="refused_message").inc()
-                    outbox.put_nowait(encode(exc.to_message()))
+                    outbox.offer(encode(exc.to_message()))
                     continue
                 self.execute(self.core.on_control(message, connection, now))
         except WebSocketDisconnect:
@@ -161,12 +160,6 @@ class RoscoService:
 
 def _batches(due: list[Due], size: int) -> list[list[Due]]:
     return [due[i : i + size] for i in range(0, len(due), size)]
-
-
-async def _send(websocket: WebSocket, outbox: asyncio.Queue[str]) -> None:
-    with contextlib.suppress(WebSocketDisconnect, RuntimeError):
-        while True:
-            await websocket.send_text(await outbox.get())
 
 
 def build_app(config: MiraConfig) -> FastAPI:
