@@ -17,9 +17,8 @@ from typing import Any
 import numpy as np
 import websockets.sync.client
 
+from mira_common.config import get_config
 from mira_common.protocol.audio_frame import AudioFrame, decode_audio_frame
-
-FRAME_S = 0.02
 
 
 @dataclass
@@ -37,6 +36,7 @@ class CortexClient:
     url: str
     capabilities: tuple[str, ...] = ("playback_progress",)
     token: str | None = None
+    frame_s: float = field(default_factory=lambda: get_config().audio.client_frame_ms / 1000)
     events: list[tuple[float, dict[str, Any]]] = field(default_factory=list)
     audio: list[tuple[float, AudioFrame]] = field(default_factory=list)
 
@@ -65,13 +65,13 @@ class CortexClient:
         self.ws.send(data)
 
     def stream(self, samples: np.ndarray, rate: int = 16_000, realtime: bool = True) -> None:
-        """Microphone audio in 20 ms frames, paced like a live microphone."""
-        step = round(FRAME_S * rate)
+        """Microphone audio in `frame_s` frames, paced like a live microphone."""
+        step = round(self.frame_s * rate)
         start = time.monotonic()
         for index, offset in enumerate(range(0, len(samples), step)):
             self.send_bytes(AudioFrame.from_samples(samples[offset : offset + step], rate, 0, index).encode())
             if realtime:
-                time.sleep(max(0.0, start + (index + 1) * FRAME_S - time.monotonic()))
+                time.sleep(max(0.0, start + (index + 1) * self.frame_s - time.monotonic()))
 
     def close(self) -> None:
         self._closed.set()
@@ -125,7 +125,7 @@ class CortexClient:
         """Real-time playback: each σ's playhead advances while it has audio; reports go back to CORTEX."""
         last_report = last_tick = time.monotonic()
         while not self._closed.is_set():
-            time.sleep(FRAME_S)
+            time.sleep(self.frame_s)
             now = time.monotonic()
             elapsed, last_tick = now - last_tick, now  # a late wake-up still plays in real time
             report = now - last_report >= 0.1

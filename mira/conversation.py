@@ -2,7 +2,7 @@
 
 The user's lines are synthesized speech (a voice unlike the robot's), streamed in real time by a real
 WebSocket client that plays the replies in real time and reports its playhead. A turn is spoken either
-when the robot is idle or mid-answer (after `MID_ANSWER_S` of the current reply has played). A second
+when the robot is idle or mid-answer (after `bench.mid_answer_s` of the current reply has played). A second
 connection records the simulator's state stream. `mira demo` and `mira bench e2e` both run this; the
 turn records come from what the client saw and from the services' trace files.
 """
@@ -21,13 +21,8 @@ import websockets.sync.client
 
 from mira.bench.cortex import user_speech
 from mira.client import CortexClient
+from mira_common.config.bench import BenchConfig
 from mira_common.tracing import EventName, TraceEvent, read_events
-
-MID_ANSWER_S = 1.0  # of the current reply played before a mid-answer turn begins
-MIN_LEFT_S = 1.0  # and at least this much of it still to play (or still being synthesized)
-IDLE_PAUSE_S = 0.8  # after the robot has finished, before the next idle turn
-DECISION_TIMEOUT_S = 20.0  # for a turn's decision after its speech was sent
-UNHEARD_S = 2.0  # after its speech was sent, a turn the VAD never opened is given up
 
 
 @dataclass(frozen=True)
@@ -124,11 +119,11 @@ class StateRecorder:
 
 
 class Conversation:
-    def __init__(self, cortex_url: str, sim_url: str, rate_hz: int, turn_timeout_s: float = 40.0) -> None:
+    def __init__(self, cortex_url: str, sim_url: str, rate_hz: int, pacing: BenchConfig) -> None:
         self.client = CortexClient(cortex_url)
         self.state = StateRecorder(sim_url)
         self.rate_hz = rate_hz
-        self.turn_timeout_s = turn_timeout_s
+        self.pacing = pacing
         self.session_id = ""
 
     def run(self, script: tuple[Turn, ...]) -> list[TurnRecord]:
@@ -136,9 +131,9 @@ class Conversation:
         records = []
         try:
             for turn in script:
-                speech = user_speech(turn.says, self.rate_hz)
+                speech = user_speech(turn.says, self.rate_hz, self.pacing)
                 playing = self._wait_for(turn.timing)
-                decisions, response_id = len(self.client.of_type("decision")), self._latest_sigma()
+                decisions, response_id = len(self.client.of_type("decision")), self._latest_response_id()
                 heard = self._speech_starts()
                 records.append(TurnRecord(turn, time.monotonic(), interrupted=playing))
                 self.client.stream(speech)
@@ -151,7 +146,7 @@ class Conversation:
 
     # --- pacing ----------------------------------------------------------------------------------
 
-    def _latest_sigma(self) -> int | None:
+    def _latest_response_id(self) -> int | None:
         starts = self.client.of_type("response_start")
         return starts[-1]["response_id"] if starts else None
 
@@ -164,16 +159,16 @@ class Conversation:
 
     def _wait_for(self, timing: str) -> int | None:
         """Idle: until the robot has finished. Mid-answer: until the current reply has played a while."""
-        deadline = time.monotonic() + self.turn_timeout_s
+        deadline = time.monotonic() + self.pacing.turn_timeout_s
         if timing == "idle":
             self._wait_idle()
             return None
         while time.monotonic() < deadline:
-            response_id = self._latest_sigma()
+            response_id = self._latest_response_id()
             playback = self.client.playback.get(response_id) if response_id is not None else None
-            if playback is not None and playback.played_s >= MID_ANSWER_S and not playback.done:
+            if playback is not None and playback.played_s >= self.pacing.mid_answer_s and not playback.done:
                 left = playback.received_s - playback.played_s
-                if left >= MIN_LEFT_S or not playback.ended:
+                if left >= self.pacing.min_left_s or not playback.ended:
                     return response_id
             if response_id is not None and not self._active(response_id):
                 return None  # the reply ended before the turn could interrupt it
@@ -181,10 +176,10 @@ class Conversation:
         return None
 
     def _wait_idle(self) -> None:
-        deadline = time.monotonic() + self.turn_timeout_s
-        while time.monotonic() < deadline and self._active(self._latest_sigma()):
+        deadline = time.monotonic() + self.pacing.turn_timeout_s
+        while time.monotonic() < deadline and self._active(self._latest_response_id()):
             time.sleep(0.05)
-        time.sleep(IDLE_PAUSE_S)
+        time.sleep(self.pacing.idle_pause_s)
 
     def _speech_starts(self) -> int:
         return len(self.client.of_type("vad", state="speech_started"))
@@ -192,16 +187,16 @@ class Conversation:
     def _settle(self, turn: Turn, decisions: int, response_id: int | None, heard: int) -> None:
         """Until the turn's decision is in and the reply it asks for has begun. Every utterance the VAD
         opened gets a decision, however slow ASR is (else it would land in the next turn); speech it
-        never opened (a filler may be too short) gets none, so that wait ends `UNHEARD_S` after the speech."""
+        never opened (a filler may be too short) gets none, so that wait ends `bench.unheard_s` after the speech."""
         now = time.monotonic()
-        deadline, unheard_deadline = now + DECISION_TIMEOUT_S, now + UNHEARD_S
+        deadline, unheard_deadline = now + self.pacing.decision_timeout_s, now + self.pacing.unheard_s
         while time.monotonic() < deadline and len(self.client.of_type("decision")) <= decisions:
             if self._speech_starts() <= heard and time.monotonic() > unheard_deadline:
                 break
             time.sleep(0.05)
         if turn.route is not None or turn.continuation:
             deadline = time.monotonic() + 10.0
-            while time.monotonic() < deadline and self._latest_sigma() == response_id:
+            while time.monotonic() < deadline and self._latest_response_id() == response_id:
                 time.sleep(0.05)
 
     # --- what happened -----------------------------------------------------------------------------

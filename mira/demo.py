@@ -48,7 +48,7 @@ async def run_demo(config: MiraConfig, out_dir: Path) -> int:
         conversation, records = await asyncio.to_thread(converse, config, DEMO_SCRIPT)
     events = conversation.records(records, traces)
     print_turns(records)
-    table = format_runtime(runtime_rows(events, [conversation.client]))
+    table = format_runtime(runtime_rows(events, [conversation.client], config.t_motion_ms))
     print(f"\nruntime (1 session, LLM {config.llm.backend})\n{table}")
 
     out_dir.mkdir(parents=True, exist_ok=True)

@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from mira.client import FRAME_S, CortexClient
+from mira.client import CortexClient
 from mira_common.audio import read_wav, resample
 from mira_common.config import get_config
 from mira_common.protocol.audio_frame import AudioFrame
@@ -67,8 +67,8 @@ def save_replies(client: CortexClient, folder: Path) -> list[Path]:
 
 
 def stream_microphone(client: CortexClient, rate: int, show_new: Any) -> None:
-    """Live microphone audio in 20 ms frames until Ctrl-C (the replies print as they come)."""
-    frame_bytes = 2 * round(FRAME_S * rate)
+    """Live microphone audio in the client's frames until Ctrl-C (the replies print as they come)."""
+    frame_bytes = 2 * round(client.frame_s * rate)
     command = ["arecord", "-q", "-t", "raw", "-f", "S16_LE", "-c", "1", "-r", str(rate)]
     with subprocess.Popen(command, stdout=subprocess.PIPE) as recorder:
         assert recorder.stdout is not None

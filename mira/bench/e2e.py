@@ -40,7 +40,6 @@ from mira_common.tracing import (
     window_durations_ms,
 )
 
-T_MOTION_MS = 500.0
 PAPER_P50 = {
     "Streaming ASR endpointing": "10.0 ms",
     "LLM first-token latency": "1.62 s",
@@ -81,8 +80,8 @@ def sync_offsets_ms(events: Sequence[TraceEvent], client: CortexClient) -> list[
     return offsets
 
 
-def runtime_rows(events: list[TraceEvent], clients: Sequence[CortexClient]) -> list[WindowSummary]:
-    rows = summarize(events, T_MOTION_MS)
+def runtime_rows(events: list[TraceEvent], clients: Sequence[CortexClient], t_motion_ms: float) -> list[WindowSummary]:
+    rows = summarize(events, t_motion_ms)
     halted = window_durations_ms(events, HALTED)
     own = {client.session_id: [e for e in events if e.session_id == client.session_id] for client in clients}
     stopped = [d for client in clients for d in audio_stopped_ms(own[client.session_id], client)]
@@ -112,7 +111,10 @@ def format_runtime(rows: list[WindowSummary]) -> str:
 def converse(config: MiraConfig, script: tuple[Turn, ...]) -> tuple[Conversation, list[TurnRecord]]:
     services = config.services
     conversation = Conversation(
-        f"{services.cortex.ws_url}/v1/session", f"{services.sim.ws_url}/v1/state", config.audio.sample_rate_hz
+        f"{services.cortex.ws_url}/v1/session",
+        f"{services.sim.ws_url}/v1/state",
+        config.audio.sample_rate_hz,
+        config.bench,
     )
     return conversation, conversation.run(script)
 
@@ -144,7 +146,7 @@ async def _bench(config: MiraConfig, sessions: int) -> dict[str, Any]:
             turns += len(records)
             turns_ok += sum(record.ok for record in records)
             all_records += records
-    rows = runtime_rows(events, clients)
+    rows = runtime_rows(events, clients, config.t_motion_ms)
     failures = [f"{r.turn.name}: {c.what}" for r in all_records for c in r.checks if not c.ok]
     return {
         "misbehaving": failures,

@@ -46,7 +46,7 @@ def time_steps(model: RoscoModel, streams: int, repeats: int, window: int) -> li
 def run_bench(config: MiraConfig, repeats: int, steps: tuple[int, ...]) -> dict[str, Any]:
     torch.set_num_threads(config.rosco.threads)
     rosco = config.rosco
-    t_motion_ms = 1e3 * config.rhpc.commit_frames / config.motion.source_rate_hz
+    t_motion_ms = config.t_motion_ms
     rows: dict[str, Any] = {}
     for busy in (False, True):
         with cpu_load(busy):

@@ -21,9 +21,7 @@ def cmd_trace_summarize(args: argparse.Namespace) -> int:
     from mira_common.config import get_config
     from mira_common.tracing import format_table, read_events, summarize, summary_report
 
-    config = get_config()
-    t_motion_ms = 1000.0 * config.rhpc.commit_frames / config.motion.source_rate_hz
-    rows = summarize(read_events(Path(args.path)), t_motion_ms)
+    rows = summarize(read_events(Path(args.path)), get_config().t_motion_ms)
     emit(format_table(rows), summary_report(rows), args.json)
     return 0
 

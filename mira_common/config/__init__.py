@@ -100,6 +100,11 @@ class MiraConfig(BaseSettings):
     rosco: RoscoServiceConfig = RoscoServiceConfig()
     bench: BenchConfig = BenchConfig()
 
+    @property
+    def t_motion_ms(self) -> float:
+        """T_motion: the motion one RHPC step commits (paper 3.4), the budget ROSCO's T_gen is measured against."""
+        return 1000.0 * self.rhpc.commit_frames / self.motion.source_rate_hz
+
     @model_validator(mode="after")
     def _no_dev_key_off_loopback(self) -> Self:
         exposed = [name for name, ep in self.services.endpoints().items() if not ep.is_loopback]

@@ -15,3 +15,14 @@ class BenchConfig(Section):
         "recordings tell the two apart",
     )
     user_rate_wpm: int = Field(160, ge=80, le=450, description="speaking rate of the user's turns")
+    # Pacing of the scripted conversation (mira/conversation.py): when each turn is spoken.
+    mid_answer_s: float = Field(
+        1.0, ge=0, description="a mid-answer turn begins once this much of the reply has played"
+    )
+    min_left_s: float = Field(1.0, ge=0, description="... and while at least this much of it is still to play")
+    idle_pause_s: float = Field(0.8, ge=0, description="after the robot has finished, before the next idle turn")
+    decision_timeout_s: float = Field(20.0, gt=0, description="longest wait for a turn's decision after its speech")
+    unheard_s: float = Field(
+        2.0, gt=0, description="a turn the VAD never opened is given up this long after its speech"
+    )
+    turn_timeout_s: float = Field(40.0, gt=0, description="longest wait for the robot to finish or reach mid-answer")

@@ -1,8 +1,8 @@
 """ROSCO's model, diffusion and training configuration (paper sections 4.2–4.3, 5.1), as dataclasses.
 
 Every size is a field. `RoscoConfig.paper()` is the paper's model (d = 256, 8 Prefix-DiT blocks,
-FFN 1024, dropout 0.1); `mid()` and `small()` are the sizes that train in CPU hours (see the README's
-budget). A config round-trips through a plain dict, so it is saved beside each checkpoint.
+FFN 1024, dropout 0.1); `mid()` and `small()` are the sizes that train in CPU hours (docs/rosco.md,
+"Training", has the cost). A config round-trips through a plain dict, so it is saved beside each checkpoint.
 """
 
 from __future__ import annotations

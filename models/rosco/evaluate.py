@@ -1,6 +1,6 @@
 """`mira eval rosco`: the paper's Table 2 — BC, BeatAlign, FID-G, collision rate — for GT, ROSCO and baselines.
 
-Every method goes through the same metric code (models/rosco/metrics.py) on the same audio:
+Every method goes through the same metric code (models/rosco/metrics/) on the same audio:
 
 - Ground truth: the held-out clips' own motion (FID-G is measured against it).
 - ROSCO: the server's RHPC loop (`mira rosco stream`'s code) on each clip's audio.
@@ -206,7 +206,7 @@ def write_card(checkpoint: Path, tables: str, report: dict[str, Any]) -> None:
   optimizer steps in {float(last.get("time_s", 0)) / 60:.0f} min on a 2-core CPU (1 thread), batch
   {config["train"]["batch_size"]}; last training loss {last.get("total", "?")}.
 - Data: the synthetic co-speech corpus (`mira data synth`; TTS speech, rule-based gestures), not BEAT —
-  see the README for training on real BEAT.
+  see docs/rosco.md for training on real BEAT.
 
 ## Evaluation (`mira eval rosco`)
 

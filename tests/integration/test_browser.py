@@ -18,10 +18,11 @@ import pytest
 
 from mira.fake_llm import FakeOpenAI, ScriptedReply
 from mira_common.audio import pcm16_to_float, resample
-from mira_common.config import TtsConfig
+from mira_common.config import TtsConfig, load_config
 from services.cortex.backends.tts import EspeakSynthesizer
 from tests.integration.conftest import Deployment
 
+USER = load_config().bench  # the simulated user, as in the benches and the demo
 CHROMIUM = Path("/usr/bin/chromium")
 THREE = Path(__file__).parents[2] / "services" / "cortex" / "web" / "node_modules" / "three" / "build"
 ANSWER = (
@@ -37,7 +38,7 @@ pytestmark = pytest.mark.skipif(
 
 
 def speech(text: str) -> np.ndarray:
-    synthesizer = EspeakSynthesizer(TtsConfig(voice="en-gb+m3", rate_wpm=160))
+    synthesizer = EspeakSynthesizer(TtsConfig(voice=USER.user_voice, rate_wpm=USER.user_rate_wpm))
     return resample(pcm16_to_float(b"".join(synthesizer.synthesize(text))), synthesizer.sample_rate_hz, RATE)
 
 

@@ -18,12 +18,13 @@ import pytest
 from mira.client import CortexClient
 from mira.fake_llm import FakeOpenAI, ScriptedReply
 from mira_common.audio import pcm16_to_float, resample
-from mira_common.config import TtsConfig
+from mira_common.config import TtsConfig, load_config
 from mira_common.protocol.audio_frame import AudioFrame
 from mira_common.tracing import EventName, read_events
 from services.cortex.backends.tts import EspeakSynthesizer
 from tests.integration.conftest import Deployment, ServiceProcess
 
+USER = load_config().bench  # the simulated user, as in the benches and the demo
 PROPOSAL = (
     "<motion:speak> Our proposal is to move the team meeting to Thursday afternoon. We would split the agenda "
     "into two parts. The first part covers the budget for the spring. The second part covers hiring, and we "
@@ -42,7 +43,7 @@ def chunks(text: str, size: int = 6) -> list[str]:
 
 def user_voice(text: str) -> np.ndarray:
     """`text` spoken by a voice unlike the robot's, at 16 kHz, with silence after it to end the utterance."""
-    synthesizer = EspeakSynthesizer(TtsConfig(voice="en-gb+m3", rate_wpm=160))
+    synthesizer = EspeakSynthesizer(TtsConfig(voice=USER.user_voice, rate_wpm=USER.user_rate_wpm))
     pcm = b"".join(synthesizer.synthesize(text))
     speech = resample(pcm16_to_float(pcm), synthesizer.sample_rate_hz, 16_000)
     return np.concatenate([speech, np.zeros(16_000 * 6 // 10, dtype=np.float32)])

@@ -19,7 +19,7 @@ def _clean_env(monkeypatch: pytest.MonkeyPatch) -> None:
             monkeypatch.delenv(name)
 
 
-def test_paper_constants_are_the_defaults_and_in_the_yaml() -> None:
+def test_paper_constants_are_the_code_defaults_and_what_runs() -> None:
     for config in (MiraConfig.model_construct(), load_config()):
         assert config.motion.source_rate_hz == 30
         assert config.motion.control_rate_hz == 250

@@ -42,7 +42,7 @@ socket.onmessage = (event) => {
   }
   const message = JSON.parse(event.data);
   mira.events.push(message);
-  const sigma = message.response_id;
+  const responseId = message.response_id;
   switch (message.type) {
     case "session": mira.sessionId = message.session_id; status.textContent = `session ${message.session_id}`; break;
     case "transcript":
@@ -50,11 +50,11 @@ socket.onmessage = (event) => {
       if (message.final) line(`you: ${message.text}`, "user");
       break;
     case "decision": line(`${message.decision}${message.rule ? ` (${message.rule})` : ""} — ${message.reason}`, "decision"); break;
-    case "cue": replies.set(sigma, line(`robot <${message.cue}>: `, "robot")); break;
-    case "text_delta": { const el = replies.get(sigma) || line("robot: ", "robot"); replies.set(sigma, el); el.textContent += message.text; break; }
+    case "cue": replies.set(responseId, line(`robot <${message.cue}>: `, "robot")); break;
+    case "text_delta": { const el = replies.get(responseId) || line("robot: ", "robot"); replies.set(responseId, el); el.textContent += message.text; break; }
     case "tool_call": if (message.result) line(`tool ${message.name}(${JSON.stringify(message.arguments)}) → ${JSON.stringify(message.result)}`, "decision"); break;
-    case "tts_end": player.end(sigma); break;
-    case "tts_stop": player.stop(sigma); line(`σ${sigma} stopped`, "decision"); break;
+    case "tts_end": player.end(responseId); break;
+    case "tts_stop": player.stop(responseId); line(`σ${responseId} stopped`, "decision"); break;
     case "tts_pause": player.pause(); break;
     case "tts_resume": player.resume(); break;
     case "error": line(`error ${message.code}: ${message.message}`, "error"); break;
