@@ -2,7 +2,7 @@
 
 Playback is simulated on a real-time clock (no sound device needed). Like a real client, it
 acknowledges what it plays: `playback_progress` every 100 ms of playback and
-`playback_done` once all of σ's audio (announced by `tts_end`) has played, or at once on `tts_stop`.
+`playback_done` once all of a response's audio (announced by `tts_end`) has played, or at once on `tts_stop`.
 A reader thread records every event and audio frame with its arrival time.
 """
 
@@ -122,7 +122,7 @@ class CortexClient:
                     self.playback.setdefault(response_id, Playback()).stopped = True
 
     def _play(self) -> None:
-        """Real-time playback: each σ's playhead advances while it has audio; reports go back to CORTEX."""
+        """Real-time playback: each response's playhead advances while it has audio; reports go back to CORTEX."""
         last_report = last_tick = time.monotonic()
         while not self._closed.is_set():
             time.sleep(self.frame_s)

@@ -66,7 +66,7 @@ class TurnRecord:
     heard: str = ""
     decision: str = ""
     rule: str | None = None
-    interrupted: int | None = None  # σ that was playing when the turn began
+    interrupted: int | None = None  # the response that was playing when the turn began
     responses: list[dict[str, Any]] = field(default_factory=list)
     checks: list[Check] = field(default_factory=list)
 

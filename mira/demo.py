@@ -35,7 +35,7 @@ def print_turns(records: list[TurnRecord]) -> None:
             tools = "".join(f" [tool {t['name']} → {t['result']}]" for t in reply["tools"])
             kind = "continues" if reply["continuation"] else "replies"
             said = reply["said"][:140]
-            print(f"       σ{reply['response_id']} {kind} <{reply['cue']}> ({reply['route']}): {said!r}{tools}")
+            print(f"       response {reply['response_id']} {kind} <{reply['cue']}> ({reply['route']}): {said!r}{tools}")
             moved = f"peak joint speed {reply['peak_speed']:.2f} rad/s, ROSCO steps {reply['motion_steps']}"
             print(f"          {reply['status']}, {reply['audio_s']:.1f} s of audio played, {moved}")
         for check in record.checks:

@@ -105,14 +105,14 @@ def timeline_svg(
     for event in events:
         if event.name in (EventName.ABORT_CMD_SENT, EventName.MOTION_HALTED):
             color = "#d62728" if event.name == EventName.ABORT_CMD_SENT else "#9467bd"
-            timeline.marker(aborts, event.t_ns / 1e9, color, f"{event.name} σ{event.response_id}")
+            timeline.marker(aborts, event.t_ns / 1e9, color, f"{event.name} r{event.response_id}")
     audio = timeline.lane("robot audio")
     ends = {e["response_id"]: t for t, e in client_events if e["type"] in ("tts_stop", "response_end")}
     cues = {e["response_id"]: e["cue"] for _, e in client_events if e["type"] == "cue"}
     for response_id, start in sorted(playback_starts.items()):
         color = COLORS[response_id % len(COLORS)]
         timeline.interval(
-            audio, start, ends.get(response_id, start), color, f"σ{response_id} {cues.get(response_id, '')}"
+            audio, start, ends.get(response_id, start), color, f"r{response_id} {cues.get(response_id, '')}"
         )
     motion = timeline.lane("joint speed")
     if len(state_t) > 2:
@@ -148,7 +148,8 @@ def turns_table(records: Sequence[TurnRecord]) -> str:
     for record in records:
         replies = "<br>".join(
             html.escape(
-                f"σ{r['response_id']} <{r['cue']}> {r['said'][:160]}" + (f" tools {r['tools']}" if r["tools"] else "")
+                f"response {r['response_id']} <{r['cue']}> {r['said'][:160]}"
+                + (f" tools {r['tools']}" if r["tools"] else "")
             )
             for r in record.responses
         )

@@ -4,7 +4,7 @@ The WAV is streamed as live microphone audio (20 ms frames, real time) followed 
 the gate and ASR behave as with a person. With `--mic` the sound card's microphone is streamed
 instead (ALSA's `arecord`, 16 kHz mono) until Ctrl-C; without a sound device it says so and stops.
 Events are printed as they arrive; each reply's audio is
-written to `--save DIR/reply_<σ>.wav`. Playback is simulated in real time (no sound device needed), with
+written to `--save DIR/reply_<response_id>.wav`. Playback is simulated in real time (no sound device needed), with
 the playhead reports a real client sends.
 """
 
@@ -35,17 +35,17 @@ def describe(event: dict[str, Any]) -> str | None:
         rule = f", rule {event['rule']}" if event.get("rule") else ""
         return f"decided    {event['decision']} ({event['basis']}{rule}) {event.get('reason', '')}"
     if kind == "response_start":
-        return f"response   σ{response_id} starts" + (" (continuation)" if event.get("continuation") else "")
+        return f"response   r{response_id} starts" + (" (continuation)" if event.get("continuation") else "")
     if kind == "cue":
-        return f"cue        σ{response_id} {event['cue']} → {event['route']}" + (
+        return f"cue        r{response_id} {event['cue']} → {event['route']}" + (
             " (fallback)" if event["fallback"] else ""
         )
     if kind == "tool_call" and event.get("result") is not None:
-        return f"tool       σ{response_id} {event['name']}({event['arguments']}) → {event['result']}"
+        return f"tool       r{response_id} {event['name']}({event['arguments']}) → {event['result']}"
     if kind == "tts_stop":
-        return f"stopped    σ{response_id} audio (barge-in)"
+        return f"stopped    r{response_id} audio (barge-in)"
     if kind == "response_end":
-        return f"response   σ{response_id} {event['status']} {event.get('reason', '')}".rstrip()
+        return f"response   r{response_id} {event['status']} {event.get('reason', '')}".rstrip()
     if kind == "error":
         return f"error      {event['code']}: {event['message']}"
     return None

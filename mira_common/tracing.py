@@ -38,9 +38,9 @@ class EventName(StrEnum):
     RESPONSE_START = "response_start"
     RESPONSE_END = "response_end"
     RESPONSE_RESUMED = "response_resumed"
-    MOTION_DELAY = "motion_delay"  # the bridge plays σ's frames this much after their audio-clock times
+    MOTION_DELAY = "motion_delay"  # the bridge plays a response's frames this much after their audio-clock times
     MOTION_SYNC = "motion_sync"  # a frame's audio-clock time and its play time at the controller (1 per s)
-    AUDIO_CLOCK = "audio_clock"  # CORTEX (re)anchors σ's audio clock: host time of σ's sample 0
+    AUDIO_CLOCK = "audio_clock"  # CORTEX (re)anchors a response's audio clock: host time of its sample 0
     CUE_PARSED = "cue_parsed"
     STALE_REJECTED = "stale_rejected"
     DEADLINE_MISSED = "deadline_missed"
@@ -146,7 +146,8 @@ class Window:
 
     Pairing: within a session and scope key, each `start` pairs with the first `end` after it and
     before the next `start` of the same key (so a filler with no abort after it yields no sample).
-    Scope "turn" keys by session only; "response" adds σ; "step" adds σ and the event's `step` attribute.
+    Scope "turn" keys by session only; "response" adds the response_id; "step" adds the response_id and
+    the event's `step` attribute.
     """
 
     label: str

@@ -8,7 +8,7 @@ Layout, little-endian, no padding::
     5      1    kind         PacketKind
     6      2    flags        reserved, must be 0
     8      16   session_id   UUID bytes
-    24     8    response_id  σ, u64
+    24     8    response_id  u64
     32     4    seq          per-sender sequence number, u32
     36     8    emit_ns      sender's time.monotonic_ns() at send
     44     8    play_ns      intended play time, monotonic ns on the audio clock; NO_PLAY_TIME if none
@@ -56,8 +56,8 @@ REJECTION_REASONS = (
 class PacketKind(IntEnum):
     FRAME = 1  # one source-rate joint target
     HOLD = 2  # hold the current pose
-    ABORT = 3  # σ is aborted: stop at once, safely
-    END = 4  # σ finished normally
+    ABORT = 3  # the response is aborted: stop at once, safely
+    END = 4  # the response finished normally
     HEARTBEAT = 5  # liveness, no payload
     STATE = 6  # controller state (measured joint positions)
     MOVE_TO = 7  # minimum-jerk move to the joints, arriving at play_ns

@@ -3,12 +3,12 @@
 Rows from the services' traces (`mira_common.tracing.RUNTIME_WINDOWS`), and three more:
 
 - speech_started → motion halted: the bridge's `motion_halted` (the controller measured the arm at
-  rest after σ's abort), per early abort.
+  rest after the response's abort), per early abort.
 - speech_started → reply audio stopped at the client: when the client received `tts_stop`.
 - audio–motion sync offset: when the controller plays a frame minus when the client plays the audio of
   that frame. The bridge traces a frame's audio-clock time and its play time once a second
-  (`motion_sync`); CORTEX traces each anchor of σ's audio clock (`audio_clock`); the client knows
-  when it really began playing σ. Positive: motion late.
+  (`motion_sync`); CORTEX traces each anchor of a response's audio clock (`audio_clock`); the client
+  knows when it really began playing the response. Positive: motion late.
 
 `mira bench e2e --sessions N` runs N scripted sessions one after another on the whole stack (one
 simulated robot; concurrent ROSCO streams are `mira bench rosco`'s), with the configured LLM, or with
@@ -54,7 +54,7 @@ HALTED = Window("Motion halted", EventName.SPEECH_STARTED, EventName.MOTION_HALT
 
 
 def audio_stopped_ms(events: Sequence[TraceEvent], client: CortexClient) -> list[float]:
-    """speech_started → the client holds `tts_stop` of the σ that speech aborted."""
+    """speech_started → the client holds `tts_stop` of the response that speech aborted."""
     started = [e for e in events if e.name == EventName.SPEECH_STARTED]
     durations = []
     for abort in (e for e in events if e.name == EventName.EARLY_BARGE_IN_ABORT):

@@ -117,6 +117,34 @@ def cmd_behavior_render(args: argparse.Namespace) -> int:
     return 0
 
 
+def _sim_actions(actions: argparse._SubParsersAction) -> None:
+    stats = actions.add_parser("stats", help="telemetry of the running simulator")
+    add_json_flag(stats)
+    stats.set_defaults(func=cmd_sim_stats)
+
+
+def _rosco_actions(actions: argparse._SubParsersAction) -> None:
+    offline = actions.add_parser("stream", help="the RHPC loop on a WAV file, without real-time pacing")
+    offline.add_argument("--wav", required=True)
+    offline.add_argument("--out", required=True, help="writes raw/ and projected/ mira-motion/1 clips")
+    offline.add_argument("--seed", type=int, default=0)
+    offline.add_argument("--checkpoint", help="checkpoint folder (default: rosco.checkpoint)")
+    offline.set_defaults(func=cmd_rosco_stream)
+
+
+def _behavior_actions(actions: argparse._SubParsersAction) -> None:
+    validate = actions.add_parser("validate", help="validate every clip; a table per clip")
+    add_json_flag(validate)
+    validate.set_defaults(func=cmd_behavior_validate)
+    render = actions.add_parser("render", help="contact sheet of a cue family's clips")
+    render.add_argument("cue")
+    render.add_argument("--out", required=True, help="PNG file to write")
+    render.set_defaults(func=cmd_behavior_render)
+
+
+SERVICE_ACTIONS = {"sim": _sim_actions, "rosco": _rosco_actions, "behavior": _behavior_actions}
+
+
 def register(sub: argparse._SubParsersAction) -> None:
     up = sub.add_parser("up", help="start every built service, each in its own process")
     up.add_argument("--services", help="comma-separated subset, in start order (default: all built)")
@@ -125,25 +153,5 @@ def register(sub: argparse._SubParsersAction) -> None:
     for name in SERVICE_ORDER:
         service = sub.add_parser(name, help=f"run the {name} service alone")
         service.set_defaults(func=cmd_service)
-        if name == "sim":
-            actions = service.add_subparsers(dest="action", metavar="ACTION")
-            stats = actions.add_parser("stats", help="telemetry of the running simulator")
-            add_json_flag(stats)
-            stats.set_defaults(func=cmd_sim_stats)
-        if name == "rosco":
-            actions = service.add_subparsers(dest="action", metavar="ACTION")
-            offline = actions.add_parser("stream", help="the RHPC loop on a WAV file, without real-time pacing")
-            offline.add_argument("--wav", required=True)
-            offline.add_argument("--out", required=True, help="writes raw/ and projected/ mira-motion/1 clips")
-            offline.add_argument("--seed", type=int, default=0)
-            offline.add_argument("--checkpoint", help="checkpoint folder (default: rosco.checkpoint)")
-            offline.set_defaults(func=cmd_rosco_stream)
-        if name == "behavior":
-            actions = service.add_subparsers(dest="action", metavar="ACTION")
-            validate = actions.add_parser("validate", help="validate every clip; a table per clip")
-            add_json_flag(validate)
-            validate.set_defaults(func=cmd_behavior_validate)
-            render = actions.add_parser("render", help="contact sheet of a cue family's clips")
-            render.add_argument("cue")
-            render.add_argument("--out", required=True, help="PNG file to write")
-            render.set_defaults(func=cmd_behavior_render)
+        if name in SERVICE_ACTIONS:  # `mira <service> ACTION`: tools around one service
+            SERVICE_ACTIONS[name](service.add_subparsers(dest="action", metavar="ACTION"))

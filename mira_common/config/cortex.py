@@ -71,7 +71,7 @@ class DialogueConfig(Section):
         150.0, ge=0, description="audio clock anchor: first TTS audio plays this long after it is sent"
     )
     clock_resync_ms: float = Field(
-        40.0, gt=0, description="a client playhead report this far off the anchor re-anchors σ's audio clock"
+        40.0, gt=0, description="a client playhead report this far off the anchor re-anchors the response's audio clock"
     )
     playback_grace_ms: float = Field(
         500.0, ge=0, description="without client playback reports, playback ends this long after the audio"

@@ -35,7 +35,7 @@ class RoscoServiceConfig(Section):
         description="q: a window's q slice as is (the paper); q_dq: fitted to its q and Δq slices (smoother)",
     )
     dq_weight: float = Field(16.0, gt=0, description="q_dq: weight of the Δq fit against the q fit")
-    seed: int = Field(0, description="each co-speech session's sampling seed is derived from this and σ")
+    seed: int = Field(0, description="each co-speech session's sampling seed is derived from this and its response_id")
     threads: int = Field(1, ge=1, description="torch intra-op threads (2 collapse when the other core is busy)")
     max_batch: int = Field(8, ge=1, description="windows of concurrent sessions denoised together")
     max_lead_s: float = Field(1.0, gt=0, description="commit no further ahead of playback than this")

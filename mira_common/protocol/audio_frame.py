@@ -7,11 +7,11 @@ Layout, little-endian::
     2      1    version      1
     3      1    format       AudioFormat (1 = PCM s16le mono)
     4      4    sample_rate  Hz, u32
-    8      8    response_id  σ, u64 (0 for client microphone audio)
-    16     4    seq          frame sequence number within σ, u32
+    8      8    response_id  u64 (0 for client microphone audio)
+    16     4    seq          frame sequence number within the response, u32
     20     ...  payload      PCM s16le mono samples
 
-The session is the WebSocket connection's own; σ lets a receiver drop audio of a response it has
+The session is the WebSocket connection's own; the response_id lets a receiver drop audio of a response it has
 already abandoned.
 """
 

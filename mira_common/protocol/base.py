@@ -17,7 +17,7 @@ ResponseId = Annotated[
     Field(
         ge=0,
         lt=2**64,
-        description="Response id σ: increases within a session; 0 means no response yet",
+        description="Response id: increases within a session; 0 means no response yet",
     ),
 ]
 

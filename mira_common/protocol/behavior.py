@@ -1,4 +1,4 @@
-"""CORTEX ↔ behavior library: play a validated clip of a cue family for response σ, or stop it."""
+"""CORTEX ↔ behavior library: play a validated clip of a cue family for a response, or stop it."""
 
 from __future__ import annotations
 

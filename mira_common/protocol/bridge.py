@@ -1,4 +1,4 @@
-"""CORTEX ↔ execution bridge control channel: which (session, σ) may move the robot, and how it stops."""
+"""CORTEX ↔ execution bridge control channel: which (session_id, response_id) may move the robot, and how it stops."""
 
 from __future__ import annotations
 
@@ -18,20 +18,20 @@ class MotionKind(StrEnum):
 
 
 class BridgeOpen(ResponseScoped):
-    """Admit motion datagrams of (session, σ); any previously active σ is ended."""
+    """Admit motion datagrams of (session_id, response_id); any previously active response is ended."""
 
     type: Literal["bridge_open"] = "bridge_open"
     kind: MotionKind
 
 
 class BridgeEnd(ResponseScoped):
-    """σ finished normally: play out what is committed, then hold."""
+    """The response finished normally: play out what is committed, then hold."""
 
     type: Literal["bridge_end"] = "bridge_end"
 
 
 class BridgeAbort(ResponseScoped):
-    """σ is aborted: invalidate it now, reject all its later datagrams, decelerate to a hold."""
+    """The response is aborted: invalidate it now, reject all its later datagrams, decelerate to a hold."""
 
     type: Literal["bridge_abort"] = "bridge_abort"
 
@@ -65,7 +65,7 @@ BridgeEventName = Literal["motion_started", "motion_halted", "motion_finished", 
 
 
 class BridgeEvent(ResponseScoped):
-    """Execution milestones of σ: first frame dispatched, halted after abort, finished, fallback hold."""
+    """Execution milestones of a response: first frame dispatched, halted after abort, finished, fallback hold."""
 
     type: Literal["bridge_event"] = "bridge_event"
     event: BridgeEventName

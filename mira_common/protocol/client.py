@@ -1,7 +1,7 @@
 """Client ↔ CORTEX (`ws://…/v1/session`): microphone audio up, events and TTS audio down.
 
 Binary frames in both directions are `audio_frame.AudioFrame`s: 16 kHz s16le mono from the client
-(response_id 0), TTS audio at the voice's native rate from the server (tagged with σ).
+(response_id 0), TTS audio at the voice's native rate from the server (tagged with its response_id).
 """
 
 from __future__ import annotations
@@ -36,10 +36,10 @@ class Hello(Message):
 
 
 class PlaybackProgress(ResponseScoped):
-    """The client's playhead in σ's audio; establishes the audio clock for co-speech motion."""
+    """The client's playhead in the response's audio; establishes the audio clock for co-speech motion."""
 
     type: Literal["playback_progress"] = "playback_progress"
-    played_ms: float = Field(ge=0, description="Audio of σ played so far, in ms of audio time")
+    played_ms: float = Field(ge=0, description="Audio of the response played so far, in ms of audio time")
 
 
 class PlaybackDone(ResponseScoped):
@@ -132,27 +132,27 @@ class ToolCall(ResponseScoped):
 
 
 class TtsStop(ResponseScoped):
-    """Stop playing σ's audio now and drop what is buffered."""
+    """Stop playing the response's audio now and drop what is buffered."""
 
     type: Literal["tts_stop"] = "tts_stop"
 
 
 class TtsEnd(ResponseScoped):
-    """All of σ's audio has been sent: report `playback_done` once it has played."""
+    """All of the response's audio has been sent: report `playback_done` once it has played."""
 
     type: Literal["tts_end"] = "tts_end"
-    frames: int = Field(ge=0, description="Audio frames σ sent")
+    frames: int = Field(ge=0, description="Audio frames sent for the response")
     audio_ms: float = Field(ge=0)
 
 
 class TtsPause(ResponseScoped):
-    """Pause σ's audio where it is and keep the buffer (`false_interruption: resume`)."""
+    """Pause the response's audio where it is and keep the buffer (`false_interruption: resume`)."""
 
     type: Literal["tts_pause"] = "tts_pause"
 
 
 class TtsResume(ResponseScoped):
-    """Resume σ's paused audio from where it stopped."""
+    """Resume the response's paused audio from where it stopped."""
 
     type: Literal["tts_resume"] = "tts_resume"
 

@@ -1,8 +1,9 @@
-"""CORTEX ↔ ROSCO: one co-speech session per response σ; σ's TTS audio arrives as binary AudioFrames.
+"""CORTEX ↔ ROSCO: one co-speech session per response; its TTS audio arrives as binary AudioFrames.
 
-Audio clock: motion frame k of σ is meant to play at `audio_start_ns + k / source_rate_hz`, where
-`audio_start_ns` is the host-monotonic time at which sample 0 of σ's audio plays. CORTEX sends it in
-`cospeech_clock` (from the client's first playback report, or from a fixed playout delay).
+Audio clock: motion frame k of a response is meant to play at `audio_start_ns + k / source_rate_hz`,
+where `audio_start_ns` is the host-monotonic time at which sample 0 of the response's audio plays.
+CORTEX sends it in `cospeech_clock` (from the client's first playback report, or from a fixed playout
+delay).
 """
 
 from __future__ import annotations
@@ -22,20 +23,20 @@ class CoSpeechOpen(ResponseScoped):
 
 
 class CoSpeechClock(ResponseScoped):
-    """Anchors σ's audio clock on the host monotonic clock."""
+    """Anchors the response's audio clock on the host monotonic clock."""
 
     type: Literal["cospeech_clock"] = "cospeech_clock"
     audio_start_ns: int
 
 
 class CoSpeechAudioEnd(ResponseScoped):
-    """No more audio for σ: generate to the end, then settle to rest."""
+    """No more audio for the response: generate to the end, then settle to rest."""
 
     type: Literal["cospeech_audio_end"] = "cospeech_audio_end"
 
 
 class CoSpeechAbort(ResponseScoped):
-    """Stop at once: no datagram of σ may leave ROSCO after this."""
+    """Stop at once: no datagram of the response may leave ROSCO after this."""
 
     type: Literal["cospeech_abort"] = "cospeech_abort"
 

@@ -19,7 +19,7 @@ frame t on the audio of frame t + L, and its steps wait for L more frames of aud
 
 At the end of the audio, the steps go on over silence until the whole audio is covered, then the
 motion settles to rest (`settle_frames` of minimum-jerk blending to the rest pose, in joint space).
-Everything here is on frame indices; the server maps frames to play times on σ's audio clock.
+Everything here is on frame indices; the server maps frames to play times on the response's audio clock.
 """
 
 from __future__ import annotations

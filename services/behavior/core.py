@@ -2,14 +2,15 @@
 
 Pure and synchronous with the time passed in (host-monotonic ns). Policy:
 
-- `play(cue, session, σ)` picks one clip of the cue's family at random (seeded), never the clip that
-  family played last, and schedules its frames at the clip's fps from `now + lead_s`. A new play
-  replaces whatever was playing (that one is reported `stopped`).
+- `play(cue, session_id, response_id)` picks one clip of the cue's family at random (seeded), never the
+  clip that family played last, and schedules its frames at the clip's fps from `now + lead_s`. A new
+  play replaces whatever was playing (that one is reported `stopped`).
 - Frames leave `lead_s` before their play time (the bridge and controller buffer them), tagged with
-  the session and σ; after the last frame an END datagram closes the stream.
-- `stop(σ)` stops sending at once; the bridge/controller hold where the robot is.
+  the session_id and response_id; after the last frame an END datagram closes the stream.
+- `stop(response_id)` stops sending at once; the bridge/controller hold where the robot is.
 - Families in `hold_families` (listen) play up to their most expressive frame — the one farthest from
-  the first — and hold it while the user speaks; `stop(σ)` then plays the rest, back to neutral.
+  the first — and hold it while the user speaks; `stop(response_id)` then plays the rest, back to
+  neutral.
 """
 
 from __future__ import annotations
@@ -48,7 +49,7 @@ class Playback:
     clip: Clip
     start_ns: int
     next_frame: int = 0
-    hold_frame: int | None = None  # frames after this wait for stop(σ)
+    hold_frame: int | None = None  # frames after this wait for stop(response_id)
 
     def play_ns(self, frame: int) -> int:
         return self.start_ns + round(frame * 1e9 / self.clip.fps)

@@ -2,21 +2,21 @@
 
 Pure and synchronous with the time passed in (host-monotonic seconds). Policy:
 
-- Only datagrams of the open (session, σ) pass the session gate; everything else is rejected with a
-  counted reason, and a closed σ stays closed (see `session_gate.py`).
+- Only datagrams of the open (session_id, response_id) pass the session gate; everything else is
+  rejected with a counted reason, and a closed response stays closed (see `session_gate.py`).
 - Every accepted frame goes through the safety projector (limits, velocity, self-collision) from the
   last safe frame; what reaches the controller is always the projector's output. A frame the
   projector holds is replaced by the last safe pose, so the controller never interpolates through it.
 - The first frame of a response (and the first after a resume) starts a minimum-jerk cross-fade
-  from the controller's measured pose into σ's frames, lasting `move_to_s` (longer when velocity
-  limits need it), timed on σ's audio clock: motion starts with its speech instead of after a
+  from the controller's measured pose into the response's frames, lasting `move_to_s` (longer when
+  velocity limits need it), timed on its audio clock: motion starts with its speech instead of after a
   separate move. The straight path to the first frame is checked for self-collision first; every
   blended frame goes through the projector. Late frames play `sync_catch_up` faster until they
-  are back on σ's audio clock.
+  are back on the response's audio clock.
 - Frames carry their intended play time; a frame without one gets `jitter_buffer_s` of lead, a late
   frame is moved to `min_lead_s` from now and counted. When frames run dry the controller holds.
-- `abort(σ)`: σ is invalidated at once, the controller is told to decelerate to a hold, and
-  `motion_halted` is reported once every joint is slower than `halted_speed_rad_s`.
+- `abort(response_id)`: the response is invalidated at once, the controller is told to decelerate to a
+  hold, and `motion_halted` is reported once every joint is slower than `halted_speed_rad_s`.
 """
 
 from __future__ import annotations
@@ -67,10 +67,10 @@ Command = ToSim | ToCortex | Trace
 
 @dataclass(frozen=True)
 class StartBlend:
-    """The start of a response: a minimum-jerk cross-fade from the measured pose into σ's frames."""
+    """The start of a response: a minimum-jerk cross-fade from the measured pose into the response's frames."""
 
     start: np.ndarray
-    begin_ns: int  # σ's clock time at which the fade begins (its first frame's)
+    begin_ns: int  # the response's clock time at which the fade begins (its first frame's)
     duration_ns: int
 
     def at(self, clock_ns: int, frame: np.ndarray) -> tuple[np.ndarray, bool]:
@@ -107,8 +107,8 @@ class BridgeCore:
         self.measured_speed = np.zeros(robot.nq)
         self._last_state: Packet | None = None
         self.timeline: ResponseTimeline | None = None
-        self.halting: tuple[int, str, int] | None = None  # (σ, session, abort time) awaiting motion_halted
-        self.finishing: tuple[int, str, int] | None = None  # (σ, session, last play time) awaiting its end
+        self.halting: tuple[int, str, int] | None = None  # (response_id, session, abort time) awaiting motion_halted
+        self.finishing: tuple[int, str, int] | None = None  # (response_id, session, last play time) awaiting its end
         self.counters: Counter[str] = Counter()
         self.projection_s: deque[float] = deque(maxlen=10_000)  # recent per-frame projection latencies
         self._sequencer = PacketSequencer()
@@ -164,7 +164,7 @@ class BridgeCore:
         return self.projector.last_safe
 
     def _finish(self, response_id: int) -> None:
-        """The stream of σ is complete: report `motion_finished` once its last frame has played."""
+        """The response's stream is complete: report `motion_finished` once its last frame has played."""
         if self.timeline is not None and not self.timeline.ended:
             self.timeline.ended = True  # a finished stream running dry is not starvation
             self.finishing = (response_id, self.timeline.session_hex, self.timeline.last_play_ns)
@@ -204,14 +204,14 @@ class BridgeCore:
         commands: list[Command] = []
         session, response_id = packet.session_id, packet.response_id
         target_q = packet.joints.astype(np.float64)
-        clock_ns = packet.play_ns if packet.play_ns != NO_PLAY_TIME else now_ns  # σ's audio clock, if it has one
+        clock_ns = packet.play_ns if packet.play_ns != NO_PLAY_TIME else now_ns  # the response's audio clock, if any
         if timeline.needs_transition:
             start = self._restart_from_measured()
             timeline.needs_transition = False
             target = self.projector.validate_pose(target_q)
             if target is not None and self.projector.transition_is_safe(start, target):
-                # Cross-fade from where the robot is into the stream, on σ's own clock: frame 0 plays
-                # with its audio instead of after a separate move (which made motion start late).
+                # Cross-fade from where the robot is into the stream, on the response's own clock: frame 0
+                # plays with its audio instead of after a separate move (which made motion start late).
                 timeline.blend = StartBlend(start, clock_ns, int(self._transition_s(start, target) * 1e9))
             else:
                 # No safe straight transition to this frame: approach it frame by frame, projected.

@@ -1,7 +1,7 @@
-"""Which motion datagrams may reach the robot: only those of the one open (session, σ), in order.
+"""Which motion datagrams may reach the robot: only those of the one open (session_id, response_id), in order.
 
-σ increases within a session, so each session keeps a floor: the highest σ that was ended or
-aborted. Anything at or below the floor is stale forever, whatever order control messages and
+The response_id increases within a session, so each session keeps a floor: the highest response_id
+that was ended or aborted. Anything at or below the floor is stale forever, whatever order control messages and
 datagrams arrive in (an abort that overtakes its open still wins). Memory stays bounded: floors are
 kept for the most recent `max_sessions` sessions.
 """
@@ -59,7 +59,7 @@ class SessionGate:
         return self._close(session_id, response_id)
 
     def abort(self, session_id: SessionKey, response_id: int) -> ControlResult:
-        """Invalidate σ now; also works before its open arrives, so a late open is refused."""
+        """Invalidate the response now; also works before its open arrives, so a late open is refused."""
         return self._close(session_id, response_id, allow_unknown=True)
 
     def pause(self, session_id: SessionKey, response_id: int, paused: bool) -> ControlResult:

@@ -1,4 +1,7 @@
-"""What the InteractionController asks the service shell to do. Every command about a response carries σ."""
+"""What the InteractionController asks the service shell to do.
+
+Every command about a response carries its response_id.
+"""
 
 from __future__ import annotations
 
@@ -21,13 +24,13 @@ class ToClient:
 
 @dataclass(frozen=True)
 class ClientAudio:
-    """σ's TTS audio to the client, at the voice's native rate; `seq` counts σ's frames."""
+    """A response's TTS audio to the client, at the voice's native rate; `seq` counts its frames."""
 
     response_id: int
     seq: int
     pcm: bytes
     sample_rate_hz: int
-    plays_at: float  # host time its first sample is expected to play (σ's audio clock)
+    plays_at: float  # host time its first sample is expected to play (the response's audio clock)
 
 
 @dataclass(frozen=True)
@@ -37,7 +40,7 @@ class ToRosco:
 
 @dataclass(frozen=True)
 class RoscoAudio:
-    """The same audio for σ's co-speech session; the shell resamples it to ROSCO's 16 kHz."""
+    """The same audio for the response's co-speech session; the shell resamples it to ROSCO's 16 kHz."""
 
     response_id: int
     seq: int
@@ -81,7 +84,7 @@ class Synthesize:
 
 @dataclass(frozen=True)
 class ClearTts:
-    """Drop σ's pending and in-flight synthesis."""
+    """Drop the response's pending and in-flight synthesis."""
 
     response_id: int
 

@@ -2,27 +2,29 @@
 
 Pure and synchronous; `now` is host-monotonic seconds, passed with every event. Policy:
 
-- **Fast Interruption Gate.** While σ's audio plays and listening mode is off, user speech sustained for
-  `interruption.threshold_ms` early-aborts σ: generation, synthesis and tools are cancelled, the client
-  stops σ's audio, ROSCO and the behavior library stop, the bridge halts σ. Audio keeps flowing to ASR.
-  With `false_interruption: resume` the gate pauses σ instead (audio paused, motion held).
+- **Fast Interruption Gate.** While a response's audio plays and listening mode is off, user speech
+  sustained for `interruption.threshold_ms` early-aborts the response: generation, synthesis and tools
+  are cancelled, the client stops the response's audio, ROSCO and the behavior library stop, the bridge
+  halts its motion. Audio keeps flowing to ASR. With `false_interruption: resume` the gate pauses the
+  response instead (audio paused, motion held).
 - **Turn arbitration** starts on each final transcript (or typed input), with the playback state *at
   the utterance's start*: an utterance that began over the robot's speech is judged as a barge-in
   even though the gate has stopped that speech since.
-- **Decisions.** IGNORE does not admit the input. If the utterance early-aborted σ, a new response
-  continues σ from its saved context (what was heard up to the playhead, and what was still planned);
-  if it paused σ, σ resumes where it stopped. REPLY and INTERRUPT_AND_REPLY stop whatever response is
-  still active (a new turn always supersedes) and admit the turn under a fresh σ.
-- **Generation.** LLM text goes through the incremental cue parser; the cue opens σ's motion (`speak`:
-  a ROSCO co-speech session fed with σ's TTS audio; any other cue: a validated behavior), the text goes
-  to TTS sentence by sentence and never contains markup. Tool calls run when their LLM round ends;
+- **Decisions.** IGNORE does not admit the input. If the utterance early-aborted a response, a new
+  response continues it from its saved context (what was heard up to the playhead, and what was still
+  planned); if it paused the response, that response resumes where it stopped. REPLY and
+  INTERRUPT_AND_REPLY stop whatever response is still active (a new turn always supersedes) and admit
+  the turn under a fresh response_id.
+- **Generation.** LLM text goes through the incremental cue parser; the cue opens the response's motion
+  (`speak`: a ROSCO co-speech session fed with its TTS audio; any other cue: a validated behavior), the
+  text goes to TTS sentence by sentence and never contains markup. Tool calls run when their LLM round ends;
   their results enter the history and the model gets another round (up to `max_tool_rounds`).
-- **Identity.** Every command carries σ; an event of any σ other than the active one (of an aborted
-  σ above all) is dropped and counted in `counters["stale_<event>"]`, so nothing of an aborted σ —
-  audio, motion, behavior, tool effect — is emitted after its abort.
-- **Lifecycle.** σ completes when its text is exhausted, all its segments are synthesized, and its
-  audio has played (the client's `playback_done`, or the audio clock plus `playback_grace_ms` for a
-  client without playback reports). Motion ends when ROSCO or the behavior library says so.
+- **Identity.** Every command carries its response_id; an event of any response other than the active
+  one (of an aborted response above all) is dropped and counted in `counters["stale_<event>"]`, so
+  nothing of an aborted response — audio, motion, behavior, tool effect — is emitted after its abort.
+- **Lifecycle.** A response completes when its text is exhausted, all its segments are synthesized,
+  and its audio has played (the client's `playback_done`, or the audio clock plus `playback_grace_ms`
+  for a client without playback reports). Motion ends when ROSCO or the behavior library says so.
 """
 
 from __future__ import annotations
@@ -118,7 +120,7 @@ class Utterance:
     during_playback: bool  # the robot was speaking when it began
     robot_utterance: str
     ended_at: float | None = None
-    interrupted: int | None = None  # σ the gate aborted (or paused) during this utterance
+    interrupted: int | None = None  # the response the gate aborted (or paused) during this utterance
     transcript: str = ""
     affect: str | None = None
 
@@ -147,12 +149,12 @@ class InteractionController:
         self.gate = InterruptionGate(config.interruption.threshold_ms / 1000)
         self.prompts = PromptBuilder(config.dialogue, config.cues.names())
         self.history = DialogueHistory(config.dialogue.history_turns)
-        self.response: Response | None = None  # the newest response: σ
+        self.response: Response | None = None  # the newest response
         self.responses: dict[int, Response] = {}
         self.utterances: dict[int, Utterance] = {}
         self.timers: list[Timer] = []
         self.counters: Counter[str] = Counter()
-        self._last_sigma = 0
+        self._last_response_id = 0
         self._speaking: int | None = None  # the utterance VAD is in
         self._gate_playback = False
         self._last_robot_text = ""
@@ -331,7 +333,7 @@ class InteractionController:
         return commands + self._admit(utterance, result.reason, now)
 
     def _ignored(self, utterance: Utterance, now: float) -> list[Command]:
-        """Not a turn. Undo the gate's false alarm: resume a paused σ, or continue an aborted one."""
+        """Not a turn. Undo the gate's false alarm: resume a paused response, or continue an aborted one."""
         response = self.response
         if utterance.interrupted is None or response is None or response.id != utterance.interrupted:
             return []  # nothing was interrupted, or a newer response has begun since
@@ -382,12 +384,15 @@ class InteractionController:
         continuation_of: int | None = None,
         generate: bool = True,
     ) -> list[Command]:
-        """σ + 1 begins; `generate=False` when a routed tool call runs before the model's first round."""
+        """The next response (response_id + 1) begins.
+
+        `generate=False` when a routed tool call runs before the model's first round.
+        """
         commands = self._release_hold(now)
-        self._last_sigma += 1
+        self._last_response_id += 1
         cues = self.config.cues
         response = Response(
-            id=self._last_sigma,
+            id=self._last_response_id,
             parser=CueParser(cues.names(), cues.fallback_nonempty, cues.fallback_empty),
             splitter=SentenceSplitter(self.config.dialogue.sentence_max_chars),
             utterance_id=utterance_id,
@@ -441,7 +446,8 @@ class InteractionController:
         elif response.route is CueRoute.BEHAVIOR:
             commands.append(ToBehavior(self._scoped(BehaviorStop, response_id)))
         commands += [
-            ToBridge(self._scoped(BridgeAbort, response_id)),  # also invalidates a σ whose motion has not opened yet
+            # also invalidates a response whose motion has not opened yet
+            ToBridge(self._scoped(BridgeAbort, response_id)),
             self._trace(EventName.ABORT_CMD_SENT, now, response_id, reason=reason),
             self._client(ResponseEnd, response_id, status="aborted", reason=reason),
             self._trace(EventName.RESPONSE_END, now, response_id, status="aborted", spoken_words=len(spoken.split())),
@@ -557,7 +563,7 @@ class InteractionController:
     def _on_tool_call(self, event: LlmToolCall) -> list[Command]:
         response = self._current(event.response_id, "tool_call")
         if response is None:
-            return []  # a call of an aborted σ never runs
+            return []  # a call of an aborted response never runs
         response.round_tool_calls.append(ToolCallRequest(event.call_id, event.name, event.arguments))
         return [self._client(ToolCall, response.id, name=event.name, arguments=event.arguments)]
 
@@ -657,7 +663,7 @@ class InteractionController:
         return self._audio_end(response) + self._maybe_complete(response, now)
 
     def _audio_end(self, response: Response) -> list[Command]:
-        """Once σ's audio is complete: the client reports when it has played it, ROSCO generates to the end."""
+        """Once a response's audio is complete: the client reports when it has played it, ROSCO generates to the end."""
         if not response.tts_done or response.audio_ended or response.paused_at is not None:
             return []
         response.audio_ended = True
@@ -725,7 +731,7 @@ class InteractionController:
         return response if response is not None and response.active and response.paused_at is not None else None
 
     def _current(self, response_id: int, kind: str) -> Response | None:
-        """The active response σ, or None (counted as stale) for anything else."""
+        """The active response, or None (counted as stale) for anything else."""
         response = self.response
         if response is None or response.id != response_id or not response.active:
             self.counters[f"stale_{kind}"] += 1

@@ -60,7 +60,7 @@ class ChatMessage:
 
 @dataclass(frozen=True)
 class GenerationRequest:
-    """One LLM round for response σ: the whole prompt and the tools it may call."""
+    """One LLM round for a response: the whole prompt and the tools it may call."""
 
     messages: tuple[ChatMessage, ...]
     tools: tuple[dict[str, Any], ...] = ()

@@ -1,8 +1,8 @@
 """Echo guard: the robot must not barge in on its own voice (paper section 3.2's gate, made safe).
 
 Two layers. The client is asked to cancel echo (the browser client requests `echoCancellation`), and
-CORTEX knows what it is playing: it keeps a reference of σ's audio, resampled to 16 kHz and placed on
-the host clock by σ's audio clock. A microphone chunk whose best alignment with that reference (any
+CORTEX knows what it is playing: it keeps a reference of the response's audio, resampled to 16 kHz and placed on
+the host clock by the response's audio clock. A microphone chunk whose best alignment with that reference (any
 delay up to `max_delay_ms`) correlates at `correlation` or better is the robot's own voice and is not
 speech to the VAD. A person talking over the robot decorrelates the chunk, so barge-in still works.
 A transcript that merely repeats the robot's words is caught later by the arbiter's `self_echo` rule.

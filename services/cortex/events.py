@@ -1,7 +1,7 @@
 """What the InteractionController hears: speech, language and audio events from the service shell.
 
 Each is handed to `InteractionController.handle(event, now)` with the time it happened. Utterance ids
-come from the shell (one counter for VAD segments and typed input); σ is the controller's. Protocol
+come from the shell (one counter for VAD segments and typed input); response ids are the controller's. Protocol
 messages from the client, ROSCO, the behavior library and the bridge are events too, as they are.
 """
 

@@ -1,4 +1,4 @@
-"""One response σ: its cue and route, the text it speaks segment by segment, its audio and playhead.
+"""One response: its cue and route, the text it speaks segment by segment, its audio and playhead.
 
 The saved context of an interrupted response is derived from here: what was already spoken is the text
 of the audio up to the playhead — whole segments, then the share of the current segment's words that
@@ -54,12 +54,12 @@ class Response:
     recorded_segments: int = 0  # segments already in the dialogue history (with a tool-call message)
     audio_seq: int = 0
     audio_sent_s: float = 0.0
-    audio_start: float | None = None  # host time at which sample 0 plays (σ's audio clock)
+    audio_start: float | None = None  # host time at which sample 0 plays (the response's audio clock)
     played_s: float | None = None  # the client's last reported playhead
     playback_done: bool = False
     paused_at: float | None = None
     held_audio: list[TtsAudio] = field(default_factory=list)  # arrived while paused
-    audio_ended: bool = False  # ROSCO was told σ's audio is complete
+    audio_ended: bool = False  # ROSCO was told the response's audio is complete
     motion_open: bool = False
     motion_ended: bool = False
     saved_context: tuple[str, str] = ("", "")  # at abort: (spoken up to the playhead, still planned)
@@ -83,7 +83,7 @@ class Response:
         return self.audio_seq > 0
 
     def playhead_s(self, now: float) -> float:
-        """How much of σ's audio has played: the client's report, else the audio clock's estimate."""
+        """How much of the response's audio has played: the client's report, else the audio clock's estimate."""
         if self.played_s is not None:
             return self.played_s
         if self.audio_start is None:

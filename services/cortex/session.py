@@ -139,7 +139,7 @@ class Session:
         self.listener = Listener(config, components.new_vad(), self.echo)
         self.affect = components.new_affect()
         self.loop = asyncio.get_running_loop()
-        self._streams: dict[tuple[str, int], Stream] = {}  # ("llm" | "tts", σ) → running stream
+        self._streams: dict[tuple[str, int], Stream] = {}  # ("llm" | "tts", response_id) → running stream
         self._tts_queue: asyncio.Queue[Synthesize] = asyncio.Queue()
         self.transcription = TranscriptionScheduler()
         self._asr_turn = asyncio.Event()  # set when a transcription request is queued
@@ -296,26 +296,26 @@ class Session:
         self._submit(self.components.arbiter_pool, decide)
 
     def _generate(self, command: Generate) -> None:
-        sigma = command.response_id
-        stream = self._streams[("llm", sigma)] = Stream()
+        response_id = command.response_id
+        stream = self._streams[("llm", response_id)] = Stream()
         model = self.components.model
 
         def produce() -> Iterator[Event]:
             try:
                 for piece in model.stream(command.request):
                     if isinstance(piece, TextPiece):
-                        yield LlmDelta(sigma, piece.text)
+                        yield LlmDelta(response_id, piece.text)
                     else:
-                        yield LlmToolCall(sigma, piece.call_id, piece.name, piece.arguments)
+                        yield LlmToolCall(response_id, piece.call_id, piece.name, piece.arguments)
             except Exception as exc:  # any backend failure becomes the controller's failure path
-                yield LlmFailed(sigma, f"{model.name}: {type(exc).__name__}: {exc}")
+                yield LlmFailed(response_id, f"{model.name}: {type(exc).__name__}: {exc}")
                 return
-            yield LlmDone(sigma)
+            yield LlmDone(response_id)
 
         self._submit(self.components.llm_pool, lambda: stream.run(produce, self._post))
 
-    def _cancel(self, kind: str, sigma: int) -> None:
-        stream = self._streams.pop((kind, sigma), None)
+    def _cancel(self, kind: str, response_id: int) -> None:
+        stream = self._streams.pop((kind, response_id), None)
         if stream is not None:
             stream.cancelled.set()
 
@@ -331,10 +331,10 @@ class Session:
         synthesizer = self.components.synthesizer
         while True:
             command = await self._tts_queue.get()
-            sigma = command.response_id
-            if sigma in self._cleared_tts:
+            response_id = command.response_id
+            if response_id in self._cleared_tts:
                 continue
-            stream = self._streams[("tts", sigma)] = Stream()
+            stream = self._streams[("tts", response_id)] = Stream()
 
             def produce(command: Synthesize = command) -> Iterator[Event]:
                 try:
@@ -346,7 +346,7 @@ class Session:
                 yield TtsSegmentDone(command.response_id, command.segment)
 
             await self.loop.run_in_executor(self.components.tts_pool, stream.run, produce, self._post)
-            self._streams.pop(("tts", sigma), None)
+            self._streams.pop(("tts", response_id), None)
 
     async def _asr_worker(self) -> None:
         """The TranscriptionScheduler's decodes, one at a time on the ASR thread."""

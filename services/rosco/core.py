@@ -3,18 +3,21 @@
 Pure and synchronous with the time passed in (host-monotonic ns); the denoising itself runs in the
 shell, batched over every session that is due (`due` → sample → `on_windows`). Policy:
 
-- `cospeech_open(σ)` starts a session from a zero prefix; a newer σ on the same connection ends the
-  older one. σ's audio (16 kHz) streams in; causal features are extracted incrementally.
-- Audio clock: `cospeech_clock` says when σ's sample 0 plays (host ns); frame k plays at
+- `cospeech_open(response_id)` starts a session from a zero prefix; a newer response on the same
+  connection ends the older one. The response's audio (16 kHz) streams in; causal features are
+  extracted incrementally.
+- Audio clock: `cospeech_clock` says when the response's sample 0 plays (host ns); frame k plays at
   `audio_start_ns + k / fps`, and every datagram carries that play time. CORTEX sends the clock with
-  σ's first audio (first TTS audio + a playout delay) and again when the client's playhead disagrees.
+  the response's first audio (first TTS audio + a playout delay) and again when the client's playhead
+  disagrees.
 - A step is due when its committed frames have audio (RHPC needs no more), the clock is known, and its
   first frame plays within `max_lead_s`: motion is generated just ahead of playback, not all at once.
   A commit whose first frame plays sooner than `deadline_margin_s` after it is ready missed its
   deadline: counted and reported; the bridge moves late frames later, smoothly.
 - After `cospeech_audio_end`, steps cover the rest of the audio, the motion settles to rest, and an
-  END datagram closes the stream. `cospeech_abort` (or a dropped connection) ends σ at once: results
-  of denoising still in flight for it are discarded, so no datagram of σ leaves after the abort.
+  END datagram closes the stream. `cospeech_abort` (or a dropped connection) ends the response at once:
+  results of denoising still in flight for it are discarded, so no datagram of the response leaves
+  after the abort.
 """
 
 from __future__ import annotations
@@ -43,7 +46,7 @@ from mira_common.udp import Packet, PacketKind, PacketSequencer
 from models.rosco.features import StreamingFeatureExtractor
 from models.rosco.rhpc import Commit, RecedingHorizon, WindowRequest
 
-Key = tuple[str, int]  # (session id, σ)
+Key = tuple[str, int]  # (session_id, response_id)
 
 
 @dataclass(frozen=True)
@@ -97,7 +100,7 @@ class RoscoCore:
         self.max_lead_ns = int(max_lead_s * 1e9)
         self.deadline_margin_ns = int(deadline_margin_s * 1e9)
         self.sessions: dict[Key, CoSpeechSession] = {}
-        self.active: dict[int, Key] = {}  # connection → its current σ (binary audio frames carry only σ)
+        self.active: dict[int, Key] = {}  # connection → its current response (binary frames carry only response_id)
         self.counters: Counter[str] = Counter()
         self._sequencer = PacketSequencer()
 
@@ -147,7 +150,7 @@ class RoscoCore:
             return [ToCortex(connection, self._error("bad_audio_format", f"send {self.audio_rate_hz} Hz", key))]
         previous = self.active.get(connection)
         if previous is not None and previous in self.sessions:
-            commands += self._close(previous, "aborted", now_ns)  # superseded by a newer σ
+            commands += self._close(previous, "aborted", now_ns)  # superseded by a newer response
         if key in self.sessions:
             self.counters["duplicate_open"] += 1
             return commands
@@ -186,7 +189,7 @@ class RoscoCore:
         for item, window in results:
             session = self.sessions.get(item.key)
             if session is None:
-                self.counters["discarded_after_abort"] += 1  # σ was aborted while its window was denoised
+                self.counters["discarded_after_abort"] += 1  # the response was aborted while its window was denoised
                 continue
             session.in_flight = False
             commit = session.horizon.accept(window)

@@ -85,7 +85,9 @@ def test_stream_then_abort_no_frame_of_the_aborted_response_reaches_the_controll
         assert ack["ok"] and ack["reason"] == "already closed"
     after = httpx.get(f"{sim.url}/stats").json()["counters"]
     bridge_stats = httpx.get(f"{bridge.url}/stats").json()["counters"]
-    assert after.get("frame_accepted", 0) == before.get("frame_accepted", 0), "a frame of σ reached the controller"
+    assert after.get("frame_accepted", 0) == before.get("frame_accepted", 0), (
+        "a frame of the aborted response reached the controller"
+    )
     assert bridge_stats["stale_rejected"] == 45
     assert bridge_stats["frames_forwarded"] >= 40
     assert after["abort_accepted"] == 1

@@ -87,7 +87,7 @@ def test_turn_barge_ins_filler_and_bystander(deployment: Deployment, cortex: Ser
     session = client.hello()
     assert session["output_audio"]["sample_rate_hz"] == 22_050
 
-    # A normal turn: speech → VAD → ASR final → REPLY → σ1 streams text, cue and audio.
+    # A normal turn: speech → VAD → ASR final → REPLY → response 1 streams text, cue and audio.
     say(client, fake, "Can you present the plan for next week?")
     assert client.wait_for("decision")["decision"] == "REPLY"
     assert client.wait_for("cue", response_id=1)["cue"] == "speak"
@@ -95,7 +95,7 @@ def test_turn_barge_ins_filler_and_bystander(deployment: Deployment, cortex: Ser
     assert client.playback[1].received_s > 8  # the whole proposal is synthesized ahead of playback
     assert "<" not in "".join(e["text"] for e in client.of_type("text_delta", response_id=1))
 
-    # A bystander, 2 s into playback: the gate stops σ1, the arbiter ignores it, σ2 continues σ1.
+    # A bystander, 2 s into playback: the gate stops response 1, the arbiter ignores it, response 2 continues it.
     say(client, fake, "Just sent the location to them")
     stop_t = client.when("tts_stop", response_id=1)
     assert client.wait_for("response_end", response_id=1)["status"] == "aborted"
@@ -104,14 +104,14 @@ def test_turn_barge_ins_filler_and_bystander(deployment: Deployment, cortex: Ser
     assert client.when("decision", utterance_id=2) > stop_t  # physical preemption came first
     assert client.wait_for("response_start", response_id=2)["continuation"] is True
 
-    # "Um" over σ2: too short for the gate, a filler to the arbiter; σ2 plays on.
+    # "Um" over response 2: too short for the gate, a filler to the arbiter; response 2 plays on.
     client.wait_for("tts_end", response_id=2)
     say(client, fake, "um")
     filler = client.wait_for("decision", utterance_id=3)
     assert (filler["decision"], filler["rule"]) == ("IGNORE", "filler")
     assert client.of_type("tts_stop", response_id=2) == []
 
-    # An objection: early abort again, then INTERRUPT_AND_REPLY with a fresh σ3.
+    # An objection: early abort again, then INTERRUPT_AND_REPLY with a fresh response 3.
     say(client, fake, "No, that will not work")
     objection = client.wait_for("decision", utterance_id=4)
     assert objection["decision"] == "INTERRUPT_AND_REPLY"
@@ -121,7 +121,7 @@ def test_turn_barge_ins_filler_and_bystander(deployment: Deployment, cortex: Ser
     assert client.wait_for("cue", response_id=3)["cue"] == "apologize"
     assert client.wait_for("response_end", response_id=3, timeout=30)["status"] == "completed"
 
-    # Nothing of an aborted σ reached the client after its stop.
+    # Nothing of an aborted response reached the client after its stop.
     assert all(t <= stop_t + 0.05 for t, frame in client.audio if frame.response_id == 1)
     # The missing downstream services were reported, and speech went on without them.
     codes = {e["code"] for e in client.of_type("error")}
@@ -177,7 +177,7 @@ def test_a_wrong_token_is_refused(deployment: Deployment, start_service, fake: F
     right.close()
 
 
-def test_audio_frames_carry_sigma_and_sequence(deployment: Deployment, cortex: ServiceProcess) -> None:
+def test_audio_frames_carry_the_response_id_and_sequence(deployment: Deployment, cortex: ServiceProcess) -> None:
     client = connect(deployment)
     client.hello()
     client.send({"type": "text_input", "text": "hello"})
@@ -228,7 +228,7 @@ def test_mira_talk_speaks_a_wav_and_saves_the_reply(
     assert main(["talk", "--wav", str(speech), "--url", url, "--save", str(tmp_path / "out"), "--wait", "60"]) == 0
     printed = capsys.readouterr().out
     assert "heard      «Can you present the plan for next week?»" in printed
-    assert "decided    REPLY" in printed and "response   σ1 completed" in printed
+    assert "decided    REPLY" in printed and "response   r1 completed" in printed
     with wave.open(str(tmp_path / "out" / "reply_1.wav")) as reply:
         assert reply.getnframes() / reply.getframerate() > 8  # the whole proposal
 

@@ -1,4 +1,4 @@
-"""The real ROSCO server on loopback: σ's audio in over WebSocket, paced motion datagrams out over UDP.
+"""The real ROSCO server on loopback: a response's audio in over WebSocket, paced motion datagrams out over UDP.
 
 The checkpoint is trained here, by the real pipeline (`mira data synth` + `mira train rosco`) at toy
 size, so the test never depends on the shipped weights; a UDP socket plays the bridge.
@@ -107,7 +107,8 @@ def test_streamed_audio_becomes_gap_free_paced_frames_and_abort_stops_them(
         committed = [m for m in messages if m["type"] == "motion_committed"]
         assert [m["first_frame"] for m in committed] == [0, 15, 30, 45, 60, 75]
 
-        # The server's frames are the offline RHPC's for the same audio and seed (the server derives σ's seed).
+        # The server's frames are the offline RHPC's for the same audio and seed (the server derives the
+        # response's seed).
         config = load_config(rosco={"checkpoint": tiny_checkpoint})
         model = RoscoModel.from_config(config.rosco)
         seed = zlib.crc32(f"{config.rosco.seed}:{session}:1".encode())
@@ -115,10 +116,10 @@ def test_streamed_audio_becomes_gap_free_paced_frames_and_abort_stops_them(
         offline = stream_wav(config, model, as_sent, seed)
         np.testing.assert_allclose(np.stack([p.joints for p in frames]), offline, atol=1e-5)
 
-        # σ2: long audio, aborted mid-stream: nothing of σ2 arrives after the abort has been processed.
+        # Response 2: long audio, aborted mid-stream: nothing of it arrives after the abort has been processed.
         open_stream(ws, session, 2, speech(8.0), time.monotonic_ns() + 200_000_000, end=False)
         bridge.drain(1.0)
-        assert bridge.of(2), "frames of σ2 should be flowing"
+        assert bridge.of(2), "frames of response 2 should be flowing"
         ws.send(json.dumps({"type": "cospeech_abort", "session_id": session, "response_id": 2}))
         aborted_at = time.monotonic()
         bridge.drain(2.0)

@@ -92,7 +92,9 @@ def test_adversarial_replay_yields_a_safe_simulated_trajectory(robot: RobotDescr
             count_at_abort = side.frames_to_sim.get(response_id, 0)
         side.produce(session, response_id, frame)
         if response_id in aborted:
-            assert side.frames_to_sim.get(response_id, 0) == count_at_abort, "a frame of an aborted σ reached the sim"
+            assert side.frames_to_sim.get(response_id, 0) == count_at_abort, (
+                "a frame of an aborted response reached the sim"
+            )
         side.run(1 / SOURCE)
     side.run(1.0)
 

@@ -9,7 +9,7 @@ const params = new URLSearchParams(location.search);
 const mira = (window.mira = { events: [], audioFrames: 0, sentFrames: 0, sessionId: null, view: null });
 const log = document.getElementById("log");
 const status = document.getElementById("status");
-const replies = new Map(); // σ → element holding its text
+const replies = new Map(); // response_id → element holding its text
 
 function line(text, kind) {
   const div = document.createElement("div");
@@ -54,7 +54,7 @@ socket.onmessage = (event) => {
     case "text_delta": { const el = replies.get(responseId) || line("robot: ", "robot"); replies.set(responseId, el); el.textContent += message.text; break; }
     case "tool_call": if (message.result) line(`tool ${message.name}(${JSON.stringify(message.arguments)}) → ${JSON.stringify(message.result)}`, "decision"); break;
     case "tts_end": player.end(responseId); break;
-    case "tts_stop": player.stop(responseId); line(`σ${responseId} stopped`, "decision"); break;
+    case "tts_stop": player.stop(responseId); line(`response ${responseId} stopped`, "decision"); break;
     case "tts_pause": player.pause(); break;
     case "tts_resume": player.resume(); break;
     case "error": line(`error ${message.code}: ${message.message}`, "error"); break;

@@ -1,4 +1,4 @@
-// Audio for the MIRA web client: microphone → 16 kHz PCM frames, and σ-tagged reply playback with a playhead.
+// Audio for the MIRA web client: microphone → 16 kHz PCM frames, and reply playback by response_id with a playhead.
 // Frame layout (mira_common/protocol/audio_frame.py): "MA", version 1, format 1 (PCM s16le), rate u32,
 // response_id u64, seq u32, then samples.
 
@@ -78,7 +78,7 @@ export class Microphone {
   }
 }
 
-// Reply playback: each σ's audio is queued back to back; the playhead is reported as CORTEX asks.
+// Reply playback: each response's audio is queued back to back; the playhead is reported as CORTEX asks.
 export class Player {
   constructor(report) {
     this.context = new AudioContext();
@@ -96,7 +96,7 @@ export class Player {
 
   play({ rate, responseId, samples }) {
     const state = this.state(responseId);
-    if (state.done) return; // σ was stopped: its stragglers are dropped
+    if (state.done) return; // the response was stopped: its stragglers are dropped
     const buffer = this.context.createBuffer(1, samples.length, rate);
     buffer.copyToChannel(samples, 0);
     const source = this.context.createBufferSource();
@@ -105,7 +105,7 @@ export class Player {
     const now = this.context.currentTime;
     if (state.start === null) { state.start = now + 0.05; state.next = state.start; }
     const at = Math.max(state.next, now);
-    if (at > state.next) state.start += at - state.next; // an underrun delays the rest of σ
+    if (at > state.next) state.start += at - state.next; // an underrun delays the rest of the response
     source.start(at);
     state.next = at + buffer.duration;
     state.total += buffer.duration;

@@ -1,4 +1,4 @@
-"""The bridge's session gate: only the open (session, σ) moves the robot; closed σ stay closed."""
+"""The bridge's session gate: only the open (session_id, response_id) moves the robot; closed responses stay closed."""
 
 from __future__ import annotations
 
@@ -48,7 +48,7 @@ def test_abort_invalidates_at_once_and_forever() -> None:
     for seq in range(100):
         assert reason(gate.admit(frame(3, 10 + seq))) == "stale_response"
     assert gate.rejected["stale_response"] == 100
-    assert not gate.open(S1, 3, MotionKind.SPEAK).ok  # a closed σ cannot be reopened
+    assert not gate.open(S1, 3, MotionKind.SPEAK).ok  # a closed response cannot be reopened
     assert not gate.open(S1, 2, MotionKind.SPEAK).ok  # nor an older one
 
 

@@ -2,9 +2,9 @@
 
 The fakes implement the backend interfaces of `services/cortex/backends/base.py`. The harness plays the
 service shell: it executes the controller's commands, turns backend output into timed events, and
-simulates a client that plays σ's audio in real time and reports its playhead. Cancellation is
+simulates a client that plays each response's audio in real time and reports its playhead. Cancellation is
 realistic rather than perfect: whatever a backend had in flight within `straggle_s` of a cancel still
-arrives, so the controller's stale-σ filtering is exercised.
+arrives, so the controller's stale-response filtering is exercised.
 """
 
 from __future__ import annotations
@@ -103,7 +103,7 @@ class ScriptedTts:
 
 @dataclass
 class ClientPlayer:
-    """Plays σ's audio in real time from its first frame (plus a playout delay) and reports the playhead."""
+    """Plays each response's audio in real time from its first frame (plus a playout delay) and reports the playhead."""
 
     response_id: int
     started: float
@@ -144,7 +144,7 @@ class Harness:
         self._queue: list[tuple[float, int, Event, tuple[str, int] | None]] = []
         self._order = itertools.count()
         self._utterances = itertools.count(1)
-        self._cancelled: dict[tuple[str, int], float] = {}  # (stream kind, σ) → when it was cancelled
+        self._cancelled: dict[tuple[str, int], float] = {}  # (stream kind, response_id) → when it was cancelled
         self._tts_free_at: dict[int, float] = {}
         self.players: dict[int, ClientPlayer] = {}
 
@@ -214,7 +214,7 @@ class Harness:
     def _generate(self, command: Generate) -> None:
         t = self.now + self.first_token_s
         stream = ("llm", command.response_id)
-        self._cancelled.pop(stream, None)  # a new round of the same σ
+        self._cancelled.pop(stream, None)  # a new round of the same response
         for piece in self.model.stream(command.request):
             if isinstance(piece, ToolCallPiece):
                 event: Event = LlmToolCall(command.response_id, piece.call_id, piece.name, piece.arguments)
@@ -289,5 +289,5 @@ class Harness:
 
     def first(self, kind: type, response_id: int | None = None) -> tuple[float, Any]:
         found = self.commands(kind, response_id)
-        assert found, f"no {kind.__name__} for σ={response_id}"
+        assert found, f"no {kind.__name__} for response_id={response_id}"
         return found[0]

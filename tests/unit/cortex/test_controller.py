@@ -1,4 +1,4 @@
-"""The InteractionController on a virtual clock: the paper's cases A–D (section 5.4) and the σ lifecycle."""
+"""The InteractionController on a virtual clock: the paper's cases A–D (section 5.4) and the response lifecycle."""
 
 from __future__ import annotations
 
@@ -138,7 +138,7 @@ def test_case_d_wake_word_aborts_at_the_gate_and_interrupts_by_rule() -> None:
     assert harness.first(BehaviorPlay, 2)[1].cue == "listen"
 
 
-# --- nothing of an aborted σ after its abort ---------------------------------------------------------
+# --- nothing of an aborted response after its abort--------------------------------------------------
 
 
 EFFECTS = (
@@ -160,18 +160,18 @@ def assert_silent_after_abort(harness: Harness, response_id: int) -> None:
     late += [
         (t, "tool result") for t, c in harness.commands(ToolCall, response_id) if t > abort_t and c.result is not None
     ]
-    assert late == [], f"σ={response_id} still produced {late}"
+    assert late == [], f"response {response_id} still produced {late}"
 
 
 def test_no_audio_motion_or_text_of_an_aborted_response_after_the_abort() -> None:
-    # Synthesis barely faster than real time: σ's audio is still being produced when the user cuts in.
+    # Synthesis barely faster than real time: the response's audio is still being produced when the user cuts in.
     harness = presenting("<motion:speak> Sure, what would you like instead?", straggle_s=0.2, tts_speedup=1.5)
     harness.say(3.0, 1.0, "Wait, hold on a second")
     harness.run(15.0)
     assert_silent_after_abort(harness, 1)
     stale = {k: v for k, v in harness.controller.counters.items() if k.startswith("stale_")}
     assert stale.get("stale_tts_audio", 0) > 0, (
-        f"in-flight audio of the aborted σ should arrive and be dropped: {stale}"
+        f"in-flight audio of the aborted response should arrive and be dropped: {stale}"
     )
 
 
@@ -187,7 +187,7 @@ def test_a_tool_call_of_an_aborted_response_is_cancelled_and_its_result_never_ac
     assert end_status(harness, 1) == "aborted"
     assert_silent_after_abort(harness, 1)
     assert harness.controller.counters["stale_tool_result"] == 1
-    assert harness.controller.timers == []  # the timer of the aborted σ was never set
+    assert harness.controller.timers == []  # the timer of the aborted response was never set
     assert len([g for _, g in harness.commands(Generate) if g.response_id == 1]) == 1  # no second round
 
 

@@ -49,7 +49,7 @@ def open_session(core: RoscoCore, response_id: int, start_ns: int) -> None:
 
 
 def stream(core: RoscoCore, response_id: int, seconds: float, until_s: float, end: bool = True) -> list[Command]:
-    """σ's audio arrives at once (TTS runs far ahead of playback); the scheduler runs every 20 ms."""
+    """The response's audio arrives at once (TTS runs far ahead of playback); the scheduler runs every 20 ms."""
     audio = np.random.default_rng(response_id).normal(0, 0.1, int(seconds * RATE)).astype(np.float32)
     commands: list[Command] = []
     for index, start in enumerate(range(0, len(audio), 1600)):
@@ -82,7 +82,7 @@ def test_frames_are_contiguous_on_the_audio_clock_paced_ahead_of_playback_then_s
     assert core.counters["deadline_missed"] == 0
 
 
-def test_abort_discards_windows_in_flight_and_a_new_sigma_starts_from_zero() -> None:
+def test_abort_discards_windows_in_flight_and_a_new_response_starts_from_zero() -> None:
     core = new_core()
     open_session(core, 1, 0)
     stream(core, 1, seconds=2.0, until_s=0.3, end=False)
@@ -97,7 +97,7 @@ def test_abort_discards_windows_in_flight_and_a_new_sigma_starts_from_zero() -> 
     assert torch.equal(core.sessions[(SESSION, 2)].horizon.prefix, torch.zeros(10, CONFIG.motion_dim))
 
 
-def test_a_newer_sigma_on_the_connection_supersedes_the_older() -> None:
+def test_a_newer_response_on_the_connection_supersedes_the_older() -> None:
     core = new_core()
     open_session(core, 1, 0)
     commands = core.on_control(CoSpeechOpen(session_id=SESSION, response_id=2, sample_rate_hz=RATE), 1, 0)
