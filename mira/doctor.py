@@ -12,6 +12,9 @@ from dataclasses import asdict, dataclass
 from enum import StrEnum
 from pathlib import Path
 
+import httpx
+from pydantic import SecretStr
+
 from mira_common.config import DEV_UDP_KEY, MiraConfig, load_config
 
 APT_PACKAGES = "espeak-ng sox libosmesa6 pocketsphinx-testdata assimp-testmodels"
@@ -173,6 +176,60 @@ def check_speech_models(config: MiraConfig) -> list[CheckResult]:
     ]
 
 
+def check_endpoints(config: MiraConfig) -> list[CheckResult]:
+    """Each OpenAI-compatible server the configuration uses must answer `GET {url}/models` and list its model."""
+    from services.cortex.backends.asr import OPENAI_DEFAULT_MODEL
+
+    timeout_s = config.launcher.probe_timeout_s
+    results = []
+    if config.llm.backend == "openai":
+        llm = config.llm
+        results.append(probe_endpoint("endpoint llm", "llm", llm.url, llm.model, llm.api_key, timeout_s))
+    if config.asr.backend == "openai":
+        asr = config.asr
+        model = OPENAI_DEFAULT_MODEL if asr.model == "bundled" else asr.model
+        results.append(probe_endpoint("endpoint asr", "asr", asr.url, model, asr.api_key, timeout_s))
+    return results
+
+
+def probe_endpoint(name: str, section: str, url: str, model: str, key: SecretStr, timeout_s: float) -> CheckResult:
+    """One server's model list; `section` names the flags and variables that fix what is wrong."""
+    endpoint = url.rstrip("/") + "/models"
+    variables = f"MIRA_{section.upper()}"
+    secret = key.get_secret_value()
+    headers = {"Authorization": f"Bearer {secret}"} if secret else {}
+    try:
+        response = httpx.get(endpoint, headers=headers, timeout=timeout_s)
+    except httpx.HTTPError as exc:
+        return CheckResult(
+            name,
+            Status.FAIL,
+            f"no answer from {endpoint} ({type(exc).__name__})",
+            f"start the server, or point `mira up --{section} URL` ({variables}__URL) at one",
+        )
+    if response.status_code in (401, 403):
+        needs_key = f"{endpoint}: HTTP {response.status_code}, the server wants a key"
+        return CheckResult(name, Status.FAIL, needs_key, f"export {variables}__API_KEY=<key>")
+    try:
+        served = [entry["id"] for entry in response.raise_for_status().json()["data"]]
+    except (httpx.HTTPStatusError, ValueError, KeyError, TypeError) as exc:
+        # Some servers (a few transcription servers) have no model list; the turns will tell.
+        return CheckResult(
+            name,
+            Status.WARN,
+            f"{endpoint} answers, but with no OpenAI model list ({type(exc).__name__})",
+            f"check that {url} is the server's OpenAI base URL (it usually ends in /v1)",
+        )
+    if model not in served:
+        return CheckResult(
+            name,
+            Status.WARN,
+            f"{url} does not list model {model!r}; it serves: {', '.join(served) or 'nothing'}",
+            f"`mira up --{section}-model NAME` ({variables}__MODEL)",
+        )
+    return CheckResult(name, Status.OK, f"{url} serves {model}")
+
+
 def check_ports(config: MiraConfig) -> list[CheckResult]:
     results = []
     for name, endpoint in config.services.endpoints().items():
@@ -214,6 +271,7 @@ CHECKS: list[Check] = [
     check_robot,
     check_behaviors,
     check_speech_models,
+    check_endpoints,
     check_ports,
     check_security,
 ]

@@ -14,8 +14,8 @@ import os
 import signal
 import sys
 import time
-from collections.abc import AsyncIterator, Sequence
-from dataclasses import dataclass
+from collections.abc import AsyncIterator, Mapping, Sequence
+from dataclasses import dataclass, field
 
 import httpx
 
@@ -32,6 +32,7 @@ class ServiceProcess:
     argv: tuple[str, ...]
     health_url: str
     urls: tuple[str, ...] = ()
+    env: Mapping[str, str] = field(default_factory=dict)  # over the launcher's own environment (`mira up --llm`)
 
 
 def service_module(name: str) -> str:
@@ -43,7 +44,9 @@ def available_services() -> list[str]:
     return [name for name in SERVICE_ORDER if importlib.util.find_spec(service_module(name)) is not None]
 
 
-def service_processes(config: MiraConfig, names: Sequence[str]) -> list[ServiceProcess]:
+def service_processes(
+    config: MiraConfig, names: Sequence[str], env: Mapping[str, str] | None = None
+) -> list[ServiceProcess]:
     endpoints = config.services.endpoints()
     processes = []
     for name in names:
@@ -54,6 +57,7 @@ def service_processes(config: MiraConfig, names: Sequence[str]) -> list[ServiceP
                 argv=(sys.executable, "-m", "mira", name),
                 health_url=f"{endpoint.http_url}/healthz",
                 urls=(endpoint.http_url,),
+                env=dict(env or {}),
             )
         )
     return processes
@@ -101,7 +105,7 @@ class Launcher:
         self._stop.set()
 
     async def _start(self, process: ServiceProcess, index: int) -> bool:
-        env = dict(os.environ, PYTHONUNBUFFERED="1")
+        env = {**os.environ, **process.env, "PYTHONUNBUFFERED": "1"}
         child = await asyncio.create_subprocess_exec(
             *process.argv,
             stdout=asyncio.subprocess.PIPE,

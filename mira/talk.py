@@ -3,9 +3,9 @@
 The WAV is streamed as live microphone audio (20 ms frames, real time) followed by silence, so VAD,
 the gate and ASR behave as with a person. With `--mic` the sound card's microphone is streamed
 instead (ALSA's `arecord`, 16 kHz mono) until Ctrl-C; without a sound device it says so and stops.
-Events are printed as they arrive; each reply's audio is
-written to `--save DIR/reply_<response_id>.wav`. Playback is simulated in real time (no sound device needed), with
-the playhead reports a real client sends.
+The conversation is printed as it happens (`mira/talk_view.py`: readable lines, or JSON lines with
+`--json`); each reply's audio is written to `--save DIR/reply_<response_id>.wav`. Playback is simulated
+in real time (no sound device needed), with the playhead reports a real client sends.
 """
 
 from __future__ import annotations
@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 import shutil
 import subprocess
+import sys
 import time
 import wave
 from pathlib import Path
@@ -21,37 +22,13 @@ from typing import Any
 import numpy as np
 
 from mira.client import CortexClient
+from mira.talk_view import JsonLinesView, ReadableView, TalkView
 from mira_common.audio import read_wav, resample
 from mira_common.config import get_config
 from mira_common.protocol.audio_frame import AudioFrame
 
 
-def describe(event: dict[str, Any]) -> str | None:
-    kind = event["type"]
-    response_id = event.get("response_id")
-    if kind == "transcript" and event["final"]:
-        return f"heard      «{event['text']}»"
-    if kind == "decision":
-        rule = f", rule {event['rule']}" if event.get("rule") else ""
-        return f"decided    {event['decision']} ({event['basis']}{rule}) {event.get('reason', '')}"
-    if kind == "response_start":
-        return f"response   r{response_id} starts" + (" (continuation)" if event.get("continuation") else "")
-    if kind == "cue":
-        return f"cue        r{response_id} {event['cue']} → {event['route']}" + (
-            " (fallback)" if event["fallback"] else ""
-        )
-    if kind == "tool_call" and event.get("result") is not None:
-        return f"tool       r{response_id} {event['name']}({event['arguments']}) → {event['result']}"
-    if kind == "tts_stop":
-        return f"stopped    r{response_id} audio (barge-in)"
-    if kind == "response_end":
-        return f"response   r{response_id} {event['status']} {event.get('reason', '')}".rstrip()
-    if kind == "error":
-        return f"error      {event['code']}: {event['message']}"
-    return None
-
-
-def save_replies(client: CortexClient, folder: Path) -> list[Path]:
+def save_replies(client: CortexClient, folder: Path) -> list[tuple[int, Path]]:
     folder.mkdir(parents=True, exist_ok=True)
     paths = []
     for response_id in sorted({frame.response_id for _, frame in client.audio}):
@@ -62,7 +39,7 @@ def save_replies(client: CortexClient, folder: Path) -> list[Path]:
             out.setsampwidth(2)
             out.setframerate(frames[0].sample_rate)
             out.writeframes(b"".join(frame.pcm for frame in frames))
-        paths.append(path)
+        paths.append((response_id, path))
     return paths
 
 
@@ -72,7 +49,7 @@ def stream_microphone(client: CortexClient, rate: int, show_new: Any) -> None:
     command = ["arecord", "-q", "-t", "raw", "-f", "S16_LE", "-c", "1", "-r", str(rate)]
     with subprocess.Popen(command, stdout=subprocess.PIPE) as recorder:
         assert recorder.stdout is not None
-        print("listening  (Ctrl-C ends)", flush=True)
+        print("listening  (Ctrl-C ends)", file=sys.stderr, flush=True)  # stdout is the conversation (--json)
         try:
             for seq in iter(int, 1):
                 pcm = recorder.stdout.read(frame_bytes)
@@ -101,17 +78,15 @@ def command(args: argparse.Namespace) -> int:
         return 2
     endpoint = config.services.cortex
     client = CortexClient(args.url or f"ws://{endpoint.host}:{endpoint.port}/v1/session", token=args.token)
-    session = client.hello()
-    print(f"session    {session['session_id']}")
+    view: TalkView = JsonLinesView() if args.json else ReadableView()
+    client.hello()
     printed = 0
 
     def show_new() -> None:
         nonlocal printed
         events = [event for _, event in client.events]
         for event in events[printed:]:
-            line = describe(event)
-            if line:
-                print(line, flush=True)
+            view.event(event)
         printed = len(events)
 
     if args.mic:
@@ -121,6 +96,8 @@ def command(args: argparse.Namespace) -> int:
         audio = resample(samples, rate, config.audio.sample_rate_hz)
         client.stream(np.concatenate([audio, np.zeros(config.audio.sample_rate_hz, np.float32)]))
     for text in args.text or []:
+        show_new()  # what came before the typed line is printed before it
+        view.typed(text)
         client.send({"type": "text_input", "text": text})
     deadline = time.monotonic() + args.wait
     while time.monotonic() < deadline:
@@ -132,6 +109,7 @@ def command(args: argparse.Namespace) -> int:
     show_new()
     client.close()
     if args.save:
-        for path in save_replies(client, Path(args.save)):
-            print(f"saved      {path}")
+        for response_id, path in save_replies(client, Path(args.save)):
+            view.saved(response_id, path)
+    view.close()
     return 0

@@ -26,7 +26,7 @@ def cmd_talk(args: argparse.Namespace) -> int:
 def register(sub: argparse._SubParsersAction) -> None:
     sub.add_parser("demo", help="start the stack and run the scripted scenario").set_defaults(func=cmd_demo)
 
-    talk = sub.add_parser("talk", help="speak a WAV file (or type) to CORTEX; print events, save reply audio")
+    talk = sub.add_parser("talk", help="speak a WAV file (or type) to CORTEX; show the conversation, save reply audio")
     talk.add_argument("--wav", help="speech to stream as microphone audio, in real time")
     talk.add_argument("--mic", action="store_true", help="stream the sound card's microphone until Ctrl-C")
     talk.add_argument("--text", action="append", help="a typed turn (repeatable)")
@@ -34,4 +34,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     talk.add_argument("--url", help="default: ws://<services.cortex>/v1/session")
     talk.add_argument("--token", help="the hello token, when CORTEX requires one")
     talk.add_argument("--wait", type=float, default=60.0, help="seconds to wait for the reply")
+    talk.add_argument(
+        "--json",
+        action="store_true",
+        help="JSON lines instead of the readable conversation: one object per line, as it arrives — each event "
+        'CORTEX sends (its own "type"), {"type": "text_input"} for each typed turn, {"type": "saved"} per reply file',
+    )
     talk.set_defaults(func=cmd_talk)

@@ -48,12 +48,15 @@ def cmd_eval_rosco(args: argparse.Namespace) -> int:
     ablation = model.sibling(Path(args.ablation)) if args.ablation else None
     data = Path(args.data)
     held_out_folder = Path(args.held_out) if args.held_out else data / "test"
-    sets = {"held-out synthetic": load_clips(held_out_folder)[: args.clips]}
-    if args.beat:
-        sets["BEAT take (retargeted GT)"] = load_clips(Path(args.beat))
-    report, text = evaluate_checkpoint(
-        config, model, ablation, sets, load_clips(data / "train"), args.seed, args.long_minutes
-    )
+    try:
+        sets = {"held-out synthetic": load_clips(held_out_folder)[: args.clips]}
+        if args.beat:
+            sets["BEAT take (retargeted GT)"] = load_clips(Path(args.beat))
+        pool = load_clips(data / "train")
+    except (FileNotFoundError, ValueError) as error:
+        print(f"mira eval rosco: {error} (a corpus: mira data synth --hours H --out {data})", file=sys.stderr)
+        return 2
+    report, text = evaluate_checkpoint(config, model, ablation, sets, pool, args.seed, args.long_minutes)
     report = {"held_out": str(held_out_folder), **report}
     if args.card:
         write_card(model.folder, text, report)

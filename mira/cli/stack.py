@@ -9,20 +9,31 @@ from pathlib import Path
 
 from mira.cli.output import add_json_flag, emit
 from mira.launcher import SERVICE_ORDER, available_services, launch, service_module
+from mira.remote_backends import backend_env, config_with, endpoint_url
 
 
 def cmd_up(args: argparse.Namespace) -> int:
     from mira.launcher import service_processes
     from mira_common.config import get_config
 
-    config = get_config()
+    env = backend_env(args.llm, args.llm_model, args.asr, args.asr_model)
+    config = config_with(env) if env else get_config()
     built = available_services()
     names = args.services.split(",") if args.services else built
     missing = [name for name in names if name not in built]
     if missing:
         print(f"mira up: not built yet: {', '.join(missing)} (built: {', '.join(built) or 'none'})")
         return 2
-    processes = service_processes(config, names)
+    if args.llm and not args.llm_model and config.llm.model == "bundled":
+        print(f"mira up --llm: name the server's model with --llm-model NAME (GET {args.llm}/models lists them)")
+        return 2
+    if env:
+        from mira.doctor import check_endpoints, format_results
+
+        print("\n".join(f"mira up: {name}={value}" for name, value in env.items()))
+        if probes := check_endpoints(config):  # a warning, not a refusal: the server may start later
+            print(format_results(probes))
+    processes = service_processes(config, names, env)
     return launch(processes, config.launcher.health_timeout_s, config.launcher.stop_grace_s)
 
 
@@ -148,6 +159,22 @@ SERVICE_ACTIONS = {"sim": _sim_actions, "rosco": _rosco_actions, "behavior": _be
 def register(sub: argparse._SubParsersAction) -> None:
     up = sub.add_parser("up", help="start every built service, each in its own process")
     up.add_argument("--services", help="comma-separated subset, in start order (default: all built)")
+    remote = up.add_argument_group(
+        "bring your own model",
+        "OpenAI-compatible servers (Ollama, vLLM, a llama.cpp server, OpenAI), set for this run without editing "
+        "YAML; keys stay in MIRA_LLM__API_KEY / MIRA_ASR__API_KEY. TTS is local only (espeak-ng or piper: "
+        "tts.backend). Each server is asked for GET URL/models first, as `mira doctor` does for configured ones.",
+    )
+    remote.add_argument(
+        "--llm", type=endpoint_url, metavar="URL", help="dialogue model at URL, e.g. http://HOST:PORT/v1"
+    )
+    remote.add_argument(
+        "--llm-model", metavar="NAME", help="the server's model name (without --llm: a local GGUF file for llama.cpp)"
+    )
+    remote.add_argument("--asr", type=endpoint_url, metavar="URL", help="speech recognition: URL/audio/transcriptions")
+    remote.add_argument(
+        "--asr-model", metavar="NAME", help="default whisper-1 (without --asr: a local faster-whisper model folder)"
+    )
     up.set_defaults(func=cmd_up)
 
     for name in SERVICE_ORDER:

@@ -191,3 +191,6 @@ class TracingConfig(Section):
 class LauncherConfig(Section):
     health_timeout_s: float = Field(60.0, gt=0, description="How long `mira up` waits for each /healthz")
     stop_grace_s: float = Field(4.0, gt=0, description="SIGTERM-to-SIGKILL grace (total stop stays < 5 s)")
+    probe_timeout_s: float = Field(
+        2.0, gt=0, description="How long `mira doctor` and `mira up --llm/--asr` wait for a server's GET /models"
+    )

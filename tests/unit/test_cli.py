@@ -22,3 +22,8 @@ def test_doctor_json_is_the_last_line(capsys: pytest.CaptureFixture[str]) -> Non
 def test_up_refuses_services_that_are_not_built(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["up", "--services", "sim,teleporter"]) == 2
     assert "not built yet: teleporter" in capsys.readouterr().out
+
+
+def test_eval_rosco_without_a_corpus_says_how_to_build_one(tmp_path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["eval", "rosco", "--data", str(tmp_path / "none")]) == 2
+    assert "mira data synth --hours H --out" in capsys.readouterr().err
