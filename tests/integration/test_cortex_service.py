@@ -227,8 +227,9 @@ def test_mira_talk_speaks_a_wav_and_saves_the_reply(
     url = f"ws://127.0.0.1:{deployment.ports['cortex']}/v1/session"
     assert main(["talk", "--wav", str(speech), "--url", url, "--save", str(tmp_path / "out"), "--wait", "60"]) == 0
     printed = capsys.readouterr().out
-    assert "heard      «Can you present the plan for next week?»" in printed
-    assert "decided    REPLY" in printed and "response   r1 completed" in printed
+    assert "you        Can you present the plan for next week?\n" in printed
+    assert "decided    REPLY" in printed
+    assert "robot      [speak] Our proposal is to move the team meeting to Thursday afternoon." in printed
     with wave.open(str(tmp_path / "out" / "reply_1.wav")) as reply:
         assert reply.getnframes() / reply.getframerate() > 8  # the whole proposal
 
