@@ -2,7 +2,7 @@
 # typical weather (approximate monthly climate normals, January first), and says so in its result.
 tools:
   timezone: Europe/Berlin
-  default_city: Berlin
+  home_city: Berlin            # the weather's city when none is asked for (the answer names it); null: ask
   max_timer_s: 86400
   climate:
     Berlin:

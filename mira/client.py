@@ -3,6 +3,9 @@
 Playback is simulated on a real-time clock (no sound device needed). Like a real client, it
 acknowledges what it plays: `playback_progress` every 100 ms of playback and
 `playback_done` once all of a response's audio (announced by `tts_end`) has played, or at once on `tts_stop`.
+With `instant_playback` it reports each response's audio as played as soon as all of it has arrived, and
+sends no progress: for evaluations that judge the words (`mira eval dialogue`), a response then ends when
+CORTEX has synthesized it rather than seconds of real-time listening later.
 A reader thread records every event and audio frame with its arrival time.
 """
 
@@ -36,6 +39,7 @@ class CortexClient:
     url: str
     capabilities: tuple[str, ...] = ("playback_progress",)
     token: str | None = None
+    instant_playback: bool = False
     frame_s: float = field(default_factory=lambda: get_config().audio.client_frame_ms / 1000)
     events: list[tuple[float, dict[str, Any]]] = field(default_factory=list)
     audio: list[tuple[float, AudioFrame]] = field(default_factory=list)
@@ -92,6 +96,11 @@ class CortexClient:
             time.sleep(0.01)
         raise AssertionError(f"no {kind} {match} within {timeout} s; events: {[e['type'] for _, e in self.events]}")
 
+    def events_since(self, index: int) -> list[dict[str, Any]]:
+        """The events received after the first `index` (a caller's mark of where a turn began)."""
+        with self._lock:
+            return [event for _, event in self.events[index:]]
+
     def when(self, kind: str, **match: Any) -> float:
         with self._lock:
             return next(t for t, e in self.events if e["type"] == kind and all(e.get(k) == v for k, v in match.items()))
@@ -138,14 +147,15 @@ class CortexClient:
                     state.started, elapsed_here = now, 0.0
                 else:
                     elapsed_here = elapsed
-                state.played_s = min(state.received_s, state.played_s + elapsed_here)
+                played = state.received_s if self.instant_playback else state.played_s + elapsed_here
+                state.played_s = min(state.received_s, played)
                 finished = state.ended and state.played_s >= state.received_s
                 ids = {"session_id": self.session_id, "response_id": response_id, "played_ms": state.played_s * 1000}
                 try:
                     if state.stopped or finished:
                         state.done = True
                         self.send({"type": "playback_done", "interrupted": state.stopped, **ids})
-                    elif report:
+                    elif report and not self.instant_playback:
                         self.send({"type": "playback_progress", **ids})
                 except websockets.exceptions.ConnectionClosed:
                     return

@@ -4,7 +4,8 @@ The user's lines are synthesized speech (a voice unlike the robot's), streamed i
 WebSocket client that plays the replies in real time and reports its playhead. A turn is spoken either
 when the robot is idle or mid-answer (after `bench.mid_answer_s` of the current reply has played). A second
 connection records the simulator's state stream. `mira demo` and `mira bench e2e` both run this; the
-turn records come from what the client saw and from the services' trace files.
+turn records come from what the client saw and from the services' trace files. Besides how a turn is
+decided and moves, some turns check what the reply said, in the words the client played (`mira/reply_content.py`).
 """
 
 from __future__ import annotations
@@ -21,6 +22,8 @@ import websockets.sync.client
 
 from mira.bench.cortex import user_speech
 from mira.client import CortexClient
+from mira.heard import continuity, heard
+from mira.reply_content import ReplyContent, check_content
 from mira_common.config.bench import BenchConfig
 from mira_common.tracing import EventName, TraceEvent, read_events
 
@@ -36,18 +39,41 @@ class Turn:
     tool: str | None = None
     continuation: bool = False  # the interrupted reply goes on
     stops: bool = False  # the reply in progress is aborted and nothing new starts
+    content: ReplyContent | None = None  # what the new reply says, in the words played
 
+
+# The words of a greeting, as `configs/eval/dialogue.yaml` has them (`&hello`).
+GREETING = ReplyContent(
+    "a greeting",
+    ({"any": ["hello", "hi", "hey", "greetings", "welcome", "good morning", "good evening", "nice to meet you"]},),
+)
+# The tool's result, as a person must hear it: the city asked about, both temperatures (digits or words,
+# "minus 1"), the condition. The values are the result's own, whatever the offline data holds.
+WEATHER_IN_BERLIN = ReplyContent(
+    "the weather", ("Berlin", {"result": "high_c"}, {"result": "low_c"}, {"result": "condition"})
+)
+DRAGON_STORY = ReplyContent("a story about a dragon", ({"any": ["dragon", "dragons"]},), no_bare_refusal=True)
 
 DEMO_SCRIPT: tuple[Turn, ...] = (
-    Turn("greeting", "Hello, nice to meet you!", "idle", "REPLY", route="behavior"),
+    Turn("greeting", "Hello, nice to meet you!", "idle", "REPLY", route="behavior", content=GREETING),
     Turn("open question", "Can you tell me something about the moon?", "idle", "REPLY", route="rosco"),
     Turn(
         "objection", "No, wait, that is not what I asked about.", "mid_answer", "INTERRUPT_AND_REPLY", early_abort=True
     ),
     Turn("second question", "What do you know about the planets of our solar system?", "idle", "REPLY", route="rosco"),
     Turn("bystander", "Hey Tom, did you remember to feed the cat?", "mid_answer", "IGNORE", True, continuation=True),
-    Turn("tool request", "What is the weather like in Berlin?", "idle", "REPLY", route="rosco", tool="get_weather"),
-    Turn("long answer", "Can you tell me a story about a dragon?", "idle", "REPLY", route="rosco"),
+    Turn(
+        "tool request",
+        "What is the weather like in Berlin?",
+        "idle",
+        "REPLY",
+        route="rosco",
+        tool="get_weather",
+        content=WEATHER_IN_BERLIN,
+    ),
+    Turn(
+        "long answer", "Can you tell me a story about a dragon?", "idle", "REPLY", route="rosco", content=DRAGON_STORY
+    ),
     Turn("filler", "Um.", "mid_answer", "IGNORE"),
     Turn("stop command", "Stop.", "mid_answer", "INTERRUPT_AND_REPLY", stops=True),
 )
@@ -119,11 +145,12 @@ class StateRecorder:
 
 
 class Conversation:
-    def __init__(self, cortex_url: str, sim_url: str, rate_hz: int, pacing: BenchConfig) -> None:
+    def __init__(self, cortex_url: str, sim_url: str, rate_hz: int, pacing: BenchConfig, bridge: str) -> None:
         self.client = CortexClient(cortex_url)
         self.state = StateRecorder(sim_url)
         self.rate_hz = rate_hz
         self.pacing = pacing
+        self.bridge = bridge  # CORTEX's continuation bridge phrase (dialogue.continuation_bridge)
         self.session_id = ""
 
     def run(self, script: tuple[Turn, ...]) -> list[TurnRecord]:
@@ -230,7 +257,7 @@ class Conversation:
             "continuation": continuation,
             "cue": cue.get("cue"),
             "route": cue.get("route"),
-            "said": "".join(e["text"] for e in of("text_delta", response_id=response_id)).strip(),
+            "said": self._said(response_id).strip(),
             "tools": [{"name": e["name"], "result": e["result"]} for e in of("tool_call", response_id=response_id)],
             "status": end.get("status", "?"),
             "audio_s": round(playback.played_s, 2) if playback else 0.0,
@@ -262,8 +289,13 @@ class Conversation:
         if turn.tool is not None:
             called = [t["name"] for r in new for t in r["tools"] if t["result"] is not None]
             checks.append(Check(f"tool {turn.tool} ran (got {called})", turn.tool in called))
+        if turn.content is not None:
+            checks.append(self._content(turn.content, new))
         if turn.continuation:
-            checks.append(Check("the interrupted reply continued", any(r["continuation"] for r in record.responses)))
+            continued = [r for r in record.responses if r["continuation"]]
+            checks.append(Check("the interrupted reply continued", bool(continued)))
+            if continued and record.interrupted is not None:
+                checks.append(self._continuity(record.interrupted, continued[0]["response_id"]))
         if turn.timing == "mid_answer":
             stopped = any(e["type"] == "tts_stop" and e.get("response_id") == record.interrupted for e in window)
             expected = turn.stops or turn.early_abort
@@ -273,3 +305,28 @@ class Conversation:
         if turn.stops:
             checks.append(Check("no new reply", not new))
         return checks
+
+    def _continuity(self, interrupted: int, continued: int) -> Check:
+        """The continuation's words against the part of the interrupted reply this client had not played."""
+        playback = self.client.playback.get(interrupted)
+        if playback is None:
+            return Check("the interrupted reply had played", False)
+        listener = heard(
+            self.client.of_type("tts_segment", response_id=interrupted), playback.played_s, playback.received_s
+        )
+        result = continuity(self._said(interrupted), self._said(continued), self.bridge, listener)
+        return Check(result.what, result.ok)
+
+    def _content(self, content: ReplyContent, new: list[dict[str, Any]]) -> Check:
+        """The turn's reply (its first new response) against what it must say, in the part this client played."""
+        if not new:
+            return Check(f"said {content.what}: no reply", False)
+        response_id = new[0]["response_id"]
+        playback = self.client.playback.get(response_id)
+        events = [e for e in self.client.events_since(0) if e.get("response_id") == response_id]
+        played_s, received_s = (playback.played_s, playback.received_s) if playback else (0.0, 0.0)
+        result = check_content(content, events, played_s, received_s)
+        return Check(result.what, result.ok)
+
+    def _said(self, response_id: int) -> str:
+        return "".join(e["text"] for e in self.client.of_type("text_delta", response_id=response_id))

@@ -1,4 +1,4 @@
-"""What every service shell shares: process set-up, `/healthz`, Prometheus `/metrics`, and serving."""
+"""What every service shell shares: process set-up, `/healthz`, Prometheus `/metrics`, serving, supervised tasks."""
 
 from __future__ import annotations
 
@@ -7,16 +7,18 @@ import contextlib
 import logging
 import socket
 import time
-from collections.abc import AsyncIterator, Awaitable, Callable
+from collections.abc import AsyncIterator, Awaitable, Callable, Coroutine
 from contextlib import asynccontextmanager
-from typing import Any
+from enum import StrEnum
+from typing import Any, TypeVar
 
 import uvicorn
 from fastapi import FastAPI, Response
 from fastapi.responses import JSONResponse
-from prometheus_client import CONTENT_TYPE_LATEST, CollectorRegistry, generate_latest
+from prometheus_client import CONTENT_TYPE_LATEST, CollectorRegistry, Counter, generate_latest
 
-from mira_common.config import Endpoint
+from mira_common.config import Endpoint, SupervisionConfig
+from mira_common.rejection import Rejection
 from mira_common.udp import Packet, UdpCodec
 
 LOG_FORMAT = "%(asctime)s %(levelname)s %(name)s: %(message)s"
@@ -38,10 +40,12 @@ def create_app(
     on_start: Hook | None = None,
     on_stop: Hook | None = None,
     stats: Callable[[], dict[str, Any]] | None = None,
+    supervisor: Supervisor | None = None,
 ) -> FastAPI:
     """A FastAPI app with `/healthz` (JSON, 200 when healthy, 503 otherwise), `/metrics` and, given `stats`, `/stats`.
 
-    `on_start`/`on_stop` run inside the server's event loop, before it serves and after it stops.
+    `on_start`/`on_stop` run inside the server's event loop, before it serves and after it stops. Given the
+    service's `supervisor`, a background task it gave up on makes `/healthz` 503 and names it, with the reason.
     """
 
     @asynccontextmanager
@@ -61,6 +65,10 @@ def create_app(
     def healthz() -> Response:
         details = health() if health is not None else {}
         healthy = bool(details.pop("healthy", True))
+        if supervisor is not None:
+            tasks = supervisor.health()
+            healthy = healthy and bool(tasks.pop("healthy"))
+            details.update(tasks)
         body = {"service": service, "healthy": healthy, "uptime_s": round(time.monotonic() - started, 3)}
         body.update(details)
         return JSONResponse(body, status_code=200 if healthy else 503)
@@ -106,24 +114,152 @@ async def udp_sender() -> asyncio.DatagramTransport:
 class MotionSender:
     """Authenticated motion datagrams to the bridge: what ROSCO and the behavior library both send.
 
-    Packets sent before `open()` or after `close()` are dropped (the service is starting or stopping)."""
+    Packets sent before `open()` or after `close()` are dropped (the service is starting or stopping). A packet
+    the codec refuses (a value its header cannot hold) is dropped, logged and reported to `on_reject(reason)`:
+    never a `struct.error` in the loop that sends it."""
 
-    def __init__(self, codec: UdpCodec, bridge: Endpoint) -> None:
+    def __init__(self, codec: UdpCodec, bridge: Endpoint, on_reject: Callable[[str], None] = lambda reason: None):
         self.codec = codec
         self.address = (bridge.host, bridge.port)
+        self.on_reject = on_reject
         self._tx: asyncio.DatagramTransport | None = None
 
     async def open(self) -> None:
         self._tx = await udp_sender()
 
     def send(self, packet: Packet) -> None:
-        if self._tx is not None:
-            self._tx.sendto(self.codec.encode(packet), self.address)
+        data = self.codec.try_encode(packet)
+        if isinstance(data, Rejection):
+            logging.getLogger("mira.motion").error("motion datagram not sent (%s): %s", data, packet)
+            self.on_reject(data.reason)
+        elif self._tx is not None:
+            self._tx.sendto(data, self.address)
 
     def close(self) -> None:
         if self._tx is not None:
             self._tx.close()
             self._tx = None
+
+
+# --- supervised background tasks ---------------------------------------------------------------------
+
+
+class TaskPolicy(StrEnum):
+    """What a crash of a long-lived task leads to (besides the log line with the exception and the counter)."""
+
+    RESTART = "restart"  # restart after a back-off; given up, and /healthz 503, after repeated crashes in a row
+    FATAL = "fatal"  # not restarted: /healthz turns 503 at once, with the reason
+
+
+class TaskMetrics:
+    """The supervision counters in one service's registry (made once per registry, shared by its supervisors)."""
+
+    def __init__(self, registry: CollectorRegistry) -> None:
+        crashes = "background tasks and callbacks that raised (or returned), by task"
+        self.crashes = Counter("mira_task_crashes", crashes, ["task"], registry=registry)
+        restarts = "crashed background tasks restarted, by task"
+        self.restarts = Counter("mira_task_restarts", restarts, ["task"], registry=registry)
+
+
+T = TypeVar("T")
+TaskBody = Callable[[], Coroutine[Any, Any, None]]
+
+
+class Supervisor:
+    """Runs a shell's long-lived asyncio tasks so that none ends silently.
+
+    An unsupervised task that raises just stops: asyncio keeps the exception until the task is collected, so
+    the service stays up, `/healthz` says 200, and whatever the loop did (ROSCO's scheduler: every co-speech
+    turn's motion) no longer happens. Here each crash is logged with its exception and counted
+    (`mira_task_crashes_total{task}`); then, by the task's `TaskPolicy`, it is restarted after a back-off
+    (doubling from `restart_backoff_s` to `max_backoff_s`, reset once it ran `stable_after_s`) or given up, which
+    `health()` reports: after `max_consecutive_crashes` crashes in a row, or at once for FATAL. `on_crash` lets the
+    owner drop what the crashed run was working on before the restart, so one bad item cannot crash every run.
+    """
+
+    def __init__(
+        self,
+        metrics: TaskMetrics,
+        config: SupervisionConfig,
+        logger: logging.Logger | None = None,
+        clock: Callable[[], float] = time.monotonic,
+    ) -> None:
+        self.metrics = metrics
+        self.config = config
+        self.log = logger or logging.getLogger("mira.supervisor")
+        self.clock = clock
+        self.tasks: dict[str, asyncio.Task[None]] = {}
+        self.failed: dict[str, str] = {}  # task → why it was given up
+
+    def spawn(
+        self,
+        name: str,
+        body: TaskBody,
+        policy: TaskPolicy = TaskPolicy.RESTART,
+        on_crash: Callable[[BaseException], None] | None = None,
+    ) -> None:
+        """Run `body()` as the long-lived task `name` (it should never return) under `policy`."""
+        if name in self.tasks:
+            raise ValueError(f"a task named {name!r} is already supervised")
+        self.tasks[name] = asyncio.create_task(self._supervise(name, body, policy, on_crash), name=name)
+
+    async def _supervise(
+        self, name: str, body: TaskBody, policy: TaskPolicy, on_crash: Callable[[BaseException], None] | None
+    ) -> None:
+        backoff, in_a_row = self.config.restart_backoff_s, 0
+        while True:
+            started = self.clock()
+            try:
+                await body()
+                error: BaseException = RuntimeError("returned: a long-lived task must not end")
+            except asyncio.CancelledError:
+                raise
+            except Exception as exc:
+                error = exc
+            reason = f"{type(error).__name__}: {error}"
+            self.metrics.crashes.labels(task=name).inc()
+            self.log.error("task %s crashed: %s", name, reason, exc_info=error)
+            if on_crash is not None:
+                try:
+                    on_crash(error)
+                except Exception:
+                    self.log.exception("task %s: its crash handler failed too", name)
+            if self.clock() - started >= self.config.stable_after_s:
+                backoff, in_a_row = self.config.restart_backoff_s, 0
+            in_a_row += 1
+            if policy is TaskPolicy.FATAL or in_a_row >= self.config.max_consecutive_crashes:
+                why = "not restarted" if policy is TaskPolicy.FATAL else f"given up after {in_a_row} crashes in a row"
+                self.failed[name] = f"{reason} ({why})"
+                self.log.critical("task %s stopped for good (%s): /healthz reports it", name, why)
+                return
+            self.metrics.restarts.labels(task=name).inc()
+            self.log.warning("task %s restarts in %.3g s (crash %d in a row)", name, backoff, in_a_row)
+            await asyncio.sleep(backoff)
+            backoff = min(2 * backoff, self.config.max_backoff_s)
+
+    def guard(self, name: str, callback: Callable[[T], None]) -> Callable[[T], None]:
+        """`callback` for an event source that must outlive any one event (a UDP receiver): what it raises is
+        logged and counted like a task's crash, and the next event is handled as usual."""
+
+        def guarded(item: T) -> None:
+            try:
+                callback(item)
+            except Exception as exc:
+                self.metrics.crashes.labels(task=name).inc()
+                self.log.error("%s failed: %s: %s", name, type(exc).__name__, exc, exc_info=exc)
+
+        return guarded
+
+    def health(self) -> dict[str, Any]:
+        """`healthy` is False once a task was given up; `failed_tasks` says which and why."""
+        if not self.failed:
+            return {"healthy": True}
+        return {"healthy": False, "failed_tasks": dict(self.failed)}
+
+    async def stop(self) -> None:
+        """Cancel every task and wait until each has stopped."""
+        await cancel_tasks(list(self.tasks.values()))
+        self.tasks.clear()
 
 
 async def cancel_tasks(tasks: list[asyncio.Task[None]]) -> None:

@@ -9,7 +9,7 @@ Layout, little-endian, no padding::
     6      2    flags        reserved, must be 0
     8      16   session_id   UUID bytes
     24     8    response_id  u64
-    32     4    seq          per-sender sequence number, u32
+    32     4    seq          sequence number within the sender's stream for this response, from 1, u32
     36     8    emit_ns      sender's time.monotonic_ns() at send
     44     8    play_ns      intended play time, monotonic ns on the audio clock; NO_PLAY_TIME if none
     52     2    joint_count  n (frames and state carry the robot's joints; control kinds carry 0)
@@ -18,7 +18,13 @@ Layout, little-endian, no padding::
 
 `decode` never raises: it returns a `Packet` or a `Rejection` whose reason is one of `REJECTION_REASONS`.
 The tag is checked before any field that only an authentic sender could make meaningful, so an
-unauthenticated datagram is always reported as `bad_tag`, whatever else is wrong with it.
+unauthenticated datagram is always reported as `bad_tag`, whatever else is wrong with it. Times are
+host-monotonic, so never negative: `emit_ns` >= 0, `play_ns` >= 0 or NO_PLAY_TIME (`bad_time`). How far a
+time may be from now, and how far `seq` may jump, the receivers judge (they know now and the stream).
+
+`try_encode` never raises either: a value the header cannot hold (`struct.pack` would raise) or a time
+a receiver would reject is a `Rejection` with a reason in `ENCODE_REJECTIONS`, for the sender to count;
+`encode` raises it as `EncodeError`, for senders whose packets are their own.
 """
 
 from __future__ import annotations
@@ -26,6 +32,7 @@ from __future__ import annotations
 import hashlib
 import hmac
 import struct
+from collections import OrderedDict
 from dataclasses import dataclass, field
 from enum import IntEnum
 
@@ -50,7 +57,20 @@ REJECTION_REASONS = (
     "bad_flags",
     "joint_count",
     "non_finite",
+    "bad_time",
 )
+ENCODE_REJECTIONS = ("joint_count", "out_of_range", "bad_time")
+U32_MAX = 2**32 - 1
+U64_MAX = 2**64 - 1
+I64_MAX = 2**63 - 1
+
+
+class EncodeError(ValueError):
+    """A packet the codec will not encode; `rejection` says why (the field and its value)."""
+
+    def __init__(self, rejection: Rejection) -> None:
+        super().__init__(str(rejection))
+        self.rejection = rejection
 
 
 class PacketKind(IntEnum):
@@ -106,10 +126,34 @@ class UdpCodec:
         mac.update(body)
         return mac.digest()[:TAG_BYTES]
 
-    def encode(self, packet: Packet) -> bytes:
+    def check(self, packet: Packet) -> Rejection | None:
+        """Why `packet` cannot be encoded, or None: every field fits its header slot and would be accepted."""
         expected = self.joint_count if packet.kind in CARRIES_JOINTS else 0
         if packet.joints.size != expected:
-            raise ValueError(f"{packet.kind.name} carries {expected} joints, got {packet.joints.size}")
+            return Rejection("joint_count", f"{packet.kind.name} carries {expected} joints, got {packet.joints.size}")
+        if not 0 <= packet.response_id <= U64_MAX:
+            return Rejection("out_of_range", f"response_id {packet.response_id} is not a u64")
+        if not 0 <= packet.seq <= U32_MAX:
+            return Rejection("out_of_range", f"seq {packet.seq} is not a u32")
+        if not 0 <= packet.emit_ns <= I64_MAX:
+            return Rejection("bad_time", f"emit_ns {packet.emit_ns} is not a monotonic time")
+        if packet.play_ns != NO_PLAY_TIME and not 0 <= packet.play_ns <= I64_MAX:
+            return Rejection("bad_time", f"play_ns {packet.play_ns} is neither a monotonic time nor NO_PLAY_TIME")
+        return None  # non-finite joints encode (a buggy producer's bytes); every receiver rejects them
+
+    def try_encode(self, packet: Packet) -> bytes | Rejection:
+        """The datagram, or why not: what a service shell sends with, counting each rejection."""
+        rejection = self.check(packet)
+        return rejection if rejection is not None else self._encode(packet)
+
+    def encode(self, packet: Packet) -> bytes:
+        """The datagram; raises `EncodeError` (a ValueError) for a packet `check` rejects."""
+        rejection = self.check(packet)
+        if rejection is not None:
+            raise EncodeError(rejection)
+        return self._encode(packet)
+
+    def _encode(self, packet: Packet) -> bytes:
         body = (
             HEADER.pack(
                 MAGIC,
@@ -151,6 +195,8 @@ class UdpCodec:
         joints = np.frombuffer(data, dtype="<f4", count=count, offset=HEADER.size)
         if not np.isfinite(joints).all():
             return Rejection("non_finite", f"{int((~np.isfinite(joints)).sum())} non-finite joint values")
+        if emit_ns < 0 or play_ns < NO_PLAY_TIME:
+            return Rejection("bad_time", f"emit_ns {emit_ns}, play_ns {play_ns}: monotonic times are never negative")
         return Packet(packet_kind, session, response, seq, emit_ns, play_ns, joints.copy())
 
 
@@ -159,10 +205,16 @@ def max_datagram_size(joint_count: int) -> int:
 
 
 class PacketSequencer:
-    """Stamps a sender's outgoing packets with its own increasing sequence number."""
+    """Stamps a sender's packets with a sequence number per response: 1 for its first datagram, then +1.
 
-    def __init__(self) -> None:
-        self.seq = 0
+    Per response, not per sender, so that a receiver can judge a response's first datagram too: its seq
+    must be near 1 (`bridge.max_seq_jump`), which a forged seq of 2**32 - 1 is not. A sender keeps the
+    counters of its `max_streams` most recent responses (a response older than that has long ended).
+    """
+
+    def __init__(self, max_streams: int = 4096) -> None:
+        self.max_streams = max_streams
+        self._next: OrderedDict[tuple[bytes, int], int] = OrderedDict()
 
     def packet(
         self,
@@ -173,6 +225,11 @@ class PacketSequencer:
         play_ns: int = NO_PLAY_TIME,
         joints: np.ndarray | None = None,
     ) -> Packet:
-        self.seq += 1
+        key = (session_id, response_id)
+        seq = self._next.get(key, 0) + 1
+        self._next[key] = seq
+        self._next.move_to_end(key)
+        while len(self._next) > self.max_streams:
+            self._next.popitem(last=False)
         payload = np.zeros(0, dtype=np.float32) if joints is None else joints
-        return Packet(kind, session_id, response_id, self.seq, emit_ns, play_ns, payload)
+        return Packet(kind, session_id, response_id, seq, emit_ns, play_ns, payload)

@@ -115,6 +115,7 @@ def converse(config: MiraConfig, script: tuple[Turn, ...]) -> tuple[Conversation
         f"{services.sim.ws_url}/v1/state",
         config.audio.sample_rate_hz,
         config.bench,
+        config.dialogue.continuation_bridge,
     )
     return conversation, conversation.run(script)
 
@@ -183,9 +184,15 @@ def fixed_latency_llm(first_token_ms: float) -> Any:
         "axis for every trip around the Earth, so we always see the same side. Its pull raises the tides, twice "
         "a day, all around the world. People first walked on it in nineteen sixty nine."
     )
+    story = (
+        "<motion:speak> Once upon a time a small green dragon lived on a mountain above a quiet village. Every "
+        "evening she flew down to warm the baker's ovens with her breath, and the village shared its bread with "
+        "her. One winter the ovens froze, and the little dragon kept them burning until spring came back."
+    )  # the demo's story turn checks that the words played tell of a dragon
     rules = [
         ("high_c", reply("<motion:speak> It is usually cloudy in Berlin this month, a little above freezing.")),
         ("interrupted", reply(answer.replace("<motion:speak> The moon", "<motion:speak> As I was saying, the moon"))),
+        ("dragon", reply(story)),
         ("weather", ScriptedReply(tool_calls=[("get_weather", {"city": "Berlin"})], first_delay_s=delay)),
         ("meet you", reply("<motion:wave> Hello! It is lovely to meet you.")),
         ("Hi", reply("<motion:wave> Hello there!")),

@@ -1,4 +1,5 @@
-"""`mira eval motion` (the paper's Table 2 for any clips) and `mira eval rosco` (GT, ROSCO and baselines)."""
+"""`mira eval motion` (the paper's Table 2 for any clips), `mira eval rosco` (GT, ROSCO and baselines) and
+`mira eval dialogue` (typed conversations with the real CORTEX, each turn checked)."""
 
 from __future__ import annotations
 
@@ -64,6 +65,23 @@ def cmd_eval_rosco(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_eval_dialogue(args: argparse.Namespace) -> int:
+    from mira.evaluation.dialogue.command import default_cases, evaluate_dialogue
+    from mira.evaluation.dialogue.runner import CortexUnavailable
+    from mira_common.config import get_config
+
+    try:
+        table, report = evaluate_dialogue(get_config(), Path(args.cases or default_cases()), args.url, args.token)
+    except (OSError, ValueError) as error:
+        print(f"mira eval dialogue: {error}", file=sys.stderr)
+        return 2
+    except CortexUnavailable as error:
+        print(f"mira eval dialogue: {error}", file=sys.stderr)
+        return 1
+    emit(table, report, args.json)
+    return 0
+
+
 def register(sub: argparse._SubParsersAction) -> None:
     evaluate = sub.add_parser("eval", help="evaluations that print tables").add_subparsers(dest="eval", required=True)
     motion = evaluate.add_parser("motion", help="BC, BeatAlign, FID-G, collisions (paper Table 2)")
@@ -94,3 +112,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     rosco.add_argument("--card", action="store_true", help="write MODEL_CARD.md into the checkpoint")
     add_json_flag(rosco)
     rosco.set_defaults(func=cmd_eval_rosco)
+
+    dialogue = evaluate.add_parser("dialogue", help="typed conversations with CORTEX: tools, facts, cues, refusals")
+    dialogue.add_argument("--cases", help="the case file (default: configs/eval/dialogue.yaml)")
+    dialogue.add_argument("--url", help="a running CORTEX, ws://HOST:PORT/v1/session (default: start CORTEX alone)")
+    dialogue.add_argument("--token", help="the hello token, when CORTEX requires one")
+    add_json_flag(dialogue)
+    dialogue.set_defaults(func=cmd_eval_dialogue)

@@ -24,6 +24,7 @@ from mira_common.config.cortex import (
     AffectConfig,
     ArbiterConfig,
     AsrConfig,
+    CapabilitiesConfig,
     CortexConfig,
     DialogueConfig,
     EchoConfig,
@@ -45,6 +46,7 @@ from mira_common.config.sections import (
     MotionConfig,
     RhpcConfig,
     ServicesConfig,
+    SupervisionConfig,
     TracingConfig,
     UdpConfig,
 )
@@ -83,6 +85,7 @@ class MiraConfig(BaseSettings):
     services: ServicesConfig = ServicesConfig()
     udp: UdpConfig = UdpConfig()
     tracing: TracingConfig = TracingConfig()
+    supervision: SupervisionConfig = SupervisionConfig()
     launcher: LauncherConfig = LauncherConfig()
     sim: SimConfig = SimConfig()
     bridge: BridgeConfig = BridgeConfig()
@@ -180,6 +183,7 @@ __all__ = [
     "BehaviorConfig",
     "BenchConfig",
     "BridgeConfig",
+    "CapabilitiesConfig",
     "ClipValidationConfig",
     "CortexConfig",
     "Cue",
@@ -198,6 +202,7 @@ __all__ = [
     "SafetyConfig",
     "ServicesConfig",
     "SimConfig",
+    "SupervisionConfig",
     "ToolsConfig",
     "TracingConfig",
     "TtsConfig",

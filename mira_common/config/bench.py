@@ -26,3 +26,10 @@ class BenchConfig(Section):
         2.0, gt=0, description="a turn the VAD never opened is given up this long after its speech"
     )
     turn_timeout_s: float = Field(40.0, gt=0, description="longest wait for the robot to finish or reach mid-answer")
+    # `mira eval dialogue` (mira/evaluation/dialogue/): typed turns, each waited for to the end of its response.
+    eval_turn_timeout_s: float = Field(
+        120.0,
+        gt=0,
+        description="longest wait for a typed turn's response to end: a story from the embedded model on a "
+        "busy 2-core machine takes tens of seconds",
+    )

@@ -46,4 +46,36 @@ class BridgeConfig(Section):
     outbox_messages: int = Field(
         64, ge=8, description="messages buffered per control connection before it is dropped as too slow"
     )
+    # Plausibility windows (issue 32): a value beyond one is rejected and counted, never adopted, so one
+    # forged or corrupt number cannot move a floor, a sequence or a clock for good.
+    max_play_ahead_s: float = Field(
+        10.0,
+        gt=0,
+        le=600,
+        description="a frame may play at most this long after it arrives (ROSCO leads by rosco.max_lead_s, "
+        "behaviors by behavior.lead_s); one further ahead is rejected",
+    )
+    max_play_late_s: float = Field(
+        30.0,
+        gt=0,
+        le=600,
+        description="a frame whose play time passed longer ago than this is rejected, not stretched into the "
+        "response (a late frame within it is moved later, smoothly)",
+    )
+    max_seq_jump: int = Field(
+        65_536,
+        ge=1,
+        le=2**31,
+        description="a datagram's seq may be at most this far past the last accepted of its response (about this "
+        "for its first): producers number each response from 1, and loss or frames refused while paused leave far "
+        "smaller gaps; a forged 2^32-1 is rejected, not adopted",
+    )
+    max_response_id_jump: int = Field(
+        65_536,
+        ge=1,
+        le=2**32,
+        description="bridge_open / bridge_abort may name a response at most this far beyond the session's newest "
+        "(its floor or its open response; 0 for a new session): CORTEX numbers responses 1, 2, …, so a floor "
+        "raised to 2^64-1 would refuse the session for good",
+    )
     safety: SafetyConfig = SafetyConfig()

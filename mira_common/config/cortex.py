@@ -8,6 +8,39 @@ from pydantic import Field, SecretStr, field_validator
 
 from mira_common.config.sections import Section
 
+# Defaults too long for a field, one line per kind.
+CANNOT = {
+    "handle": (
+        "bring", "fetch", "carry", "pick up", "put down", "open", "close", "shut", "hand me", "pass me", "give me",
+        "get me", "clean", "tidy", "wash", "cook", "make me", "pour", "lift", "push", "pull", "throw", "catch", "buy",
+        "feed", "water the", "turn on", "turn off", "switch on", "switch off", "lock", "unlock", "answer the door",
+        "drive", "come here", "follow me",
+    ),
+    "sense": ("see", "look at", "watch", "read this", "smell", "taste", "recognise", "recognize"),
+}  # fmt: skip
+SENSING_QUESTIONS = (
+    "what am i holding", "what am i wearing", "what i'm holding", "what i'm wearing", "what colour is", "what color is",
+    "what colour are", "what color are", "how do i look", "how many fingers", "what's in my hand",
+    "what is in my hand", "what do i have in my hand",
+)  # fmt: skip
+KEYWORDS = {
+    "get_weather": (
+        "weather", "forecast", "raining", "rain today", "going to rain", "will it rain", "umbrella",
+        "temperature outside",
+    ),
+    "get_time": ("what time", "the time", "what day"),
+    "play_music": ("play music", "play some", "play a song", "play something"),
+    "set_timer": ("set a timer", "timer for"),
+}  # fmt: skip
+ARGUMENT_KEYWORDS = {
+    "get_weather": (
+        "rain", "snow", "snowing", "sunny", "cloudy", "windy", "foggy", "cold", "warm", "hot", "chilly", "freezing",
+        "temperature", "degrees",
+    ),
+    "set_timer": ("timer", "remind me", "wake me", "alarm", "countdown"),
+    "play_music": ("hear", "listen to", "put on", "turn on", "play"),
+}  # fmt: skip
+
 
 class ArbiterConfig(Section):
     """Deterministic rules of the Deliberative Turn Arbiter (paper section 3.2); lower-case phrases."""
@@ -34,13 +67,67 @@ class ArbiterConfig(Section):
     )
 
 
+class CapabilitiesConfig(Section):
+    """What the robot can and cannot do: a request it cannot carry out gets an honest answer (capability.py)."""
+
+    guard: Literal["auto", "on", "off"] = Field(
+        "auto",
+        description="a request the robot cannot carry out is answered with `reply` instead of the model (auto: on "
+        "for the embedded llama_cpp model, which claimed such actions: 'I've brought you a glass of water.')",
+    )
+    can: tuple[str, ...] = Field(
+        ("talk", "gesture with my arms", "tell you the weather and the time", "set timers", "play music"),
+        min_length=1,
+        description="what the robot can do, as it says it after 'I can'; also what an answer to 'what can you "
+        "do?' must mention",
+    )
+    cannot: dict[str, tuple[str, ...]] = Field(
+        default_factory=lambda: dict(CANNOT),
+        description="kind → the actions (lower-case verb phrases) the robot has no means for, by kind of "
+        "inability (counted per kind)",
+    )
+    sensing_questions: tuple[str, ...] = Field(
+        SENSING_QUESTIONS,
+        description="questions only eyes could answer, when they are about what is in front of the robot",
+    )
+    sense_verb: str = Field("see", min_length=1, description="what the robot cannot do to answer a sensing question")
+    reply: str = Field(
+        "I can't {action}: I can {abilities}.",
+        description="{action}: the request's action, pronouns turned ('bring you a glass of water'); {abilities}: "
+        "the `can` list",
+    )
+
+    @field_validator("cannot")
+    @classmethod
+    def _actions(cls, cannot: dict[str, tuple[str, ...]]) -> dict[str, tuple[str, ...]]:
+        for kind, actions in cannot.items():
+            if not actions or any(not a.strip() or a != a.lower() for a in actions):
+                raise ValueError(f"cannot.{kind}: a non-empty list of lower-case phrases")
+        return cannot
+
+    @field_validator("reply")
+    @classmethod
+    def _says_the_action(cls, reply: str) -> str:
+        if "{action}" not in reply:
+            raise ValueError("the reply says what the robot cannot do: it needs {action}")
+        return reply
+
+
 class DialogueConfig(Section):
     """The Reactive Dialogue Generator's instructions and the response lifecycle (paper section 3.2)."""
 
     persona: str = Field(
-        "You are MIRA, a friendly humanoid companion robot. You speak briefly and warmly, in plain spoken "
-        "English without lists or markup.",
+        "You are MIRA, a friendly companion robot. You can talk, move your arms, tell the weather and the time, "
+        "set timers and play music, but you cannot fetch things or see. You speak briefly and warmly, in plain "
+        "spoken English without lists or markup.",
         min_length=1,
+    )
+    introduction: str = Field(
+        "Hi, I'm MIRA, a companion robot. I can talk with you, gesture with my arms, tell you the weather and the "
+        "time, set timers and play music.",
+        min_length=1,
+        description="the persona's self-introduction: the answer to a greeting or 'who are you?' that the model "
+        "answered with a bare refusal",
     )
     task: str = Field("Help the people around you and keep the conversation going.", min_length=1)
     cue_instruction: str = Field(
@@ -50,9 +137,19 @@ class DialogueConfig(Section):
     )
     continuation_instruction: str = Field(
         'You were interrupted by speech that was not meant for you. You had already said: "{spoken}". '
-        'You had planned to go on: "{unspoken}". Continue your reply from exactly where you stopped, '
-        "without repeating what you already said.",
-        description="{spoken}/{unspoken} are replaced from the saved response context",
+        'You are saying the rest of what you had written now: "{unspoken}". Write only the words that come '
+        "after that, to finish your reply, without repeating any of it.",
+        description="asks for the rest of a reply the model had not finished when it was interrupted; "
+        "{spoken}/{unspoken} are replaced by what was heard and the remainder that is said again word for word",
+    )
+    continuation_bridge: str = Field(
+        "As I was saying,",
+        max_length=80,
+        description="said before the remainder of a reply that continues after an ignored interruption; may be empty",
+    )
+    continuation_resume: Literal["word", "clause"] = Field(
+        "word",
+        description="a continued reply resumes at the start of the word that was playing, or of its clause",
     )
     timer_instruction: str = Field(
         'The timer "{label}" that the user set has just gone off. Tell them, briefly.',
@@ -78,6 +175,43 @@ class DialogueConfig(Section):
     )
     sentence_max_chars: int = Field(160, ge=20, description="a longer sentence is split at a clause boundary")
     max_tool_rounds: int = Field(3, ge=1, description="LLM rounds with tool calls per response")
+    refusal_guard: Literal["auto", "on", "off"] = Field(
+        "auto",
+        description="a bare refusal ('I'm sorry, no.') to a greeting, a question or a request is replaced "
+        "(services/cortex/refusal.py; auto: on for the embedded llama_cpp model, which gives them)",
+    )
+    refusal_instruction: str = Field(
+        "Your reply must not be a refusal. Answer the user's last message directly, in one or two friendly "
+        "sentences. If it asks for something you cannot do, say what you cannot do and what you can do instead.",
+        min_length=1,
+        description="the note for the one retry after a bare refusal",
+    )
+    refusal_reply: str = Field(
+        "I'm not sure how to answer that. I can chat with you, tell you the weather or the time, set a timer or "
+        "play music.",
+        min_length=1,
+        description="spoken when the retry is a bare refusal too",
+    )
+    loop_repeats: int = Field(
+        3, ge=2, description="this many consecutive copies of a phrase or number are a loop: only the first is spoken"
+    )
+    loop_max_words: int = Field(8, ge=1, description="the longest phrase (in words) the loop guard looks for")
+    capabilities: CapabilitiesConfig = Field(default_factory=CapabilitiesConfig)
+    recall_user_reply: str = Field(
+        "You asked me: {said}",
+        description="said to 'what did I just ask you?' when the model's answer misses what the person had asked "
+        "(services/cortex/recall.py; refusal_guard); {said}: the person's last turn",
+    )
+    recall_robot_reply: str = Field(
+        "I said: {said}", description="the same for 'what did you just say?'; {said}: the robot's last turn"
+    )
+
+    @field_validator("recall_user_reply", "recall_robot_reply")
+    @classmethod
+    def _says_the_turn(cls, reply: str) -> str:
+        if "{said}" not in reply:
+            raise ValueError("a recall reply says the turn back: it needs {said}")
+        return reply
 
 
 class Climate(Section):
@@ -99,7 +233,11 @@ class ToolsConfig(Section):
     """Local data behind the dialogue tools (configs/tools.yaml): nothing is fetched from a network."""
 
     timezone: str = Field("UTC", description="IANA zone for the time tool")
-    default_city: str = "Berlin"
+    home_city: str | None = Field(
+        "Berlin",
+        description="the weather tool's city when a request names none; the spoken answer names it, so the "
+        "default is heard (null: the robot asks which city)",
+    )
     climate: dict[str, tuple[Climate, ...]] = Field(
         default_factory=dict, description="city → 12 monthly climate normals, January first"
     )
@@ -111,14 +249,45 @@ class ToolsConfig(Section):
         "embedded llama_cpp model, which cannot call tools)",
     )
     keywords: dict[str, tuple[str, ...]] = Field(
-        default_factory=lambda: {
-            "get_weather": ("weather", "forecast", "raining", "rain today", "temperature outside"),
-            "get_time": ("what time", "the time", "what day"),
-            "play_music": ("play music", "play some", "play a song", "play something"),
-            "set_timer": ("set a timer", "timer for"),
-        },
+        default_factory=lambda: dict(KEYWORDS),
         description="keyword routing: a turn containing one of a tool's phrases calls that tool",
     )
+    argument_keywords: dict[str, tuple[str, ...]] = Field(
+        default_factory=lambda: dict(ARGUMENT_KEYWORDS),
+        description="keyword routing: a turn containing one of these calls the tool only when it is phrased as a "
+        "request and names an argument of the tool — a place or a day (weather), a duration (timer), a title, "
+        "artist or genre of the music list or a word for music (music) — so that 'my coffee is cold' or "
+        "'remind me what you said' stays with the model",
+    )
+    follow_up_openers: tuple[str, ...] = Field(
+        ("and", "what about", "how about"),
+        description="keyword routing: right after a routed call, a short turn opening with one of these ('And "
+        "tomorrow?', 'What about Paris?') repeats the call with what it names changed",
+    )
+    follow_up_max_words: int = Field(
+        6, ge=1, le=20, description="a follow-up has at most this many words after its opener (or without one)"
+    )
+    result_speech: Literal["auto", "verbalizer", "model"] = Field(
+        "auto",
+        description="who words a tool's result: the verbalizer's sentence (services/cortex/verbalizer.py), or the "
+        "dialogue model, whose first sentence is replaced by the verbalizer's when it misses the result's facts "
+        "(auto: the verbalizer when keyword routing is on, i.e. for a model that cannot read a result reliably)",
+    )
+
+    @field_validator("keywords", "argument_keywords")
+    @classmethod
+    def _phrases(cls, keywords: dict[str, tuple[str, ...]]) -> dict[str, tuple[str, ...]]:
+        for tool, phrases in keywords.items():
+            if any(not phrase.strip() for phrase in phrases):
+                raise ValueError(f"an empty phrase for {tool!r} would match every turn")
+        return keywords
+
+    @field_validator("follow_up_openers")
+    @classmethod
+    def _openers(cls, openers: tuple[str, ...]) -> tuple[str, ...]:
+        if any(not opener.strip() or opener != opener.lower() for opener in openers):
+            raise ValueError("follow_up_openers are non-empty lower-case phrases")
+        return openers
 
     @field_validator("climate")
     @classmethod
@@ -225,4 +394,11 @@ class CortexConfig(Section):
     )
     close_flush_ms: float = Field(
         50.0, gt=0, description="a closing session waits this long for its last abort to reach the bridge"
+    )
+    playback_slack_ms: float = Field(
+        500.0,
+        ge=0,
+        le=60_000,
+        description="a client's playhead may run ahead of the audio CORTEX sent for the response by at most this "
+        "(rounding, the client's resampling); a report beyond it is refused with `implausible_playback`",
     )

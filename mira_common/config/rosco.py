@@ -53,3 +53,17 @@ class RoscoServiceConfig(Section):
     outbox_messages: int = Field(
         256, ge=8, description="messages buffered per CORTEX connection; when full, further ones are dropped"
     )
+    max_clock_ahead_s: float = Field(
+        10.0,
+        gt=0,
+        le=600,
+        description="a cospeech_clock may put sample 0 at most this far after now (CORTEX: first audio + "
+        "dialogue.playout_delay_ms); a later one is refused with `bad_clock`",
+    )
+    max_clock_behind_s: float = Field(
+        3600.0,
+        gt=0,
+        le=86_400,
+        description="… and at most this far before now (a resync from the client's playhead puts it up to the "
+        "response's audio back; the protocol caps played_ms at one hour)",
+    )

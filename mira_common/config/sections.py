@@ -183,6 +183,25 @@ class UdpConfig(Section):
         return self.key.get_secret_value().encode()
 
 
+class SupervisionConfig(Section):
+    """How every service shell supervises its long-lived asyncio tasks (mira_common/service.py)."""
+
+    restart_backoff_s: float = Field(
+        0.1, gt=0, le=10, description="a crashed task restarts after this; each consecutive crash doubles it"
+    )
+    max_backoff_s: float = Field(5.0, gt=0, le=60, description="the longest wait before a restart")
+    stable_after_s: float = Field(
+        30.0, gt=0, description="a task that ran this long since its restart starts over from the first back-off"
+    )
+    max_consecutive_crashes: int = Field(
+        5,
+        ge=1,
+        le=1000,
+        description="a task that crashed this often in a row (never stable in between) is given up: /healthz "
+        "turns 503 and says which task and why",
+    )
+
+
 class TracingConfig(Section):
     enabled: bool = True
     runs_dir: Path = Path("runs")

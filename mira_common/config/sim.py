@@ -28,3 +28,20 @@ class SimConfig(Section):
     viewer_queue_messages: int = Field(
         8, ge=1, description="state messages buffered per viewer; a slow viewer loses the oldest"
     )
+    max_seq_jump: int = Field(
+        65_536,
+        ge=1,
+        le=2**31,
+        description="a command's seq may be at most this far past the last of its response (the bridge numbers "
+        "each response from 1); beyond is dropped and counted, not adopted",
+    )
+    max_play_ahead_s: float = Field(
+        60.0,
+        gt=0,
+        le=600,
+        description="a frame playing further ahead than this is dropped: the bridge sends frames at most "
+        "bridge.max_play_ahead_s plus the lateness it stretches a response by (< bridge.max_play_late_s) ahead",
+    )
+    max_play_late_s: float = Field(
+        30.0, gt=0, le=600, description="a frame whose play time passed longer ago than this is dropped"
+    )

@@ -56,6 +56,14 @@ class AudioFrame:
         return np.frombuffer(self.pcm, dtype="<i2").astype(np.float32) / 32768.0
 
     def encode(self) -> bytes:
+        """The frame's bytes; a field its header cannot hold is a ValueError that names it, never `struct.error`."""
+        for name, value, low, high in (
+            ("sample_rate", self.sample_rate, 1, MAX_SAMPLE_RATE),
+            ("response_id", self.response_id, 0, 2**64 - 1),
+            ("seq", self.seq, 0, 2**32 - 1),
+        ):
+            if not low <= value <= high:
+                raise ValueError(f"audio frame {name} {value} is out of range {low}..{high}")
         return HEADER.pack(MAGIC, VERSION, self.format, self.sample_rate, self.response_id, self.seq) + self.pcm
 
     @classmethod

@@ -21,6 +21,30 @@ ResponseId = Annotated[
     ),
 ]
 
+# The bounds every number on the wire is validated against (docs/protocol.md, "Ranges"). Each is far beyond
+# any legitimate value and well inside what the receiver computes with it: a time in ns plus an hour of audio
+# stays inside int64, which is what the UDP datagrams carry.
+MAX_AUDIO_MS = 3_600_000.0  # one hour: a response's audio is minutes (160 tokens a round, 4 rounds at most)
+MAX_SESSION_MS = 1e12  # ~31 years of a session's input audio: only finiteness is the point
+MAX_COUNT = 2**32 - 1  # frames, steps, segments, utterances: u32, like the audio frame's seq
+MIN_SAMPLE_RATE_HZ = 8_000  # telephone speech, the lowest rate anyone sends speech at
+MAX_SAMPLE_RATE_HZ = 192_000  # what the audio frame decoder accepts (audio_frame.MAX_SAMPLE_RATE)
+MAX_RATE_HZ = 10_000.0  # control and state rates (the controller runs at 250 Hz)
+MAX_JOINTS = 256  # as the UDP codec (udp.MAX_JOINTS)
+
+MonotonicNs = Annotated[
+    int, Field(ge=0, lt=2**63, description="Host-monotonic time, ns (CLOCK_MONOTONIC: non-negative, an int64)")
+]
+AudioMs = Annotated[
+    float, Field(ge=0, le=MAX_AUDIO_MS, allow_inf_nan=False, description="Audio time within one response, ms")
+]
+SessionMs = Annotated[
+    float, Field(ge=0, le=MAX_SESSION_MS, allow_inf_nan=False, description="Position in a session's input audio, ms")
+]
+Count = Annotated[int, Field(ge=0, le=MAX_COUNT)]
+SampleRateHz = Annotated[int, Field(ge=MIN_SAMPLE_RATE_HZ, le=MAX_SAMPLE_RATE_HZ, description="Audio rate, Hz")]
+RateHz = Annotated[float, Field(gt=0, le=MAX_RATE_HZ, allow_inf_nan=False)]
+
 
 def new_session_id() -> str:
     return uuid.uuid4().hex
@@ -34,7 +58,8 @@ def session_id_bytes(session_id: str) -> bytes:
 class Message(BaseModel):
     """Base of every JSON message: a `type` discriminator (set by each subclass) and the protocol version."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    # No float on any link may be infinite or NaN (JSON's 1e999 parses as +inf): each is refused like any invalid field.
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
     v: Literal[1] = PROTOCOL_VERSION
 

@@ -6,7 +6,7 @@ from typing import Annotated, Literal
 
 from pydantic import Field, TypeAdapter
 
-from mira_common.protocol.base import ErrorMessage, Message, ResponseScoped
+from mira_common.protocol.base import MAX_AUDIO_MS, ErrorMessage, Message, ResponseScoped
 
 # --- CORTEX → behavior ------------------------------------------------------------------------
 
@@ -33,7 +33,7 @@ class BehaviorStarted(ResponseScoped):
     type: Literal["behavior_started"] = "behavior_started"
     cue: str
     clip: str
-    duration_s: float = Field(ge=0)
+    duration_s: float = Field(ge=0, le=MAX_AUDIO_MS / 1000, description="The clip's length (a clip is seconds long)")
 
 
 class BehaviorFinished(ResponseScoped):

@@ -7,7 +7,7 @@ from typing import Annotated, Literal
 
 from pydantic import Field, TypeAdapter
 
-from mira_common.protocol.base import ErrorMessage, ResponseScoped
+from mira_common.protocol.base import ErrorMessage, MonotonicNs, ResponseScoped
 
 # --- CORTEX → bridge --------------------------------------------------------------------------
 
@@ -69,7 +69,7 @@ class BridgeEvent(ResponseScoped):
 
     type: Literal["bridge_event"] = "bridge_event"
     event: BridgeEventName
-    at_ns: int = Field(description="Host-monotonic time of the event")
+    at_ns: MonotonicNs = Field(description="Host-monotonic time of the event")
 
 
 FromBridge = Annotated[BridgeAck | BridgeEvent | ErrorMessage, Field(discriminator="type")]

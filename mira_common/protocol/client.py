@@ -11,13 +11,22 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, TypeAdapter
 
-from mira_common.protocol.base import ErrorMessage, Message, ResponseScoped, SessionScoped
+from mira_common.protocol.base import (
+    AudioMs,
+    Count,
+    ErrorMessage,
+    Message,
+    ResponseScoped,
+    SampleRateHz,
+    SessionMs,
+    SessionScoped,
+)
 
 
 class AudioSpec(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
-    sample_rate_hz: int = Field(16_000, gt=0)
+    sample_rate_hz: SampleRateHz = 16_000
     format: Literal["s16le"] = "s16le"
     channels: Literal[1] = 1
 
@@ -31,7 +40,9 @@ class Hello(Message):
     type: Literal["hello"] = "hello"
     token: str | None = None
     client: str = Field("unknown", max_length=100, description="Client name/version, for logs")
-    capabilities: tuple[str, ...] = Field((), description="e.g. 'playback_progress', 'echo_cancellation', 'text_input'")
+    capabilities: tuple[str, ...] = Field(
+        (), max_length=32, description="e.g. 'playback_progress', 'echo_cancellation', 'text_input'"
+    )
     input_audio: AudioSpec = AudioSpec()
 
 
@@ -39,12 +50,12 @@ class PlaybackProgress(ResponseScoped):
     """The client's playhead in the response's audio; establishes the audio clock for co-speech motion."""
 
     type: Literal["playback_progress"] = "playback_progress"
-    played_ms: float = Field(ge=0, description="Audio of the response played so far, in ms of audio time")
+    played_ms: AudioMs = Field(description="Audio of the response played so far, in ms of audio time")
 
 
 class PlaybackDone(ResponseScoped):
     type: Literal["playback_done"] = "playback_done"
-    played_ms: float = Field(ge=0)
+    played_ms: AudioMs
     interrupted: bool = False
 
 
@@ -68,7 +79,7 @@ ClientMessage = Annotated[
 
 class SessionStarted(SessionScoped):
     type: Literal["session"] = "session"
-    protocol: int = 1
+    protocol: Literal[1] = 1
     output_audio: AudioSpec = AudioSpec()
 
 
@@ -80,12 +91,12 @@ class VadState(StrEnum):
 class VadEvent(SessionScoped):
     type: Literal["vad"] = "vad"
     state: VadState
-    at_ms: float = Field(description="Position in the session's input audio, ms")
+    at_ms: SessionMs = Field(description="Position in the session's input audio, ms")
 
 
 class TranscriptEvent(SessionScoped):
     type: Literal["transcript"] = "transcript"
-    utterance_id: int = Field(ge=0)
+    utterance_id: Count
     text: str
     final: bool
 
@@ -100,7 +111,7 @@ class DecisionEvent(SessionScoped):
     """The turn arbiter's verdict on a final transcript, with what it was based on."""
 
     type: Literal["decision"] = "decision"
-    utterance_id: int = Field(ge=0)
+    utterance_id: Count
     decision: Decision
     basis: Literal["rule", "model", "fallback"]
     rule: str | None = Field(None, description="The deterministic rule that fired, when basis is 'rule'")
@@ -137,12 +148,24 @@ class TtsStop(ResponseScoped):
     type: Literal["tts_stop"] = "tts_stop"
 
 
+class TtsSegment(ResponseScoped):
+    """The words of the audio that follows: one sentence of the response, sent with its first audio frame.
+
+    With its playhead a client knows which words have been heard (captions; the demo checks continuations).
+    """
+
+    type: Literal["tts_segment"] = "tts_segment"
+    segment: Count = Field(description="The sentence's index within the response")
+    text: str
+    audio_ms: AudioMs = Field(description="Where its audio begins in the response's audio, in ms of audio time")
+
+
 class TtsEnd(ResponseScoped):
     """All of the response's audio has been sent: report `playback_done` once it has played."""
 
     type: Literal["tts_end"] = "tts_end"
-    frames: int = Field(ge=0, description="Audio frames sent for the response")
-    audio_ms: float = Field(ge=0)
+    frames: Count = Field(description="Audio frames sent for the response")
+    audio_ms: AudioMs
 
 
 class TtsPause(ResponseScoped):
@@ -172,6 +195,7 @@ SessionEvent = (
     | CueEvent
     | TextDelta
     | ToolCall
+    | TtsSegment
     | TtsStop
     | TtsEnd
     | TtsPause

@@ -12,21 +12,23 @@ from typing import Annotated, Literal
 
 from pydantic import Field, TypeAdapter
 
-from mira_common.protocol.base import ErrorMessage, ResponseScoped
+from mira_common.protocol.base import MAX_AUDIO_MS, Count, ErrorMessage, MonotonicNs, ResponseScoped, SampleRateHz
 
 # --- CORTEX → ROSCO ---------------------------------------------------------------------------
 
 
 class CoSpeechOpen(ResponseScoped):
     type: Literal["cospeech_open"] = "cospeech_open"
-    sample_rate_hz: int = Field(gt=0, description="Rate of the audio frames to follow (resampled to 16 kHz)")
+    sample_rate_hz: SampleRateHz = Field(description="Rate of the audio frames to follow (resampled to 16 kHz)")
 
 
 class CoSpeechClock(ResponseScoped):
     """Anchors the response's audio clock on the host monotonic clock."""
 
     type: Literal["cospeech_clock"] = "cospeech_clock"
-    audio_start_ns: int
+    audio_start_ns: MonotonicNs = Field(
+        description="When sample 0 plays; ROSCO refuses one beyond `rosco.max_clock_ahead_s` / `max_clock_behind_s`"
+    )
 
 
 class CoSpeechAudioEnd(ResponseScoped):
@@ -57,18 +59,18 @@ class MotionCommitted(ResponseScoped):
     """One RHPC step: `num_frames` frames starting at audio-clock frame `first_frame` were sent."""
 
     type: Literal["motion_committed"] = "motion_committed"
-    step: int = Field(ge=0)
-    first_frame: int = Field(ge=0)
-    num_frames: int = Field(ge=0)
-    generation_ms: float = Field(ge=0)
+    step: Count
+    first_frame: Count
+    num_frames: Count
+    generation_ms: float = Field(ge=0, le=MAX_AUDIO_MS)
     deadline_missed: bool = False
 
 
 class CoSpeechClosed(ResponseScoped):
     type: Literal["cospeech_closed"] = "cospeech_closed"
     status: Literal["completed", "aborted", "failed"]
-    steps: int = Field(0, ge=0)
-    deadline_misses: int = Field(0, ge=0)
+    steps: Count = 0
+    deadline_misses: Count = 0
     reason: str = ""
 
 

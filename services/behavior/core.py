@@ -135,9 +135,16 @@ class BehaviorCore:
             commands += self._finish("completed", now_ns)
         return commands
 
+    def fail(self, now_ns: int) -> list[Command]:
+        """The frame clock crashed: end what was playing as failed (END to the bridge, CORTEX told), so the
+        clip that may have caused it does not crash the restarted clock too."""
+        if self.playing is None:
+            return []
+        return self._finish("failed", now_ns)
+
     # --- helpers -----------------------------------------------------------------------------
 
-    def _finish(self, status: Literal["completed", "stopped"], now_ns: int) -> list[Command]:
+    def _finish(self, status: Literal["completed", "stopped", "failed"], now_ns: int) -> list[Command]:
         playing = self.playing
         assert playing is not None
         self.playing = None

@@ -14,7 +14,15 @@ from mira_common.connections import Connections, Outbox
 from mira_common.protocol import ProtocolError, encode, parse
 from mira_common.protocol.behavior import TO_BEHAVIOR, BehaviorCatalog, BehaviorList, BehaviorPlay, BehaviorStop
 from mira_common.robot import load_robot
-from mira_common.service import MotionSender, cancel_tasks, configure_logging, create_app, serve
+from mira_common.service import (
+    MotionSender,
+    Supervisor,
+    TaskMetrics,
+    TaskPolicy,
+    configure_logging,
+    create_app,
+    serve,
+)
 from mira_common.udp import UdpCodec
 from services.behavior.core import BehaviorCore, Command, ToBridge, ToCortex
 from services.behavior.library import check_library
@@ -28,12 +36,16 @@ class BehaviorService:
         robot = load_robot()
         # An invalid clip refuses the whole service at start, with the clip and the reason.
         self.core = BehaviorCore(check_library(config.behavior, robot).require_valid(), config.behavior)
-        self.motion = MotionSender(UdpCodec(config.udp.key_bytes, robot.nq), config.services.bridge_motion_udp)
         self.events = Counter("mira_behavior_events", "behavior decisions by kind", ["kind"], registry=registry)
+        self.motion = MotionSender(
+            UdpCodec(config.udp.key_bytes, robot.nq),
+            config.services.bridge_motion_udp,
+            on_reject=lambda reason: self.events.labels(kind=f"unsendable_{reason}").inc(),
+        )
         self.connections = Connections(
             config.behavior.outbox_messages, on_drop=lambda kind: self.events.labels(kind=f"outbox_{kind}").inc()
         )
-        self._tasks: list[asyncio.Task[None]] = []
+        self.supervisor = Supervisor(TaskMetrics(registry), config.supervision, log)
 
     def execute(self, commands: list[Command], reply: Outbox | None = None) -> None:
         for command in commands:
@@ -49,11 +61,17 @@ class BehaviorService:
 
     async def start(self) -> None:
         await self.motion.open()
-        self._tasks.append(asyncio.create_task(self._clock(), name="behavior-clock"))
+        # Restarted: the playback lives in the core; the clip playing at a crash is ended as failed first.
+        self.supervisor.spawn(
+            "behavior-clock",
+            self._clock,
+            TaskPolicy.RESTART,
+            on_crash=lambda error: self.execute(self.core.fail(time.monotonic_ns())),
+        )
         log.info("%d families, %d clips", len(self.core.library), sum(map(len, self.core.library.values())))
 
     async def stop(self) -> None:
-        await cancel_tasks(self._tasks)
+        await self.supervisor.stop()
         self.motion.close()
 
     async def _clock(self) -> None:
@@ -86,6 +104,7 @@ def build_app(config: MiraConfig) -> FastAPI:
         health=lambda: {"playing": None if service.core.playing is None else service.core.playing.clip.name},
         on_start=service.start,
         on_stop=service.stop,
+        supervisor=service.supervisor,
     )
 
     @app.websocket("/v1/behavior")

@@ -17,6 +17,10 @@ Pure and synchronous with the time passed in (host-monotonic seconds). Policy:
   frame is moved to `min_lead_s` from now and counted. When frames run dry the controller holds.
 - `abort(response_id)`: the response is invalidated at once, the controller is told to decelerate to a
   hold, and `motion_halted` is reported once every joint is slower than `halted_speed_rad_s`.
+- Plausibility: a frame whose play time is more than `max_play_ahead_s` ahead or `max_play_late_s` behind
+  now is rejected before the gate sees it (its seq is not adopted), so every play time the bridge computes
+  and sends stays a valid int64; control naming a response far beyond the session's is refused (the gate).
+  A command the codec still cannot encode is counted (`unsendable_<reason>`), never raised.
 """
 
 from __future__ import annotations
@@ -100,7 +104,9 @@ class BridgeCore:
         self.robot = robot
         self.config = config
         self.codec = codec
-        self.gate = SessionGate()
+        self.gate = SessionGate(max_response_id_jump=config.max_response_id_jump, max_seq_jump=config.max_seq_jump)
+        self._max_ahead_ns = round(config.max_play_ahead_s * 1e9)
+        self._max_late_ns = round(config.max_play_late_s * 1e9)
         self.projector = SafetyProjector(robot, config.safety, 1.0 / source_rate_hz)
         self._source_ns = round(1e9 / source_rate_hz)
         self.measured = robot.home.copy()
@@ -146,6 +152,8 @@ class BridgeCore:
                 commands.append(self._to_sim(PacketKind.HOLD, session, response_id, now_ns))
             elif result.ok and self.timeline is not None:
                 self.timeline.needs_transition = True
+        if result.refused:
+            self.counters[f"control_{result.refused}"] += 1
         ack = BridgeAck(
             session_id=message.session_id,
             response_id=response_id,
@@ -184,6 +192,11 @@ class BridgeCore:
         decoded = self.codec.decode(data)
         if isinstance(decoded, Rejection):
             self.counters[f"rejected_{decoded.reason}"] += 1
+            return []
+        if decoded.play_ns != NO_PLAY_TIME and not (
+            now_ns - self._max_late_ns <= decoded.play_ns <= now_ns + self._max_ahead_ns
+        ):
+            self.counters["rejected_implausible_play_time"] += 1
             return []
         verdict = self.gate.admit(decoded)
         if isinstance(verdict, Rejection):
@@ -324,6 +337,14 @@ class BridgeCore:
         return commands
 
     # --- helpers -----------------------------------------------------------------------------
+
+    def encode_for_sim(self, packet: Packet) -> bytes | None:
+        """The datagram for the controller, or None, counted, when the codec refuses it (never `struct.error`)."""
+        data = self.codec.try_encode(packet)
+        if isinstance(data, Rejection):
+            self.counters[f"unsendable_{data.reason}"] += 1
+            return None
+        return data
 
     def _event(self, name: BridgeEventName, timeline: ResponseTimeline, response_id: int, now_ns: int) -> BridgeEvent:
         return BridgeEvent(session_id=timeline.session_hex, response_id=response_id, event=name, at_ns=now_ns)

@@ -15,7 +15,16 @@ from mira_common.protocol import ProtocolError, encode, parse
 from mira_common.protocol.base import ErrorMessage
 from mira_common.protocol.bridge import TO_BRIDGE
 from mira_common.robot import load_robot
-from mira_common.service import bind_udp, cancel_tasks, configure_logging, create_app, serve, udp_sender
+from mira_common.service import (
+    Supervisor,
+    TaskMetrics,
+    TaskPolicy,
+    bind_udp,
+    configure_logging,
+    create_app,
+    serve,
+    udp_sender,
+)
 from mira_common.tracing import Trace, TraceWriter
 from mira_common.udp import UdpCodec
 from services.bridge.core import BridgeCore, Command, ToCortex, ToSim
@@ -49,15 +58,18 @@ class ExecutionBridge:
         )
         self._sim_tx: asyncio.DatagramTransport | None = None
         self._transports: list[asyncio.BaseTransport] = []
-        self._tasks: list[asyncio.Task[None]] = []
+        self.supervisor = Supervisor(TaskMetrics(registry), config.supervision, log)
         self._counted: dict[str, int] = {}
 
     def execute(self, commands: list[Command], reply: Outbox | None = None) -> None:
         sim = self.config.services.sim_command_udp
         for command in commands:
             if isinstance(command, ToSim):
-                if self._sim_tx is not None:
-                    self._sim_tx.sendto(self.core.codec.encode(command.packet), (sim.host, sim.port))
+                data = self.core.encode_for_sim(command.packet)
+                if data is None:
+                    log.error("a command for the controller could not be encoded: %s", command.packet)
+                elif self._sim_tx is not None:
+                    self._sim_tx.sendto(data, (sim.host, sim.port))
             elif isinstance(command, ToCortex):
                 text = encode(command.message)
                 if command.broadcast or reply is None:
@@ -83,15 +95,20 @@ class ExecutionBridge:
     async def start(self) -> None:
         services = self.config.services
         motion, state = services.bridge_motion_udp, services.bridge_state_udp
-        self._transports.append(
-            await bind_udp(motion, lambda data: self.execute(self.core.on_motion(data, time.monotonic_ns())))
+        # The receivers are guarded: a datagram the core fails on is logged and counted, and the next is read.
+        on_motion = self.supervisor.guard(
+            "bridge-motion-udp", lambda data: self.execute(self.core.on_motion(data, time.monotonic_ns()))
         )
-        self._transports.append(
-            await bind_udp(state, lambda data: self.execute(self.core.on_state(data, time.monotonic_ns())))
+        on_state = self.supervisor.guard(
+            "bridge-state-udp", lambda data: self.execute(self.core.on_state(data, time.monotonic_ns()))
         )
+        self._transports.append(await bind_udp(motion, on_motion))
+        self._transports.append(await bind_udp(state, on_state))
         self._sim_tx = await udp_sender()
         self._transports.append(self._sim_tx)
-        self._tasks.append(asyncio.create_task(self._ticker(), name="bridge-ticker"))
+        # Restarted: the ticker only checks the core's timeline (starvation, motion_finished), which a crash leaves
+        # intact, so a fresh run picks up where the last one stopped.
+        self.supervisor.spawn("bridge-ticker", self._ticker, TaskPolicy.RESTART)
         log.info("motion on udp %s:%d, state on udp %s:%d", motion.host, motion.port, state.host, state.port)
 
     async def _ticker(self) -> None:
@@ -100,7 +117,7 @@ class ExecutionBridge:
             self.execute(self.core.on_tick(time.monotonic_ns()))
 
     async def stop(self) -> None:
-        await cancel_tasks(self._tasks)
+        await self.supervisor.stop()
         for transport in self._transports:
             transport.close()
         self.tracer.close()
@@ -134,7 +151,13 @@ def build_app(config: MiraConfig) -> FastAPI:
     registry = CollectorRegistry()
     bridge = ExecutionBridge(config, registry)
     app = create_app(
-        "bridge", registry, health=bridge.health, on_start=bridge.start, on_stop=bridge.stop, stats=bridge.stats
+        "bridge",
+        registry,
+        health=bridge.health,
+        on_start=bridge.start,
+        on_stop=bridge.stop,
+        stats=bridge.stats,
+        supervisor=bridge.supervisor,
     )
 
     @app.websocket("/v1/control")

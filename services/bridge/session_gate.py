@@ -4,6 +4,13 @@ The response_id increases within a session, so each session keeps a floor: the h
 that was ended or aborted. Anything at or below the floor is stale forever, whatever order control messages and
 datagrams arrive in (an abort that overtakes its open still wins). Memory stays bounded: floors are
 kept for the most recent `max_sessions` sessions.
+
+Floors and sequence numbers move only on plausible input. Control messages are not authenticated, so a
+`bridge_open` / `bridge_abort` may name a response at most `max_response_id_jump` beyond the session's newest
+(its floor or its open response): an abort of 2**64 - 1 would otherwise raise the floor above every response
+the session will ever have. A datagram's seq may be at most `max_seq_jump` past the last accepted of its
+response (about that for its first: producers number each response from 1), so one forged seq of 2**32 - 1
+cannot make the producer's next frames `out_of_order`. Either is refused and counted; nothing is adopted.
 """
 
 from __future__ import annotations
@@ -11,6 +18,7 @@ from __future__ import annotations
 from collections import Counter, OrderedDict
 from dataclasses import dataclass
 
+from mira_common.config import BridgeConfig
 from mira_common.protocol.bridge import MotionKind
 from mira_common.rejection import Rejection
 from mira_common.udp import Packet, PacketKind
@@ -19,6 +27,7 @@ SessionKey = bytes  # 16-byte session id
 
 # Kinds a motion producer (ROSCO, behavior) may send; control kinds come from CORTEX over the WebSocket.
 PRODUCER_KINDS = frozenset({PacketKind.FRAME, PacketKind.END, PacketKind.HEARTBEAT})
+_DEFAULTS = BridgeConfig()  # the windows' defaults; the bridge passes its configured ones
 
 
 @dataclass
@@ -27,7 +36,7 @@ class ActiveResponse:
     response_id: int
     kind: MotionKind
     paused: bool = False
-    last_seq: int = -1
+    last_seq: int = -1  # none yet; producers number each response from 1
     stream_ended: bool = False
 
 
@@ -36,14 +45,23 @@ class ControlResult:
     ok: bool
     reason: str = ""
     closed: ActiveResponse | None = None  # the response this command ended, if any
+    refused: str = ""  # a counter's name when the command was refused as implausible
 
 
 class SessionGate:
-    def __init__(self, max_sessions: int = 1024) -> None:
+    def __init__(
+        self,
+        max_sessions: int = 1024,
+        max_response_id_jump: int = _DEFAULTS.max_response_id_jump,
+        max_seq_jump: int = _DEFAULTS.max_seq_jump,
+    ) -> None:
         self.active: ActiveResponse | None = None
         self._floors: OrderedDict[SessionKey, int] = OrderedDict()
         self.max_sessions = max_sessions
-        self.rejected: Counter[str] = Counter()
+        self.max_response_id_jump = max_response_id_jump
+        self.max_seq_jump = max_seq_jump
+        self.rejected: Counter[str] = Counter()  # datagrams, by reason
+        self.rejected_control: Counter[str] = Counter()  # control commands, by reason
         self.accepted = 0
 
     # --- control (from CORTEX) ---------------------------------------------------------------
@@ -51,6 +69,8 @@ class SessionGate:
     def open(self, session_id: SessionKey, response_id: int, kind: MotionKind) -> ControlResult:
         if response_id <= self.floor(session_id):
             return ControlResult(False, f"response {response_id} is already closed (stale open)")
+        if (implausible := self._implausible(session_id, response_id)) is not None:
+            return implausible
         closed = self._close_active() if self.active is not None else None
         self.active = ActiveResponse(session_id, response_id, kind)
         return ControlResult(True, closed=closed)
@@ -75,9 +95,30 @@ class SessionGate:
         if response_id <= self.floor(session_id):
             return ControlResult(True, "already closed")
         if allow_unknown:
+            if (implausible := self._implausible(session_id, response_id)) is not None:
+                return implausible
             self._raise_floor(session_id, response_id)
             return ControlResult(True, "not open yet; invalidated in advance")
         return ControlResult(False, "not the active response")
+
+    def newest(self, session_id: SessionKey) -> int:
+        """The session's newest response the gate knows of: its floor, or its open response (-1: none yet)."""
+        active = self.active
+        open_id = active.response_id if active is not None and active.session_id == session_id else -1
+        return max(self.floor(session_id), open_id)
+
+    def _implausible(self, session_id: SessionKey, response_id: int) -> ControlResult | None:
+        """A refusal when `response_id` is too far beyond the session's newest to be its next response."""
+        newest = max(0, self.newest(session_id))
+        if response_id - newest <= self.max_response_id_jump:
+            return None
+        self.rejected_control["implausible_response_id"] += 1
+        return ControlResult(
+            False,
+            f"implausible response {response_id}: more than {self.max_response_id_jump} beyond the session's newest "
+            f"({newest}); refused, the floor stays",
+            refused="implausible_response_id",
+        )
 
     def _close_active(self) -> ActiveResponse:
         assert self.active is not None
@@ -122,6 +163,8 @@ class SessionGate:
             return Rejection("duplicate", f"seq {packet.seq}")
         if packet.seq < active.last_seq:
             return Rejection("out_of_order", f"seq {packet.seq} after {active.last_seq}")
+        if packet.seq - active.last_seq > self.max_seq_jump:
+            return Rejection("seq_jump", f"seq {packet.seq} is more than {self.max_seq_jump} past {active.last_seq}")
         if active.stream_ended and packet.kind is PacketKind.FRAME:
             return Rejection("after_end", "the producer ended this stream")
         if active.paused and packet.kind is PacketKind.FRAME:

@@ -11,14 +11,26 @@ Pure and synchronous; `now` is host-monotonic seconds, passed with every event. 
   the utterance's start*: an utterance that began over the robot's speech is judged as a barge-in
   even though the gate has stopped that speech since.
 - **Decisions.** IGNORE does not admit the input. If the utterance early-aborted a response, a new
-  response continues it from its saved context (what was heard up to the playhead, and what was still
-  planned); if it paused the response, that response resumes where it stopped. REPLY and
+  response continues it word for word: the configured bridge phrase, then the interrupted text from the
+  word that was playing on (`continuation.py`); the model writes only what it had not written yet. If the
+  utterance paused the response, that response resumes where it stopped. REPLY and
   INTERRUPT_AND_REPLY stop whatever response is still active (a new turn always supersedes) and admit
   the turn under a fresh response_id.
 - **Generation.** LLM text goes through the incremental cue parser; the cue opens the response's motion
   (`speak`: a ROSCO co-speech session fed with its TTS audio; any other cue: a validated behavior), the
-  text goes to TTS sentence by sentence and never contains markup. Tool calls run when their LLM round ends;
+  text goes to TTS sentence by sentence and never contains markup, through a loop guard that cuts a phrase
+  or number repeated `loop_repeats` times (`repetition.py`). Tool calls run when their LLM round ends;
   their results enter the history and the model gets another round (up to `max_tool_rounds`).
+- **What is said must answer.** A keyword-routed tool call (`tool_router.py`; an elliptical follow-up such
+  as "And tomorrow?" repeats the last routed call, `follow_up.py`) is answered by the verbalizer's sentence
+  of its result (`verbalizer.py`; `tools.result_speech`), a routed request without a required argument by a
+  question for it, a request the robot cannot carry out ("Can you bring me …?") by the persona's honest line
+  (`capability.py`). Otherwise a round's first sentence is held and judged (`screening.py`): after a tool
+  result it must state the result's facts, else the verbalizer's sentence replaces it; asked about the last
+  turn it must name what that turn named, else the turn is said back (`recall.py`); to a greeting, question
+  or request it must not be a bare refusal, and to a greeting or a question about the robot's name or
+  abilities it must mention them, else the persona's introduction answers a greeting or a question about
+  the robot, and anything else gets one retry, then the persona's fallback.
 - **Identity.** Every command carries its response_id; an event of any response other than the active
   one (of an aborted response above all) is dropped and counted in `counters["stale_<event>"]`, so
   nothing of an aborted response — audio, motion, behavior, tool effect — is emitted after its abort.
@@ -60,6 +72,7 @@ from mira_common.protocol.client import (
     TtsEnd,
     TtsPause,
     TtsResume,
+    TtsSegment,
     TtsStop,
     VadEvent,
     VadState,
@@ -67,6 +80,8 @@ from mira_common.protocol.client import (
 from mira_common.protocol.rosco import CoSpeechAbort, CoSpeechAudioEnd, CoSpeechClock, CoSpeechClosed, CoSpeechOpen
 from mira_common.tracing import EventName
 from services.cortex.arbiter import TurnContext
+from services.cortex.capability import cannot_do, uses_capability_guard
+from services.cortex.capability import reply as capability_reply
 from services.cortex.commands import (
     Arbitrate,
     CancelGeneration,
@@ -84,8 +99,9 @@ from services.cortex.commands import (
     ToRosco,
     Trace,
 )
+from services.cortex.continuation import continuation_text, without_bridge
 from services.cortex.cue_prior import CuePrior, uses_cue_prior
-from services.cortex.cues import CueDecision, CueParser, ParseEvent
+from services.cortex.cues import CueDecision, CueParser, ParseEvent, TextChunk
 from services.cortex.dialogue import ChatMessage, DialogueHistory, GenerationRequest, PromptBuilder, ToolCallRequest
 from services.cortex.events import (
     Arbitrated,
@@ -106,11 +122,17 @@ from services.cortex.events import (
     UserText,
 )
 from services.cortex.gate import EarlyAbort, InterruptionGate
+from services.cortex.recall import recall
+from services.cortex.refusal import answerable_act, is_bare_refusal, mentions, uses_refusal_guard
+from services.cortex.repetition import RepetitionGuard
 from services.cortex.response import Response, Segment, Status
+from services.cortex.screening import Answers, Recalls, Screen, StatesFacts, passes
 from services.cortex.sentences import SentenceSplitter
-from services.cortex.tool_router import ToolRouter
+from services.cortex.tool_router import Call, Missing, ToolRouter
+from services.cortex.verbalizer import ask, combine, speaks_tool_results, timer_done, verbalize
 
 STOP_RULE = "stop_command"  # the arbiter's rule for an explicit "stop": abort, no reply
+CANNED_ACTS = ("greeting", "name", "abilities", "self")  # a reply that misses these: the persona's introduction
 KEPT_RESPONSES = 16  # finished responses remembered, to close their motion and recognise their stragglers
 
 
@@ -129,6 +151,7 @@ class Utterance:
 class Timer:
     due: float
     label: str
+    seconds: float
 
 
 class InteractionController:
@@ -144,6 +167,9 @@ class InteractionController:
         self.config = config
         self.tools = tools  # JSON schemas offered to the dialogue model
         self.router = router  # keyword tool routing, for a model that cannot call tools
+        self.speaks_tool_results = speaks_tool_results(config.tools, router is not None)  # not the model
+        self.refusal_guard = uses_refusal_guard(config)
+        self.capability_guard = uses_capability_guard(config)
         self.cue_prior = CuePrior(config.cues) if uses_cue_prior(config) else None
         self.client_reports_playback = client_reports_playback
         self.gate = InterruptionGate(config.interruption.threshold_ms / 1000)
@@ -158,6 +184,8 @@ class InteractionController:
         self._speaking: int | None = None  # the utterance VAD is in
         self._gate_playback = False
         self._last_robot_text = ""
+        self._asked: Missing | None = None  # the tool argument the robot's last reply asked for
+        self._last_call: Call | None = None  # the call the last turn was routed to, for a follow-up ("And tomorrow?")
 
     # --- entry points ------------------------------------------------------------------------
 
@@ -186,8 +214,7 @@ class InteractionController:
             due = [timer for timer in self.timers if timer.due <= now]
             if due:
                 self.timers.remove(due[0])
-                note = self.prompts.timer_note(due[0].label)
-                commands += self._start_response(now, self._request(note=note))
+                commands += self._timer_done(due[0], now)
         return commands + self._sync_gate(now)
 
     def close(self, now: float) -> list[Command]:
@@ -349,25 +376,59 @@ class InteractionController:
 
     def _take_turn(self, utterance: Utterance, now: float, reason: str) -> list[Command]:
         """The user's turn ends any response still running and enters the history."""
+        self._asked = None  # a question of the robot's is answered by this turn or not at all
+        self._last_call = None  # and a follow-up leans on the turn right before it only
         running = self.response is not None and self.response.active
         commands = self._abort(self.response, now, reason) if self.response is not None and running else []
         self.history.add(ChatMessage("user", utterance.transcript, affect=utterance.affect))
         return commands
 
     def _admit(self, utterance: Utterance, reason: str, now: float) -> list[Command]:
+        asked, previous = self._asked, self._last_call  # taking the turn forgets them
+        earlier = tuple(self.history.messages)
         commands = self._take_turn(utterance, now, f"superseded by a new turn ({reason})")
-        routed = self.router.route(utterance.transcript) if self.router is not None else None
-        cues = self.cue_prior.allowed(utterance.transcript) if self.cue_prior is not None else ()
+        text = utterance.transcript
+        routed = self.router.route(text, asked, previous) if self.router is not None else None
+        capabilities = self.config.dialogue.capabilities
+        inability = cannot_do(text, capabilities) if routed is None and self.capability_guard else None
+        cues = self.cue_prior.allowed(text) if self.cue_prior is not None else ()
         request = self._request(cues=cues)
-        commands += self._start_response(now, request, utterance_id=utterance.id, generate=routed is None)
+        generate = routed is None and inability is None
+        commands += self._start_response(now, request, utterance_id=utterance.id, generate=generate)
+        response = self.response
+        assert response is not None
+        if inability is not None:
+            # The controller declines, not the model: asked for a glass of water, the 135M model said "I've
+            # brought you a glass of water.", and a robot must never claim what it cannot do.
+            self.counters["cannot_do"] += 1
+            self.counters[f"cannot_do_{inability.kind}"] += 1
+            commands += self._say(response, capability_reply(inability, capabilities), now)
+            return commands + self._finish_text(response, now)
         if routed is None:
+            response.screen = self._screen(text, earlier)
             return commands
-        assert self.response is not None
-        call = ToolCallRequest(f"routed-{self.response.id}", *routed)
+        if isinstance(routed, Missing):
+            # The controller asks, not the model: asked to find out how long, the 135M model said "Three.".
+            self._asked = routed
+            self.counters["tool_arguments_asked"] += 1
+            commands += self._say(response, ask(routed.name, routed.argument), now)
+            return commands + self._finish_text(response, now)
+        call = ToolCallRequest(f"routed-{response.id}", routed.name, routed.arguments)
         self.counters["tool_calls_routed"] += 1
-        self.response.round_tool_calls.append(call)
-        announce = self._client(ToolCall, self.response.id, name=call.name, arguments=call.arguments)
-        return [*commands, announce, *self._run_round_tools(self.response)]
+        self._last_call = routed
+        response.round_tool_calls.append(call)
+        announce = self._client(ToolCall, response.id, name=call.name, arguments=call.arguments)
+        return [*commands, announce, *self._run_round_tools(response)]
+
+    def _screen(self, text: str, earlier: tuple[ChatMessage, ...]) -> Screen | None:
+        """What the first sentence of the model's reply to `text` must pass (`earlier`: the history before it)."""
+        if not self.refusal_guard:
+            return None
+        recalled = recall(text, earlier, self.config.dialogue, self.config.arbiter.robot_name)
+        if recalled is not None:
+            return Recalls(recalled)
+        act = answerable_act(text)
+        return Answers(act, mentions(act, self.config)) if act is not None else None
 
     # --- responses ------------------------------------------------------------------------------
 
@@ -386,7 +447,8 @@ class InteractionController:
     ) -> list[Command]:
         """The next response (response_id + 1) begins.
 
-        `generate=False` when a routed tool call runs before the model's first round.
+        `generate=False` when a routed tool call runs before the model's first round, or when a continuation
+        leaves the model nothing to write.
         """
         commands = self._release_hold(now)
         self._last_response_id += 1
@@ -398,6 +460,7 @@ class InteractionController:
             utterance_id=utterance_id,
             continuation_of=continuation_of,
             request=request,
+            guard=self._guard(),
         )
         self.response = response
         self.responses[response.id] = response
@@ -412,6 +475,16 @@ class InteractionController:
             *([Generate(response.id, request)] if generate else []),
         ]
 
+    def _timer_done(self, timer: Timer, now: float) -> list[Command]:
+        """A timer went off: the robot says so (in the verbalizer's words when it speaks tool results)."""
+        if not self.speaks_tool_results:
+            return self._start_response(now, self._request(note=self.prompts.timer_note(timer.label)))
+        commands = self._start_response(now, self._request(), generate=False)
+        response = self.response
+        assert response is not None
+        commands += self._say(response, timer_done(timer.label, timer.seconds), now)
+        return commands + self._finish_text(response, now)
+
     def _release_hold(self, now: float) -> list[Command]:
         """A finished response whose behavior still holds (listen) lets go when the next one begins."""
         previous = self.response
@@ -422,22 +495,42 @@ class InteractionController:
         return []
 
     def _continue(self, aborted: Response, now: float) -> list[Command]:
-        spoken, unspoken = aborted.saved_context
-        if not unspoken and aborted.text_complete:
+        """The aborted response goes on under a fresh response_id and its cue: the bridge phrase, then its own
+        remainder word for word; the model is asked only for what comes after, when it had not finished."""
+        saved, cue, bridge = aborted.saved_context, aborted.cue, self.config.dialogue.continuation_bridge
+        if saved is None or cue is None:
+            return []  # nothing was said
+        remainder = (
+            saved.remainder if aborted.continuation_of is None else without_bridge(saved.heard, saved.remainder, bridge)
+        )
+        if not remainder and saved.generation_done:
             return []  # it had said everything: nothing to continue
         self.counters["continuations"] += 1
-        note = self.prompts.continuation_note(spoken, unspoken)
-        return self._start_response(now, self._request(note=note, continuation=True), continuation_of=aborted.id)
+        note = self.prompts.continuation_note(saved.heard, remainder)
+        request = self._request(note=note, continuation=True, cues=(cue.cue,))
+        generate = not saved.generation_done
+        commands = self._start_response(now, request, continuation_of=aborted.id, generate=generate)
+        response = self.response
+        assert response is not None
+        response.parser.resume(cue)
+        commands += self._route(response, cue, now)  # motion re-opens for the new response_id
+        text = continuation_text(bridge, remainder)
+        commands += self._parsed(response, [TextChunk(text)], now)
+        return commands if generate else commands + self._finish_text(response, now)
 
     def _abort(self, response: Response, now: float, reason: str) -> list[Command]:
         response_id = response.id
-        spoken, unspoken = response.split_at_playhead(response.playhead_s(now))
-        response.saved_context = (spoken, unspoken)
-        response.text_complete = response.status is not Status.GENERATING
+        saved = response.resumption(
+            response.playhead_s(now), self.config.dialogue.continuation_resume, response.status is not Status.GENERATING
+        )
+        response.saved_context = saved
         response.status = Status.ABORTED
         response.held_audio.clear()
         commands: list[Command] = [CancelGeneration(response_id), ClearTts(response_id)]
         commands += [CancelTool(response_id, call_id) for call_id in response.pending_tools]
+        for call_id in response.pending_tools:
+            # The call in the history keeps an answer: a chat endpoint refuses a tool call left without one.
+            self.history.add(ChatMessage("tool", json.dumps({"error": "cancelled"}), tool_call_id=call_id))
         response.pending_tools.clear()
         if response.has_audio:
             commands.append(self._client(TtsStop, response_id))
@@ -450,11 +543,13 @@ class InteractionController:
             ToBridge(self._scoped(BridgeAbort, response_id)),
             self._trace(EventName.ABORT_CMD_SENT, now, response_id, reason=reason),
             self._client(ResponseEnd, response_id, status="aborted", reason=reason),
-            self._trace(EventName.RESPONSE_END, now, response_id, status="aborted", spoken_words=len(spoken.split())),
+            self._trace(
+                EventName.RESPONSE_END, now, response_id, status="aborted", spoken_words=len(saved.heard.split())
+            ),
         ]
-        if spoken:
-            self.history.add(ChatMessage("assistant", spoken, interrupted=True, cue=self._cue(response)))
-        self._last_robot_text = spoken
+        if saved.heard:
+            self.history.add(ChatMessage("assistant", saved.heard, interrupted=True, cue=self._cue(response)))
+        self._last_robot_text = saved.heard
         return commands
 
     def _pause(self, response: Response, now: float) -> list[Command]:
@@ -506,7 +601,7 @@ class InteractionController:
     # --- the dialogue model ----------------------------------------------------------------------
 
     def _on_llm_delta(self, event: LlmDelta, now: float) -> list[Command]:
-        response = self._current(event.response_id, "llm_delta")
+        response = self._generating(event.response_id, "llm_delta")
         if response is None:
             return []
         commands: list[Command] = []
@@ -521,9 +616,94 @@ class InteractionController:
             if isinstance(parsed, CueDecision):
                 commands += self._route(response, parsed, now)
             elif parsed.text:
-                commands.append(self._client(TextDelta, response.id, text=parsed.text))
-                commands += self._synthesize(response, response.splitter.feed(parsed.text))
+                commands += self._text(response, parsed.text, now)
         return commands
+
+    def _text(self, response: Response, text: str, now: float) -> list[Command]:
+        """Model text on its way to TTS: through the loop guard, into sentences, the first one screened."""
+        if response.muted:
+            return []
+        guard = response.guard
+        was_looped = guard is not None and guard.looped
+        kept = guard.feed(text) if guard is not None else text
+        commands = self._show(response, kept) + self._sentences(response, response.splitter.feed(kept), now)
+        looped = guard is not None and guard.looped
+        if looped and not was_looped:
+            self.counters["repetition_cut"] += 1
+        done_early = looped or (response.muted and response.retry_note is None)
+        if done_early and response.status is Status.GENERATING:
+            # Nothing more of this round will be spoken: stop the model, say what is kept.
+            return [*commands, CancelGeneration(response.id), *self._finish_text(response, now)]
+        return commands
+
+    def _show(self, response: Response, text: str) -> list[Command]:
+        """The client sees model text as it streams; while the first sentence is screened, once it has passed."""
+        if not text:
+            return []
+        if response.screen is not None:
+            response.held_text += text
+            return []
+        return [self._client(TextDelta, response.id, text=text)]
+
+    def _sentences(self, response: Response, sentences: list[str], now: float, final: bool = False) -> list[Command]:
+        """Complete sentences go to TTS; a pending screen judges the first (at the round's end: whatever there is)."""
+        screen = response.screen
+        if screen is None or not (sentences or final):
+            return self._synthesize(response, sentences)
+        response.screen = None
+        held, response.held_text = response.held_text, ""
+        first = sentences[0] if sentences else ""
+        if not passes(screen, first):
+            return self._replace(response, screen, first, now)
+        shown = [self._client(TextDelta, response.id, text=held)] if held else []
+        return shown + self._synthesize(response, sentences)
+
+    def _replace(self, response: Response, screen: Screen, sentence: str, now: float) -> list[Command]:
+        """The round's first sentence failed its screen: neither it nor the rest of the round is spoken."""
+        response.muted = True
+        response.splitter.flush()
+        match screen:
+            case StatesFacts(statement):
+                self.counters["tool_result_verbalized"] += 1
+                return self._say(response, statement.sentence, now)
+            case Recalls(recollection):
+                self.counters["recall_said_back"] += 1
+                return self._say(response, recollection.statement.sentence, now)
+            case Answers(act, needed, retried):
+                bare = is_bare_refusal(sentence)
+                self.counters["bare_refusals" if bare else f"unanswered_{act}"] += 1
+                if act in CANNED_ACTS:
+                    # The persona's own introduction greets, names the robot and says what it can do; a retry
+                    # would only cost a round.
+                    self.counters["bare_refusal_introduction" if bare else "introductions"] += 1
+                    return self._say(response, self.config.dialogue.introduction, now)
+                if retried or response.status is not Status.GENERATING:
+                    self.counters["bare_refusal_fallback"] += 1
+                    return self._say(response, self.config.dialogue.refusal_reply, now)
+                # One retry, when the round ends: its text is dropped until then (no cancel, so no straggler
+                # of this round can be taken for the next one's).
+                self.counters["bare_refusal_retries"] += 1
+                response.retry_note = self.config.dialogue.refusal_instruction
+                response.screen = Answers(act, needed, retried=True)
+                return []
+
+    def _say(self, response: Response, text: str, now: float) -> list[Command]:
+        """Words the controller speaks itself: a tool's result, a question for a missing argument, a persona line."""
+        commands: list[Command] = []
+        if response.parser.decision is None:
+            cue = (response.request.cues or (self.config.cues.fallback_nonempty,))[0]
+            commands += self._parsed(response, response.parser.feed(f"<motion:{cue}> "), now)
+        shown = f" {text}" if response.segments else text
+        splitter = SentenceSplitter(self.config.dialogue.sentence_max_chars)
+        commands.append(self._client(TextDelta, response.id, text=shown))
+        return commands + self._synthesize(response, splitter.feed(text) + splitter.flush())
+
+    def _guard(self) -> RepetitionGuard:
+        return RepetitionGuard(self.config.dialogue.loop_repeats, self.config.dialogue.loop_max_words)
+
+    def _new_round(self, response: Response) -> None:
+        """Another LLM round of the response: its text starts unmuted, with a fresh loop guard."""
+        response.muted, response.held_text, response.guard = False, "", self._guard()
 
     def _route(self, response: Response, decision: CueDecision, now: float) -> list[Command]:
         route = self.config.cues.route(decision.cue)
@@ -561,18 +741,21 @@ class InteractionController:
         return commands
 
     def _on_tool_call(self, event: LlmToolCall) -> list[Command]:
-        response = self._current(event.response_id, "tool_call")
+        response = self._generating(event.response_id, "tool_call")
         if response is None:
             return []  # a call of an aborted response never runs
         response.round_tool_calls.append(ToolCallRequest(event.call_id, event.name, event.arguments))
         return [self._client(ToolCall, response.id, name=event.name, arguments=event.arguments)]
 
     def _on_llm_done(self, event: LlmDone, now: float) -> list[Command]:
-        response = self._current(event.response_id, "llm_done")
+        response = self._generating(event.response_id, "llm_done")
         if response is None:
             return []
         if not response.round_tool_calls:
-            return self._finish_text(response, now)
+            commands = self._drain(response, now)
+            if response.retry_note is not None:
+                return commands + self._retry(response)
+            return commands + self._finish_text(response, now)
         if response.rounds >= self.config.dialogue.max_tool_rounds:
             response.round_tool_calls = []
             self.counters["tool_rounds_exhausted"] += 1
@@ -596,33 +779,62 @@ class InteractionController:
                 self.counters["unknown_tool_result"] += 1
             return []  # the result of a cancelled call is never acted on
         self.history.add(ChatMessage("tool", json.dumps(event.result), tool_call_id=call.call_id))
+        response.round_results.append((call, event.result))
         if call.name == "set_timer" and "error" not in event.result:
-            self.timers.append(Timer(now + float(event.result["seconds"]), str(event.result.get("timer", "timer"))))
+            seconds = float(event.result["seconds"])
+            self.timers.append(Timer(now + seconds, str(event.result.get("timer", "timer")), seconds))
         commands: list[Command] = [
             self._client(ToolCall, response.id, name=call.name, arguments=call.arguments, result=event.result)
         ]
         if response.pending_tools:
             return commands
+        statement = combine(verbalize(c.name, c.arguments, result) for c, result in response.round_results)
+        response.round_results = []
+        if self.speaks_tool_results:
+            # The verbalizer's sentence is the answer and the model adds nothing: the 135M model contradicted
+            # results it was given ("I'm sorry, no." after the weather, a date for the time, number loops), and
+            # any follow-up it wrote could do the same. The person hears the facts at once, with no LLM latency.
+            self.counters["tool_results_verbalized"] += 1
+            return [*commands, *self._say(response, statement.sentence, now), *self._finish_text(response, now)]
+        # A model that can read the result words it; its first sentence must state the facts (screening.py).
         response.rounds += 1
+        self._new_round(response)
+        response.screen = StatesFacts(statement)
         request = self._request(continuation=response.request.continuation, cues=response.request.cues)
         return [*commands, Generate(response.id, request)]
 
+    def _retry(self, response: Response) -> list[Command]:
+        """The round after a bare refusal: the same turn, with the refusal instruction as a closing note."""
+        note, response.retry_note = response.retry_note, None
+        self._new_round(response)
+        return [Generate(response.id, self._request(note=note, cues=response.request.cues))]
+
     def _on_llm_failed(self, event: LlmFailed, now: float) -> list[Command]:
-        response = self._current(event.response_id, "llm_failed")
+        response = self._generating(event.response_id, "llm_failed")
         if response is None:
             return []
         self.counters["llm_failed"] += 1
         response.failure = event.reason
         commands: list[Command] = [self._trace("llm_failed", now, response.id, reason=event.reason)]
         if response.cue is None and not response.segments:
-            # Nothing said yet: the robot apologises rather than going silent.
+            # Nothing said yet: the robot apologises rather than going silent (the persona's words, not screened).
+            response.screen, response.held_text = None, ""
             commands += self._parsed(response, response.parser.feed(self.config.dialogue.failure_reply), now)
         return commands + self._finish_text(response, now)
 
-    def _finish_text(self, response: Response, now: float) -> list[Command]:
+    def _drain(self, response: Response, now: float) -> list[Command]:
+        """The end of a round's text: what the parser, the loop guard and the splitter still hold (screened)."""
         commands = self._parsed(response, response.parser.finish(), now)
-        commands += self._synthesize(response, response.splitter.flush())
-        response.status = Status.SPEAKING
+        if response.muted:
+            return commands
+        rest = response.guard.finish() if response.guard is not None else ""
+        commands += self._show(response, rest)
+        sentences = response.splitter.feed(rest) + response.splitter.flush()
+        return commands + self._sentences(response, sentences, now, final=True)
+
+    def _finish_text(self, response: Response, now: float) -> list[Command]:
+        response.status = Status.SPEAKING  # first: what is drained now can no longer start another round
+        commands = self._drain(response, now)
         return commands + self._audio_end(response) + self._maybe_complete(response, now)
 
     # --- speech synthesis and playback -------------------------------------------------------------
@@ -645,9 +857,16 @@ class InteractionController:
         seq = response.audio_seq
         assert response.audio_start is not None
         plays_at = response.audio_start + response.audio_sent_s
+        segment = response.segments[audio.segment]
+        if not segment.announced:
+            segment.announced = True
+            audio_ms = round(response.audio_sent_s * 1e3, 1)
+            commands.append(
+                self._client(TtsSegment, response.id, segment=segment.index, text=segment.text, audio_ms=audio_ms)
+            )
         response.audio_seq += 1
         response.audio_sent_s += audio.duration_s
-        response.segments[audio.segment].audio_s += audio.duration_s
+        segment.audio_s += audio.duration_s
         commands.append(ClientAudio(response.id, seq, audio.pcm, audio.sample_rate_hz, plays_at))
         if response.route is CueRoute.ROSCO:
             commands.append(RoscoAudio(response.id, seq, audio.pcm, audio.sample_rate_hz))
@@ -729,6 +948,15 @@ class InteractionController:
     def _paused(self) -> Response | None:
         response = self.response
         return response if response is not None and response.active and response.paused_at is not None else None
+
+    def _generating(self, response_id: int, kind: str) -> Response | None:
+        """The active response while the model still writes it, else None: also counted as stale when a round
+        was stopped early (a loop cut, a reply replaced) and the model's last pieces arrive after that."""
+        response = self._current(response_id, kind)
+        if response is not None and response.status is not Status.GENERATING:
+            self.counters[f"stale_{kind}"] += 1
+            return None
+        return response
 
     def _current(self, response_id: int, kind: str) -> Response | None:
         """The active response, or None (counted as stale) for anything else."""

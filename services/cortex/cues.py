@@ -9,6 +9,8 @@ The cue prefix may be split across chunks, malformed, unknown or missing. Policy
   (speak) — or, when the reply ends without one, to `fallback_empty` (idle): the paper's rule.
 - `<motion:…>` markup anywhere later in the text is removed as well: cue markup never reaches TTS.
   A trailing `<` that might start such markup is held back until the next chunk decides it.
+- A continuation (`resume`) is already decided: the interrupted reply's cue holds, a cue the model writes
+  again is markup, and its first words are set off from the text they continue by one space.
 
 The result is the same however the reply is chunked (a property test checks this).
 """
@@ -49,6 +51,12 @@ class CueParser:
         self._skip = ""  # right after a tag: "separator" (whitespace, one ';'), then "space" (whitespace)
         self._tail = ""  # held-back text that may start markup
         self._fallback_reason: str | None = None  # no valid tag (missing/malformed/unknown): decide on real text
+        self._lead = ""  # a continuation's first words begin with this instead of their own leading whitespace
+
+    def resume(self, decision: CueDecision) -> None:
+        """Parse the model's continuation of a reply already spoken in part under `decision`."""
+        self.decision = decision
+        self._lead = " "
 
     def feed(self, chunk: str) -> list[ParseEvent]:
         if self.decision is not None:
@@ -141,6 +149,10 @@ class CueParser:
                 text = rest[1:]
         out.append(text)
         joined = "".join(out)
+        if self._lead and joined.strip():
+            joined, self._lead = self._lead + joined.lstrip(), ""
+        elif self._lead:
+            joined = ""  # whitespace before a continuation's first words: the lead stands for it
         return [TextChunk(joined)] if joined else []
 
     def _release_tail(self) -> str:

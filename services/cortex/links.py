@@ -46,16 +46,6 @@ class Link:
         self._outage_reported = False
         self._outbox_size = outbox_size
         self._outbox = self._new_outbox()
-        self._task: asyncio.Task[None] | None = None
-
-    def start(self) -> None:
-        self._task = asyncio.create_task(self._run(), name=f"link-{self.name}")
-
-    async def close(self) -> None:
-        if self._task is not None:
-            self._task.cancel()
-            with contextlib.suppress(asyncio.CancelledError):
-                await self._task
 
     def send(self, payload: Payload) -> bool:
         if not self.up:
@@ -66,7 +56,8 @@ class Link:
     def _new_outbox(self) -> Outbox:
         return Outbox(self._outbox_size, lambda kind: self.counters.update([f"dropped_outbox_{kind}"]))
 
-    async def _run(self) -> None:
+    async def run(self) -> None:
+        """Connect and keep reconnecting, forever: the owner runs it as a supervised task and cancels it."""
         while True:
             try:
                 async with connect(self.url, open_timeout=self.retry_s * 2, max_size=2**20) as ws:

@@ -1,19 +1,23 @@
 """One response: its cue and route, the text it speaks segment by segment, its audio and playhead.
 
-The saved context of an interrupted response is derived from here: what was already spoken is the text
-of the audio up to the playhead — whole segments, then the share of the current segment's words that
-its played share of audio covers (speech rate is roughly even within a sentence).
+The saved context of an interrupted response is derived from here: the segments whose audio played out
+were heard, the one under the playhead is split at the word being heard (`continuation.py`), and the rest —
+with the text generated past the last sentence — is its remainder.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 from enum import StrEnum
+from typing import Any
 
 from mira_common.config import CueRoute
+from services.cortex.continuation import ResumeAt, Resumption, resume_index, whole_words
 from services.cortex.cues import CueDecision, CueParser
 from services.cortex.dialogue import GenerationRequest, ToolCallRequest
 from services.cortex.events import TtsAudio
+from services.cortex.repetition import RepetitionGuard
+from services.cortex.screening import Screen
 from services.cortex.sentences import SentenceSplitter
 
 
@@ -31,6 +35,7 @@ class Segment:
     text: str
     audio_s: float = 0.0
     done: bool = False
+    announced: bool = False  # the client was told its words (tts_segment) with its first audio
 
 
 @dataclass
@@ -62,8 +67,14 @@ class Response:
     audio_ended: bool = False  # ROSCO was told the response's audio is complete
     motion_open: bool = False
     motion_ended: bool = False
-    saved_context: tuple[str, str] = ("", "")  # at abort: (spoken up to the playhead, still planned)
-    text_complete: bool = False  # at abort: the LLM had finished
+    saved_context: Resumption | None = None  # at abort: what was heard, and the rest
+    # The text path of the current LLM round (repetition.py, screening.py):
+    guard: RepetitionGuard | None = None  # the loop guard (set by the controller; None: no guard)
+    screen: Screen | None = None  # what the round's first sentence must pass before it is spoken
+    held_text: str = ""  # model text not yet shown to the client, while the screen is pending
+    muted: bool = False  # the rest of the round's model text is dropped: replaced, or cut as a loop
+    retry_note: str | None = None  # after a bare refusal: the note for the round that tries again
+    round_results: list[tuple[ToolCallRequest, dict[str, Any]]] = field(default_factory=list)  # its tool results
 
     @property
     def active(self) -> bool:
@@ -91,21 +102,33 @@ class Response:
         until = self.paused_at if self.paused_at is not None else now
         return min(self.audio_sent_s, max(0.0, until - self.audio_start))
 
-    def split_at_playhead(self, played_s: float) -> tuple[str, str]:
-        """(spoken, unspoken): the text of the audio up to `played_s`, and the rest of the text so far."""
-        spoken: list[str] = []
-        unspoken: list[str] = []
+    def resumption(self, played_s: float, resume_at: ResumeAt, generation_done: bool) -> Resumption:
+        """The response split where its listener stopped hearing it, `played_s` into its audio."""
+        heard: list[str] = []
+        rest: list[str] = []
         offset, reached = 0.0, False
         for segment in self.segments:
-            words = segment.text.split()
-            end = offset + segment.audio_s
-            if not reached and segment.done and played_s >= end:
-                spoken += words
+            if reached:
+                rest.append(segment.text)
+            elif segment.done and played_s >= offset + segment.audio_s:
+                heard.append(segment.text)
             else:
-                share = (played_s - offset) / segment.audio_s if segment.audio_s > 0 and not reached else 0.0
-                cut = int(len(words) * min(1.0, max(0.0, share)))
-                spoken += words[:cut]
-                unspoken += words[cut:]
-                reached = True
-            offset = end
-        return " ".join(spoken), " ".join(unspoken)
+                reached = True  # the segment under the playhead: split at the word being heard
+                duration = segment.audio_s if segment.done else max(segment.audio_s, self._estimated_s(segment.text))
+                # The playhead cannot be further into the segment than the audio it has so far.
+                share = min(played_s - offset, segment.audio_s) / duration if duration > 0 else 0.0
+                cut = resume_index(segment.text, share, resume_at)
+                heard.append(segment.text[:cut].rstrip())
+                rest.append(segment.text[cut:])
+            offset += segment.audio_s
+        pending = self.splitter.pending
+        if not generation_done and self.guard is None:
+            pending = whole_words(pending)  # the loop guard passes on whole words only; without it one may be growing
+        rest.append(pending.strip())
+        return Resumption(" ".join(t for t in heard if t), " ".join(t for t in rest if t), generation_done)
+
+    def _estimated_s(self, text: str) -> float:
+        """How long a segment still being synthesized will last, at the speech rate of the finished ones."""
+        finished = [segment for segment in self.segments if segment.done and segment.audio_s > 0]
+        chars = sum(len(segment.text) for segment in finished)
+        return len(text) * sum(segment.audio_s for segment in finished) / chars if chars else 0.0

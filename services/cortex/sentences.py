@@ -29,6 +29,11 @@ class SentenceSplitter:
                 sentences.append(sentence)
         return sentences
 
+    @property
+    def pending(self) -> str:
+        """Text fed but not yet cut into a sentence (what an interrupted response had generated past its last one)."""
+        return self._buffer
+
     def flush(self) -> list[str]:
         rest, self._buffer = self._buffer.strip(), ""
         return [rest] if rest else []

@@ -30,7 +30,7 @@ from mira_common.protocol.base import ErrorMessage, new_session_id
 from mira_common.protocol.client import CLIENT_MESSAGE, Hello
 from mira_common.rejection import Rejection
 from mira_common.robot import load_robot
-from mira_common.service import configure_logging, create_app, serve
+from mira_common.service import TaskMetrics, configure_logging, create_app, serve
 from mira_common.tracing import TraceWriter
 from services.cortex.components import Components
 from services.cortex.robot_model import robot_model
@@ -52,6 +52,7 @@ class CortexService:
             "mira_cortex_refused", "client input refused, by reason", ["code"], registry=registry
         )
         self.active = Gauge("mira_cortex_sessions", "open client sessions", registry=registry)
+        self.task_metrics = TaskMetrics(registry)  # shared by every session's supervisor
         self.load_error = ""
 
     async def start(self) -> None:
@@ -72,7 +73,11 @@ class CortexService:
     def health(self) -> dict[str, Any]:
         if self.components is None:
             return {"healthy": False, "error": self.load_error or "loading models"}
-        return {"sessions": len(self.sessions), **self.components.describe()}
+        failed = {
+            f"{sid}/{task}": reason for sid, s in self.sessions.items() for task, reason in s.supervisor.failed.items()
+        }
+        health = {"sessions": len(self.sessions), **self.components.describe()}
+        return {**health, "healthy": False, "failed_tasks": failed} if failed else health
 
     def stats(self) -> dict[str, Any]:
         return {
@@ -113,6 +118,7 @@ class CortexService:
                 hello.input_audio,
                 self.tracer,
                 counters,
+                self.task_metrics,
             )
             self.sessions[session_id] = session
             self.active.set(len(self.sessions))

@@ -38,6 +38,7 @@ from mira_common.protocol.client import (
     TtsStop,
 )
 from mira_common.protocol.rosco import FROM_ROSCO
+from mira_common.service import Supervisor, TaskMetrics, TaskPolicy
 from mira_common.tracing import TraceWriter
 from services.cortex.backends.base import TextPiece
 from services.cortex.commands import (
@@ -120,6 +121,7 @@ class Session:
         input_audio: AudioSpec,
         tracer: TraceWriter,
         counters: Counter[str],
+        task_metrics: TaskMetrics,
     ) -> None:
         self.session_id = session_id
         self.config = config
@@ -144,13 +146,17 @@ class Session:
         self.transcription = TranscriptionScheduler()
         self._asr_turn = asyncio.Event()  # set when a transcription request is queued
         self._cleared_tts: set[int] = set()
-        self._tasks: list[asyncio.Task[None]] = []
+        self.supervisor = Supervisor(task_metrics, config.supervision, log)
         self.links = {
             name: Link(
                 name,
                 f"ws://{endpoint.host}:{endpoint.port}{path}",
                 config.cortex.link_retry_s,
-                lambda payload, name=name: self._downstream(name, payload),
+                # Guarded: a message the controller fails on is logged and counted, and the link reads on (its
+                # own loop reconnects on every connection failure, so this is the one way it could die).
+                self.supervisor.guard(
+                    f"cortex-{name}-link", lambda payload, name=name: self._downstream(name, payload)
+                ),
                 self._link_state,
                 config.cortex.link_outbox_messages,
             )
@@ -168,23 +174,26 @@ class Session:
         self.client.offer(
             encode(SessionStarted(session_id=self.session_id, output_audio=AudioSpec(sample_rate_hz=tts_rate)))
         )
-        for link in self.links.values():
-            link.start()
-        self._tasks += [
-            asyncio.create_task(self._ticks(), name="cortex-tick"),
-            asyncio.create_task(self._asr_worker(), name="cortex-asr"),
-            asyncio.create_task(self._tts_worker(), name="cortex-tts"),
-        ]
+        for name, link in self.links.items():  # a link's own loop reconnects; a crash of it is restarted
+            self.supervisor.spawn(f"link-{name}", link.run)
+        # Restarted: each loop's state is the controller's, the transcription scheduler's or its queue, which a
+        # crash leaves in place, so a fresh run goes on with the next tick, decode or sentence. The client hears
+        # of each crash; a loop that keeps crashing is given up and CORTEX's /healthz says so.
+        for name, body in (
+            ("cortex-tick", self._ticks),
+            ("cortex-asr", self._asr_worker),
+            ("cortex-tts", self._tts_worker),
+        ):
+            self.supervisor.spawn(
+                name, body, TaskPolicy.RESTART, on_crash=lambda error, name=name: self._crashed(name, error)
+            )
 
     async def close(self) -> None:
         self.execute(self.controller.close(time.monotonic()))
         await asyncio.sleep(self.config.cortex.close_flush_ms / 1000)  # let the abort reach the bridge
         for stream in self._streams.values():
             stream.cancelled.set()
-        for task in self._tasks:
-            task.cancel()
-        for link in self.links.values():
-            await link.close()
+        await self.supervisor.stop()
         self.tracer.close_session(self.session_id)
 
     # --- inputs ----------------------------------------------------------------------------------
@@ -202,9 +211,12 @@ class Session:
             if message.session_id != self.session_id:
                 self._error("wrong_session", f"session {message.session_id} is not this connection's")
                 return
-            self.handle(message)
+            if (implausible := self._implausible_playhead(message)) is not None:
+                self._error("implausible_playback", implausible)
+                return
+            self._handle_client(message)
         elif isinstance(message, TextInput):
-            self.handle(UserText(self.listener.next_utterance_id(), message.text))
+            self._handle_client(UserText(self.listener.next_utterance_id(), message.text))
         elif isinstance(message, Hello):
             self._error("duplicate_hello", "this session has already started")
         elif isinstance(message, Bye):
@@ -212,6 +224,37 @@ class Session:
         else:
             self.counters["client_error_messages"] += 1
             log.info("client reported an error: %s", message)
+
+    def _implausible_playhead(self, report: PlaybackProgress | PlaybackDone) -> str | None:
+        """Why a playhead cannot be true, or None: no client plays audio it was not sent.
+
+        The protocol bounds `played_ms` (an hour); this bounds it by the response's audio sent so far, so the
+        audio clock it anchors (now − played) stays near now. Reports of a response the controller no longer
+        knows go on to it, which drops them as stale and counts them."""
+        response = self.controller.responses.get(report.response_id)
+        if response is None:
+            return None
+        sent_ms = response.audio_sent_s * 1000
+        if report.played_ms <= sent_ms + self.config.cortex.playback_slack_ms:
+            return None
+        return (
+            f"played_ms {report.played_ms:.0f} is beyond the {sent_ms:.0f} ms of audio sent for r{report.response_id}"
+        )
+
+    def _handle_client(self, event: Event) -> None:
+        """A client's message into the controller. Input it still cannot take (a value out of range that got past
+        the checks above) is that client's error event and a counter, not the end of its session."""
+        try:
+            self.handle(event)
+        except (ValueError, ArithmeticError) as exc:
+            log.exception("session %s: the controller could not take %s", self.session_id, type(event).__name__)
+            self._error("internal_error", f"{type(event).__name__} was not handled: {type(exc).__name__}: {exc}")
+
+    def _crashed(self, task: str, error: BaseException) -> None:
+        detail = f"{task} crashed ({type(error).__name__}: {error}); it restarts unless it keeps crashing"
+        self._error("internal_error", detail)
+        if task == "cortex-asr":
+            self._asr_turn.set()  # look for queued decodes at once when it is back
 
     def on_audio(self, frame: AudioFrame) -> None:
         spec = self.input_audio

@@ -12,8 +12,9 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 from datetime import datetime, timedelta
+from functools import cache
 from typing import Any, Literal
-from zoneinfo import ZoneInfo, ZoneInfoNotFoundError
+from zoneinfo import ZoneInfo, ZoneInfoNotFoundError, available_timezones
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
@@ -32,7 +33,7 @@ class WeatherArguments(Arguments):
 
 
 class TimeArguments(Arguments):
-    timezone: str | None = Field(None, description="IANA time zone, e.g. Europe/Berlin")
+    timezone: str | None = Field(None, description="IANA time zone (Europe/Berlin) or a city in one (Tokyo)")
 
 
 class MusicArguments(Arguments):
@@ -90,10 +91,15 @@ class ToolRegistry:
     # --- the tools -------------------------------------------------------------------------------
 
     def _zone(self, name: str | None) -> ZoneInfo:
-        return ZoneInfo(name or self.config.timezone)
+        """The robot's zone, an IANA zone, or the zone named after a city (keyword routing passes "Tokyo")."""
+        if name is None:
+            return ZoneInfo(self.config.timezone)
+        return ZoneInfo(zone_of_city(name) or name)
 
     def _weather(self, args: WeatherArguments) -> dict[str, Any]:
-        city = args.city or self.config.default_city
+        city = args.city or self.config.home_city
+        if city is None:
+            return {"error": "no city given and no home city configured", "cities": sorted(self.config.climate)}
         known = {name.lower(): name for name in self.config.climate}
         if city.lower() not in known:
             return {"error": f"no local weather data for {city!r}", "cities": sorted(self.config.climate)}
@@ -132,5 +138,19 @@ class ToolRegistry:
 
     def _timer(self, args: TimerArguments) -> dict[str, Any]:
         if args.seconds > self.config.max_timer_s:
-            return {"error": f"timers are limited to {self.config.max_timer_s:.0f} s"}
+            return {
+                "error": f"timers are limited to {self.config.max_timer_s:.0f} s",
+                "max_seconds": self.config.max_timer_s,
+            }
         return {"timer": args.label, "seconds": args.seconds}
+
+
+def zone_of_city(city: str) -> str | None:
+    """The IANA zone named after a city ("Tokyo", "new york" → "America/New_York"), else None."""
+    return _zones_by_city().get(city.strip().lower().replace(" ", "_"))
+
+
+@cache
+def _zones_by_city() -> dict[str, str]:
+    """City → zone, "tokyo" → "Asia/Tokyo": the last part of an IANA zone's name is a city (or region) in it."""
+    return {zone.rsplit("/", 1)[-1].lower(): zone for zone in sorted(available_timezones()) if "/" in zone}

@@ -9,7 +9,8 @@ shell, batched over every session that is due (`due` → sample → `on_windows`
 - Audio clock: `cospeech_clock` says when the response's sample 0 plays (host ns); frame k plays at
   `audio_start_ns + k / fps`, and every datagram carries that play time. CORTEX sends the clock with
   the response's first audio (first TTS audio + a playout delay) and again when the client's playhead
-  disagrees.
+  disagrees. A clock more than `max_clock_ahead_s` after or `max_clock_behind_s` before now is refused with
+  a `bad_clock` error (counted) and not adopted: every play time ROSCO sends stays a valid int64 near now.
 - A step is due when its committed frames have audio (RHPC needs no more), the clock is known, and its
   first frame plays within `max_lead_s`: motion is generated just ahead of playback, not all at once.
   A commit whose first frame plays sooner than `deadline_margin_s` after it is ready missed its
@@ -92,6 +93,8 @@ class RoscoCore:
         audio_rate_hz: int,
         max_lead_s: float,
         deadline_margin_s: float,
+        max_clock_ahead_s: float,
+        max_clock_behind_s: float,
     ) -> None:
         self.new_horizon = new_horizon
         self.new_features = new_features
@@ -99,6 +102,8 @@ class RoscoCore:
         self.audio_rate_hz = audio_rate_hz
         self.max_lead_ns = int(max_lead_s * 1e9)
         self.deadline_margin_ns = int(deadline_margin_s * 1e9)
+        self.max_clock_ahead_ns = round(max_clock_ahead_s * 1e9)
+        self.max_clock_behind_ns = round(max_clock_behind_s * 1e9)
         self.sessions: dict[Key, CoSpeechSession] = {}
         self.active: dict[int, Key] = {}  # connection → its current response (binary frames carry only response_id)
         self.counters: Counter[str] = Counter()
@@ -118,7 +123,13 @@ class RoscoCore:
             self.counters[f"stale_{message.type}"] += 1
             return []
         if isinstance(message, CoSpeechClock):
-            session.audio_start_ns = message.audio_start_ns
+            start = message.audio_start_ns
+            if not (max(0, now_ns - self.max_clock_behind_ns) <= start <= now_ns + self.max_clock_ahead_ns):
+                self.counters["bad_clock"] += 1
+                offset_s = (start - now_ns) / 1e9
+                detail = f"audio_start_ns {start} is {offset_s:+.3g} s from now; the clock is not adopted"
+                return [ToCortex(connection, self._error("bad_clock", detail, key))]
+            session.audio_start_ns = start
         elif isinstance(message, CoSpeechAudioEnd):
             session.horizon.end_audio()
         elif isinstance(message, CoSpeechAbort):
@@ -196,6 +207,17 @@ class RoscoCore:
             commands += self._commit(session, commit, now_ns, generation_ns=now_ns - started_ns)
         return commands
 
+    def fail_all(self, reason: str, now_ns: int) -> list[Command]:
+        """The scheduler crashed: close every session as failed (CORTEX hears why) and start clean.
+
+        A crash can leave any session half-stepped (a window in flight that never comes back), and the
+        session that caused it would cause it again; responses opened after this are unaffected."""
+        commands: list[Command] = []
+        for key in list(self.sessions):
+            self.counters["sessions_failed_by_crash"] += 1
+            commands += self._close(key, "failed", now_ns, reason=reason)
+        return commands
+
     def _commit(self, session: CoSpeechSession, commit: Commit, now_ns: int, generation_ns: int) -> list[Command]:
         key = (session.session_id, session.response_id)
         sid = session_id_bytes(session.session_id)
@@ -236,7 +258,7 @@ class RoscoCore:
             commands += self._close(key, "completed", now_ns)
         return commands
 
-    def _close(self, key: Key, status: str, now_ns: int, notify: bool = True) -> list[Command]:
+    def _close(self, key: Key, status: str, now_ns: int, notify: bool = True, reason: str = "") -> list[Command]:
         session = self.sessions.pop(key)
         if self.active.get(session.connection) == key:
             del self.active[session.connection]
@@ -249,6 +271,7 @@ class RoscoCore:
             status=status,  # type: ignore[arg-type]
             steps=session.horizon.steps,
             deadline_misses=session.deadline_misses,
+            reason=reason,
         )
         return [ToCortex(session.connection, closed)]
 

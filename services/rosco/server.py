@@ -27,7 +27,15 @@ from mira_common.protocol.audio_frame import decode_audio_frame
 from mira_common.protocol.rosco import TO_ROSCO
 from mira_common.rejection import Rejection
 from mira_common.robot import load_robot
-from mira_common.service import MotionSender, cancel_tasks, configure_logging, create_app, serve
+from mira_common.service import (
+    MotionSender,
+    Supervisor,
+    TaskMetrics,
+    TaskPolicy,
+    configure_logging,
+    create_app,
+    serve,
+)
 from mira_common.tracing import Trace, TraceWriter
 from mira_common.udp import UdpCodec
 from models.rosco.features import StreamingFeatureExtractor
@@ -43,13 +51,17 @@ class RoscoService:
         self.config = config
         self.model: RoscoModel | None = None
         self.core: RoscoCore | None = None
-        self.motion = MotionSender(UdpCodec(config.udp.key_bytes, load_robot().nq), config.services.bridge_motion_udp)
+        self.motion = MotionSender(
+            UdpCodec(config.udp.key_bytes, load_robot().nq),
+            config.services.bridge_motion_udp,
+            on_reject=lambda reason: self.events.labels(kind=f"unsendable_{reason}").inc(),
+        )
         self.tracer = TraceWriter(Path(config.tracing.runs_dir), "rosco", config.tracing.enabled)
         self.events = Counter("mira_rosco_events", "ROSCO decisions by kind", ["kind"], registry=registry)
         self.outboxes: dict[int, Outbox] = {}
         self._connections = itertools.count(1)
         self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="rosco-inference")
-        self._tasks: list[asyncio.Task[None]] = []
+        self.supervisor = Supervisor(TaskMetrics(registry), config.supervision, log)
         self.load_error = ""
 
     async def start(self) -> None:
@@ -68,16 +80,27 @@ class RoscoService:
             self.config.audio.sample_rate_hz,
             rosco.max_lead_s,
             rosco.deadline_margin_s,
+            rosco.max_clock_ahead_s,
+            rosco.max_clock_behind_s,
         )
         await self.motion.open()
-        self._tasks.append(asyncio.create_task(self._schedule(), name="rosco-schedule"))
+        # Restarted: the scheduler keeps no state of its own (the sessions live in the core). The sessions open
+        # at the crash are closed as failed first (CORTEX hears `cospeech_closed`), whatever state it left them
+        # in, so the one that caused it cannot crash every run; later responses move as usual. Crashes in a
+        # row turn /healthz 503 (the supervisor): never again a dead scheduler behind a 200.
+        self.supervisor.spawn("rosco-schedule", self._schedule, TaskPolicy.RESTART, on_crash=self._scheduler_crashed)
         log.info("model %s ready", self.model.describe())
 
     async def stop(self) -> None:
-        await cancel_tasks(self._tasks)
+        await self.supervisor.stop()
         self._pool.shutdown(wait=False, cancel_futures=True)
         self.motion.close()
         self.tracer.close()
+
+    def _scheduler_crashed(self, error: BaseException) -> None:
+        assert self.core is not None
+        reason = f"the scheduler crashed: {type(error).__name__}: {error}"
+        self.execute(self.core.fail_all(reason, time.monotonic_ns()))
 
     def _new_horizon(self, session_id: str, response_id: int) -> RecedingHorizon:
         assert self.model is not None
@@ -166,7 +189,13 @@ def build_app(config: MiraConfig) -> FastAPI:
     registry = CollectorRegistry()
     service = RoscoService(config, registry)
     app = create_app(
-        "rosco", registry, health=service.health, on_start=service.start, on_stop=service.stop, stats=service.stats
+        "rosco",
+        registry,
+        health=service.health,
+        on_start=service.start,
+        on_stop=service.stop,
+        stats=service.stats,
+        supervisor=service.supervisor,
     )
 
     @app.websocket("/v1/cospeech")

@@ -13,7 +13,10 @@ clock in tests). Policy:
   `step_limit_scale`) and the result clamped to the joint limits. An optional guard checks each
   command for self-collision; a command that fails it stops the robot dead where it is. The bridge
   upstream should make both of these never trigger; they are the last line of defence.
-- Frames of an aborted or ended response, and non-increasing sequence numbers, are dropped and counted.
+- Frames of an aborted or ended response, and non-increasing sequence numbers, are dropped and counted;
+  so are a seq more than `max_seq_jump` past its response's last (the bridge numbers each response from 1,
+  so a forged 2**32 - 1 would lock the real commands out) and a play time outside `max_play_late_s` /
+  `max_play_ahead_s` of now. Neither is adopted.
 """
 
 from __future__ import annotations
@@ -95,8 +98,17 @@ class ControllerCore:
         if key in self.closed and packet.kind in (PacketKind.FRAME, PacketKind.MOVE_TO):
             self.counters["stale_dropped"] += 1
             return
-        if packet.seq <= self.last_seq.get(key, -1):
+        if packet.play_ns != NO_PLAY_TIME and not (
+            now - self.config.max_play_late_s <= packet.play_ns / 1e9 <= now + self.config.max_play_ahead_s
+        ):
+            self.counters["implausible_play_time_dropped"] += 1
+            return
+        last = self.last_seq.get(key, -1)
+        if packet.seq <= last:
             self.counters["out_of_order_dropped"] += 1
+            return
+        if packet.seq - last > self.config.max_seq_jump:
+            self.counters["seq_jump_dropped"] += 1
             return
         self.last_seq[key] = packet.seq
         if packet.kind is PacketKind.FRAME:

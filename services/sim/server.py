@@ -22,7 +22,7 @@ from mira_common.protocol import encode
 from mira_common.protocol.sim import SimHello, SimState
 from mira_common.rejection import Rejection
 from mira_common.robot import RobotDescription, load_robot
-from mira_common.service import bind_udp, cancel_tasks, configure_logging, create_app, serve
+from mira_common.service import Supervisor, TaskMetrics, TaskPolicy, bind_udp, configure_logging, create_app, serve
 from mira_common.udp import NO_PLAY_TIME, Packet, PacketKind, UdpCodec
 from services.sim.core import ControllerCore
 from services.sim.plant import Plant
@@ -69,7 +69,7 @@ class SimulatedController:
         self.measured = robot.home.copy()
         self.viewers: set[asyncio.Queue[str]] = set()
         self._transport: asyncio.DatagramTransport | None = None
-        self._tasks: list[asyncio.Task[None]] = []
+        self.supervisor = Supervisor(TaskMetrics(registry), config.supervision, log)
 
     # --- UDP ---------------------------------------------------------------------------------
 
@@ -86,9 +86,16 @@ class SimulatedController:
         if self._transport is None:
             return
         session, response = self.core.active or (bytes(16), 0)
-        packet = Packet(PacketKind.STATE, session, response, tick, time.monotonic_ns(), NO_PLAY_TIME, self.measured)
+        # The state's seq is the tick, which outgrows a u32 after 199 days at 250 Hz: it wraps, as the bridge
+        # does not order states by seq (it uses emit_ns).
+        seq = tick % 2**32
+        packet = Packet(PacketKind.STATE, session, response, seq, time.monotonic_ns(), NO_PLAY_TIME, self.measured)
+        data = self.codec.try_encode(packet)
+        if isinstance(data, Rejection):  # a non-finite measured pose: counted, never sent
+            self.metrics.rejected.labels(reason=f"unsendable_{data.reason}").inc()
+            return
         target = self.config.services.bridge_state_udp
-        self._transport.sendto(self.codec.encode(packet), (target.host, target.port))
+        self._transport.sendto(data, (target.host, target.port))
 
     # --- the loop ----------------------------------------------------------------------------
 
@@ -171,12 +178,16 @@ class SimulatedController:
 
     async def start(self) -> None:
         endpoint = self.config.services.sim_command_udp
-        self._transport = await bind_udp(endpoint, self.datagram_received)
-        self._tasks.append(asyncio.create_task(self.run_loop(), name="sim-loop"))
+        self._transport = await bind_udp(endpoint, self.supervisor.guard("sim-command-udp", self.datagram_received))
+        # Fatal, not restarted: the control loop of a robot that crashed mid-tick left the plant and the spline
+        # in a state nothing has checked, and a restart would command the robot from it. Stopped, the plant
+        # holds its last command (a servo holds position) and /healthz turns 503 with the reason, for the
+        # operator or the launcher to restart the process — the fail-safe a real controller takes.
+        self.supervisor.spawn("sim-loop", self.run_loop, TaskPolicy.FATAL)
         log.info("controller at %.0f Hz, commands on udp %s:%d", self.rate, endpoint.host, endpoint.port)
 
     async def stop(self) -> None:
-        await cancel_tasks(self._tasks)
+        await self.supervisor.stop()
         if self._transport is not None:
             self._transport.close()
 
@@ -191,6 +202,7 @@ def build_app(config: MiraConfig) -> FastAPI:
         on_start=sim.start,
         on_stop=sim.stop,
         stats=sim.stats,
+        supervisor=sim.supervisor,
     )
 
     @app.post("/stats/reset")

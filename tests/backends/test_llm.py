@@ -215,10 +215,9 @@ def test_tool_messages_are_flattened_and_notes_left_out_for_the_embedded_model()
     request = GenerationRequest(
         (
             ChatMessage("system", "Be brief."),
-            ChatMessage("user", "What time is it?"),
+            ChatMessage("user", "What time is it?", affect="calm"),
             ChatMessage("assistant", tool_calls=(call,)),
             ChatMessage("tool", '{"time": "10:00"}', tool_call_id="call_7"),
-            ChatMessage("assistant", "It is ten", interrupted=True),
         ),
         tools=(TIME_TOOL,),
     )
@@ -226,7 +225,25 @@ def test_tool_messages_are_flattened_and_notes_left_out_for_the_embedded_model()
         {"role": "system", "content": "Be brief."},
         {"role": "user", "content": "What time is it?"},
         {"role": "system", "content": 'Tool get_time returned {"time": "10:00"}'},
-        {"role": "assistant", "content": "It is ten"},
+    ]
+
+
+def test_a_tool_result_the_robot_has_spoken_leaves_the_embedded_models_prompt() -> None:
+    """The spoken answer states the result; the JSON line between request and answer buried the request."""
+    call = ToolCallRequest("call_7", "get_weather", {"city": "Beijing"})
+    request = GenerationRequest(
+        (
+            ChatMessage("user", "What's the weather in Beijing?"),
+            ChatMessage("assistant", tool_calls=(call,)),
+            ChatMessage("tool", '{"city": "Beijing", "high_c": 3}', tool_call_id="call_7"),
+            ChatMessage("assistant", "Today in Beijing it is sunny.", interrupted=True),
+            ChatMessage("user", "What did I just ask you?"),
+        ),
+    )
+    assert plain_messages(request) == [
+        {"role": "user", "content": "What's the weather in Beijing?"},
+        {"role": "assistant", "content": "Today in Beijing it is sunny."},
+        {"role": "user", "content": "What did I just ask you?"},
     ]
 
 

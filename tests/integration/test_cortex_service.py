@@ -164,6 +164,34 @@ def test_bad_input_gets_errors_and_never_ends_the_service(deployment: Deployment
     assert httpx.get(f"{cortex.url}/healthz").status_code == 200
 
 
+def test_a_playhead_out_of_range_is_refused_and_the_session_goes_on(
+    deployment: Deployment, cortex: ServiceProcess
+) -> None:
+    """Probe (issue 32): `played_ms` 1e999 parsed as +inf and an OverflowError ended the client's session; 1e13 became
+    an audio clock beyond int64 that reached ROSCO."""
+    client = connect(deployment)
+    session = client.hello()["session_id"]
+    client.send({"type": "text_input", "text": "Can you present the plan for next week?"})
+    deadline = time.monotonic() + 30
+    while not [f for _, f in client.audio if f.response_id == 1] and time.monotonic() < deadline:
+        time.sleep(0.01)  # the response is speaking: its playhead reports reach the controller
+    report = '{"type": "playback_progress", "session_id": "%s", "response_id": 1, "played_ms": %s}'
+    for played_ms in ("1e999", "1e13", "-1e999"):
+        client.send(report % (session, played_ms))
+    client.send(report % (session, "3000000"))  # in range, but far beyond the audio sent so far
+    deadline = time.monotonic() + 10
+    while len(client.of_type("error", code="invalid_message")) < 3 and time.monotonic() < deadline:
+        time.sleep(0.01)
+    assert all("played_ms" in e["message"] for e in client.of_type("error", code="invalid_message"))
+    assert len(client.of_type("error", code="invalid_message")) == 3
+    client.wait_for("error", code="implausible_playback")
+    client.wait_for("tts_end", response_id=1)  # the response goes on
+    client.send({"type": "text_input", "text": "hello there"})  # and so does the session: a turn is judged
+    client.wait_for("decision", utterance_id=2)
+    client.close()
+    assert httpx.get(f"{cortex.url}/healthz").status_code == 200
+
+
 def test_a_wrong_token_is_refused(deployment: Deployment, start_service, fake: FakeOpenAI) -> None:
     start_service("cortex", MIRA_CORTEX__AUTH_TOKEN="s3cret", MIRA_LLM__BACKEND="openai", MIRA_LLM__URL=fake.base_url)
     wrong = connect(deployment, token="guess")

@@ -5,6 +5,9 @@
 decodes, in its own framing (sse-starlette's). A pass-through on loopback in front of it keeps each request
 body and the status the server answered, so the tests can say what reached the server.
 
+The dialogue evaluation (`mira eval dialogue`) runs a few of its shipped cases here too, through its own CLI, as
+a person would run it against a CORTEX that talks to such a server.
+
 What this does not show: a tool call made by the model. The server only turns a reply into `tool_calls` with
 a function-calling chat format and a `tool_choice`; with the model's own template (which ignores `tools`)
 SmolLM2-135M answers in words. Tool-call streaming is tested against the fake server.
@@ -22,12 +25,15 @@ from typing import Any
 
 import httpx
 import pytest
+import yaml
 from fastapi import Request
 from fastapi.responses import StreamingResponse
 from starlette.background import BackgroundTask
 
+from mira.cli import main
 from mira.client import CortexClient
 from mira.doctor import Status, check_endpoints
+from mira.evaluation.dialogue.command import default_cases
 from mira.fake_llm import FakeOpenAI
 from mira_common.config import load_config
 from services.cortex.backends.llm import bundled_gguf
@@ -38,6 +44,8 @@ pytest.importorskip(
 )
 
 ALIAS = "smollm2-135m"  # the name the server lists at /v1/models and CORTEX asks for
+# A greeting, a routed tool request, a follow-up that needs the history, a story: one of each kind of turn.
+EVAL_CASES = ("greet-hello", "weather-berlin", "follow-my-name", "story-dragon")
 
 
 @dataclass
@@ -150,3 +158,58 @@ def test_a_tool_request_offers_the_tools_and_completes(client: CortexClient, rec
     offered = {tool["function"]["name"]: tool["function"] for tool in body["tools"]}
     assert "get_weather" in offered and offered["get_weather"]["parameters"]["type"] == "object"
     assert body["messages"][-1] == {"role": "user", "content": "What is the weather like in Berlin?"}
+
+
+def test_the_dialogue_evaluation_runs_against_the_real_server(
+    deployment: Deployment, start_service, recorder: RecordingPassThrough, tmp_path, capsys
+) -> None:
+    """`mira eval dialogue --url` on a subset of the shipped cases, against CORTEX on the real server.
+
+    Asserted is what the system guarantees with this backend, not what the 135M model happens to say: every turn
+    is answered with words and checked; the routed weather request takes the grounded path (the tool with the
+    city asked about, its result spoken with its facts), so that case passes; the follow-up reaches the server
+    with the conversation before it. Whether the greeting greets or the story tells of a dragon is the model's
+    doing: reported per case, not asserted."""
+    start_service(
+        "cortex",
+        MIRA_LLM__BACKEND="openai",
+        MIRA_LLM__URL=recorder.base_url,
+        MIRA_LLM__MODEL=ALIAS,
+        # `auto` routes by keywords only for the embedded model (tool_router.uses_keyword_routing); the model
+        # served here calls no tools itself (see above), so the weather case would have no tool result to state.
+        MIRA_TOOLS__ROUTING="keywords",
+        MIRA_LLM__MAX_TOKENS="60",  # a story of a few sentences: enough to judge, quick on one thread
+    )
+    shipped = yaml.safe_load(default_cases().read_text())  # the shipped cases themselves, not copies
+    subset = {"categories": shipped["categories"], "cases": [c for c in shipped["cases"] if c["id"] in EVAL_CASES]}
+    cases_path = tmp_path / "cases.yaml"
+    cases_path.write_text(yaml.safe_dump(subset, sort_keys=False))
+    url = f"ws://127.0.0.1:{deployment.ports['cortex']}/v1/session"
+
+    assert main(["eval", "dialogue", "--cases", str(cases_path), "--url", url, "--json"]) == 0
+    out = capsys.readouterr().out.strip().splitlines()
+    report = json.loads(out[-1])
+    cases = {case["id"]: case for case in report["cases"]}
+    assert tuple(cases) == EVAL_CASES
+    assert report["overall"]["cases"] == len(EVAL_CASES) and report["cortex"] == url
+    for case_id, case in cases.items():  # the table has a line per case, PASS or FAIL
+        assert any(line.split()[:3] in (["PASS", case["category"], case_id], ["FAIL", case["category"], case_id])
+                   for line in out)  # fmt: skip
+        for turn in case["turns"]:
+            checks = {check["check"]: check for check in turn["checks"]}
+            assert checks["answered"]["ok"] and turn["status"] == "completed", (case_id, turn)
+            assert turn["said"].strip(), (case_id, turn)
+
+    weather = cases["weather-berlin"]
+    assert weather["passed"], weather["failures"]
+    [turn] = weather["turns"]
+    assert [(t["name"], t["arguments"]["city"]) for t in turn["tools"]] == [("get_weather", "Berlin")]
+    assert {check["check"] for check in turn["checks"]} == {"answered", "tool", "args", "says"}
+
+    first, follow_up = cases["follow-my-name"]["turns"]
+    [request] = [r["body"] for r in recorder.requests if r["body"]["messages"][-1]["content"] == follow_up["say"]]
+    history = [(m["role"], m["content"]) for m in request["messages"][1:-1]]
+    assert ("user", first["say"]) in history
+    opening = " ".join(first["said"].split()[:4])  # the robot's reply to it, as the server got it (cue and all)
+    assert any(role == "assistant" and opening in " ".join(content.split()) for role, content in history), history
+    assert all(status == 200 for status in recorder.statuses)

@@ -12,6 +12,7 @@ import time
 import zlib
 from pathlib import Path
 
+import httpx
 import numpy as np
 import pytest
 import torch
@@ -125,6 +126,38 @@ def test_streamed_audio_becomes_gap_free_paced_frames_and_abort_stops_them(
         bridge.drain(2.0)
         late = [t for t, p in bridge.packets if p.response_id == 2 and t > aborted_at + 0.2]
         assert late == []
+
+
+def test_a_clock_beyond_int64_no_longer_kills_the_scheduler_silently(
+    deployment: Deployment, start_service, tiny_checkpoint: Path
+) -> None:
+    """Probe (issue 32): an audio clock beyond int64 killed the scheduler task on struct.error; /healthz stayed 200
+    and every later co-speech turn got 0 motion frames. Now such a clock is refused, and a crash would show."""
+    bridge = Bridge(deployment)
+    rosco = start_service("rosco", MIRA_ROSCO__CHECKPOINT=str(tiny_checkpoint))
+    session = new_session_id()
+    url = f"ws://127.0.0.1:{deployment.ports['rosco']}/v1/cospeech"
+    with websockets.sync.client.connect(url) as ws:
+        open_stream(ws, session, 1, speech(1.0), -(10**19))  # what played_ms = 1e13 made of the clock
+        open_stream(ws, session, 2, speech(1.0), 2**63 - 1)  # an int64, but nowhere near now
+        errors = []
+        while len(errors) < 2:
+            message = json.loads(ws.recv(timeout=5))
+            if message["type"] == "error":
+                errors.append(message)
+        assert [e["code"] for e in errors] == ["invalid_message", "bad_clock"]
+        assert "audio_start_ns" in errors[0]["message"] and errors[1]["response_id"] == 2
+        start_ns = time.monotonic_ns() + 300_000_000
+        open_stream(ws, session, 3, speech(1.0), start_ns)  # the next turn moves
+        bridge.drain(4.0)
+    frames = bridge.of(3)
+    assert len(frames) == 3 * 15 + 30 and frames[0].play_ns == start_ns
+    assert bridge.of(1) == [] and bridge.of(2) == []
+    health = httpx.get(f"{rosco.url}/healthz")
+    assert health.status_code == 200 and "failed_tasks" not in health.json()
+    metrics = httpx.get(f"{rosco.url}/metrics").text.splitlines()
+    assert "# TYPE mira_task_crashes_total counter" in metrics  # supervised, and it never crashed:
+    assert not [line for line in metrics if line.startswith("mira_task_crashes_total{")]
 
 
 def test_eval_rosco_scores_every_method_through_the_same_metrics(tiny_checkpoint: Path, capsys) -> None:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import typing
 from pathlib import Path
 
@@ -14,7 +15,7 @@ from pydantic import BaseModel
 from mira_common.paths import repo_root
 from mira_common.protocol import LINKS, ProtocolError, encode, json_schemas, parse
 from mira_common.protocol.audio_frame import HEADER, AudioFrame, decode_audio_frame
-from mira_common.protocol.base import ErrorMessage, ResponseScoped, SessionScoped, new_session_id
+from mira_common.protocol.base import MAX_AUDIO_MS, ErrorMessage, ResponseScoped, SessionScoped, new_session_id
 from mira_common.protocol.client import CLIENT_MESSAGE, SERVER_MESSAGE, Hello, TextInput, TtsStop
 from mira_common.rejection import Rejection
 
@@ -139,3 +140,104 @@ def test_protocol_guide_mentions_every_message() -> None:
         for model in members(link):
             assert f"`{model.model_fields['type'].default}`" in guide, model.__name__
     assert Path(repo_root() / "docs" / "schema").is_dir()
+
+
+# --- bounded inputs (issue 32) --------------------------------------------------------------------
+
+
+def _numeric_properties(schema: dict, defs: dict, where: str) -> typing.Iterator[tuple[str, dict]]:
+    """Every integer or number in a JSON Schema (through refs, unions and arrays), with where it is."""
+    if "$ref" in schema:
+        yield from _numeric_properties(defs[schema["$ref"].rsplit("/", 1)[-1]], defs, where)
+        return
+    if schema.get("type") in ("integer", "number"):
+        yield where, schema
+    for key in ("anyOf", "oneOf", "allOf", "prefixItems"):
+        for index, option in enumerate(schema.get(key, ())):
+            yield from _numeric_properties(option, defs, f"{where}[{index}]")
+    if isinstance(schema.get("items"), dict):
+        yield from _numeric_properties(schema["items"], defs, f"{where}[]")
+    for name, prop in schema.get("properties", {}).items():
+        if name != "v":  # the version is a literal
+            yield from _numeric_properties(prop, defs, f"{where}.{name}")
+
+
+def test_every_numeric_field_of_every_message_has_a_documented_range() -> None:
+    unbounded = []
+    for link, schema in json_schemas().items():
+        defs = schema.get("$defs", {})
+        for name, model in defs.items():
+            for where, prop in _numeric_properties(model, defs, f"{link}:{name}"):
+                low = "minimum" in prop or "exclusiveMinimum" in prop
+                high = "maximum" in prop or "exclusiveMaximum" in prop
+                if not (low and high) and "const" not in prop and "enum" not in prop:
+                    unbounded.append(where)
+    assert unbounded == []
+
+
+@pytest.mark.parametrize("played_ms", ["1e13", "1e999", "-1e999", "-1", "3600001"])
+@pytest.mark.parametrize("kind", ["playback_progress", "playback_done"])
+def test_a_playhead_out_of_range_is_an_invalid_message_not_a_number(kind: str, played_ms: str) -> None:
+    """Probe: 1e13 ms became an audio clock beyond int64 at ROSCO; 1e999 parsed as +inf and killed the session."""
+    raw = f'{{"type": "{kind}", "session_id": "{SID}", "response_id": 1, "played_ms": {played_ms}}}'
+    with pytest.raises(ProtocolError) as info:
+        parse(CLIENT_MESSAGE, raw)
+    assert info.value.code == "invalid_message" and "played_ms" in str(info.value)
+
+
+COMMITTED = '{"type": "motion_committed", "step": 1, "first_frame": 0, "num_frames": 1, "generation_ms": 1, "I": 1}'
+
+
+@pytest.mark.parametrize(
+    ("link", "raw"),
+    [
+        ("cortex_to_rosco", '{"type": "cospeech_clock", "audio_start_ns": 9223372036854775808, "I": 1}'),
+        ("cortex_to_rosco", '{"type": "cospeech_clock", "audio_start_ns": -10000000000000000000, "I": 1}'),
+        ("cortex_to_rosco", '{"type": "cospeech_open", "sample_rate_hz": 0, "I": 1}'),
+        ("cortex_to_rosco", '{"type": "cospeech_open", "sample_rate_hz": 1000000000, "I": 1}'),
+        ("client_to_cortex", '{"type": "hello", "input_audio": {"sample_rate_hz": 4294967296}}'),
+        ("rosco_to_cortex", COMMITTED.replace('"num_frames": 1', '"num_frames": 4294967296')),
+        ("rosco_to_cortex", COMMITTED.replace('"generation_ms": 1', '"generation_ms": 1e999')),
+        ("bridge_to_cortex", '{"type": "bridge_event", "event": "motion_started", "at_ns": -1, "I": 1}'),
+        ("cortex_to_bridge", '{"type": "bridge_abort", "session_id": "SID", "response_id": 18446744073709551616}'),
+    ],
+)
+def test_numbers_beyond_their_range_are_refused_on_every_link(link: str, raw: str) -> None:
+    raw = raw.replace('"I": 1', f'"session_id": "{SID}", "response_id": 1').replace('"SID"', f'"{SID}"')
+    with pytest.raises(ProtocolError) as info:
+        parse(LINKS[link], raw)
+    assert info.value.code == "invalid_message"
+
+
+def test_audio_frames_refuse_to_encode_values_their_header_cannot_hold() -> None:
+    for frame in (AudioFrame(2**64, 0, 16_000, b""), AudioFrame(1, 2**32, 16_000, b""), AudioFrame(1, 0, 0, b"")):
+        with pytest.raises(ValueError, match="out of range"):
+            frame.encode()
+
+
+json_numbers = st.one_of(
+    st.integers(-(2**70), 2**70).map(str),
+    st.floats(allow_nan=False, allow_infinity=False).map(repr),
+    st.sampled_from(["1e999", "-1e999", "1e308", "-0.0", "3600000", "3600000.0001", "9223372036854775807"]),
+)
+
+
+@given(json_numbers, json_numbers, json_numbers)
+def test_whatever_numbers_a_peer_sends_a_parsed_message_holds_them_in_range(
+    played: str, response: str, start: str
+) -> None:
+    progress = (
+        f'{{"type": "playback_progress", "session_id": "{SID}", "response_id": {response}, "played_ms": {played}}}'
+    )
+    clock = f'{{"type": "cospeech_clock", "session_id": "{SID}", "response_id": 1, "audio_start_ns": {start}}}'
+    for link, raw in (("client_to_cortex", progress), ("cortex_to_rosco", clock)):
+        try:
+            message = parse(LINKS[link], raw)
+        except ProtocolError as exc:
+            assert exc.code == "invalid_message"
+            continue
+        assert 0 <= message.response_id < 2**64
+        if link == "client_to_cortex":
+            assert math.isfinite(message.played_ms) and 0 <= message.played_ms <= MAX_AUDIO_MS
+        else:
+            assert 0 <= message.audio_start_ns < 2**63

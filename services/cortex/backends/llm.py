@@ -20,7 +20,7 @@ import httpx
 # mira_common first: it sets the one-thread OpenMP environment before llama.cpp is loaded.
 from mira_common.config import LlmConfig, MiraConfig
 from services.cortex.backends.base import DialogueModel, LlmPiece, TextPiece, ToolCallPiece
-from services.cortex.dialogue import GenerationRequest
+from services.cortex.dialogue import ChatMessage, GenerationRequest
 
 if TYPE_CHECKING:
     import llama_cpp
@@ -183,19 +183,35 @@ def plain_messages(request: GenerationRequest) -> list[dict[str, str]]:
     """The prompt as system/user/assistant text for the chat template: the embedded model has no tool format.
 
     A tool result becomes a system line naming the tool; an assistant turn that only called tools is dropped
-    (its result line says what was called). The bracketed notes (vocal affect, "[…interrupted]") are left
-    out: the 135M model cannot use them and copied them into its replies.
+    (its result line says what was called). Once the robot has spoken a result (an assistant turn with words
+    follows it), its line is dropped too: the spoken answer states the result's facts (the verbalizer's
+    sentence, or a first sentence screened to state them), and the JSON line between the request and the
+    answer buried the request — asked "What did I just ask you?", the model lost the city. The bracketed
+    notes (vocal affect, "[…interrupted]") are left out: the 135M model cannot use them and copied them into
+    its replies.
     """
     names = {call.call_id: call.name for message in request.messages for call in message.tool_calls}
     messages = []
-    for message in request.messages:
+    for index, message in enumerate(request.messages):
         content = message.to_openai(notes=False)["content"]
         if message.role == "tool":
+            if _spoken_after(request.messages, index):
+                continue
             name = names.get(message.tool_call_id or "", "a tool")
             messages.append({"role": "system", "content": f"Tool {name} returned {content}"})
         elif content:
             messages.append({"role": message.role, "content": content})
     return messages
+
+
+def _spoken_after(messages: Sequence[ChatMessage], index: int) -> bool:
+    """Whether the robot said something after the tool result at `index`, before the next user turn."""
+    for message in messages[index + 1 :]:
+        if message.role == "user":
+            return False
+        if message.role == "assistant" and message.content:
+            return True
+    return False
 
 
 class LlamaCppModel:

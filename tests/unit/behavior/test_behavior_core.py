@@ -117,3 +117,14 @@ def test_listen_holds_its_attentive_pose_until_stopped_then_returns(robot: Robot
     assert len(frames) == 31 and np.allclose(frames[-1].joints, lean.frames[-1], atol=1e-6)
     assert frames[16].play_ns - now < 0 and frames[16].play_ns > frames[15].play_ns
     assert [m.status for m in finished if isinstance(m, BehaviorFinished)] == ["completed"]
+
+
+def test_after_a_clock_crash_the_playing_clip_ends_as_failed(robot: RobotDescription) -> None:
+    core = BehaviorCore(library(robot), BehaviorConfig())
+    assert core.fail(0) == []  # nothing playing: nothing to end
+    core.play("nod", SESSION, 1, 0)
+    core.on_tick(100 * MS)
+    failed = core.fail(150 * MS)
+    assert [m.status for m in messages(failed) if isinstance(m, BehaviorFinished)] == ["failed"]
+    assert packets(failed)[0].kind is PacketKind.END and core.playing is None
+    assert packets(core.play("wave", SESSION, 2, 200 * MS) + core.on_tick(300 * MS))  # the next clip plays

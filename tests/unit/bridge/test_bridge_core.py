@@ -176,3 +176,38 @@ def test_late_frames_are_moved_later_and_starvation_and_finish_are_reported(robo
     rig.now += 200 * MS
     assert events(rig.core.on_tick(rig.now)) == ["motion_finished"]
     assert rig.core.counters["starved"] == 1
+
+
+# --- bounded inputs (issue 32) ----------------------------------------------------------------------
+
+
+def test_a_play_time_beyond_the_window_is_rejected_and_the_response_plays_on(robot: RobotDescription) -> None:
+    """Probe: play_ns = int64 max raised struct.error in the UDP callback and killed the response's motion."""
+    rig = Rig(robot)
+    rig.now = 7200 * 10**9  # two hours after boot
+    rig.open()
+    for bad in (2**63 - 1, rig.now + 3600 * 10**9, rig.now - 3600 * 10**9):
+        assert rig.frame(robot.home, play_ns=bad) == []
+    assert rig.core.counters["rejected_implausible_play_time"] == 3
+    play0 = rig.now + 40 * MS
+    for k in range(3):  # the response's own frames still reach the controller, on its clock
+        [packet] = to_sim(rig.frame(robot.home, play_ns=play0 + k * SOURCE_NS))
+        assert packet.play_ns == play0 + k * SOURCE_NS
+        assert rig.codec.decode(rig.codec.encode(packet)) == packet
+
+
+def test_an_implausible_abort_is_refused_and_counted(robot: RobotDescription) -> None:
+    rig = Rig(robot)
+    rig.open()
+    [ack] = [c.message for c in rig.control(BridgeAbort(session_id=rig.session, response_id=2**64 - 1))
+             if isinstance(c, ToCortex)]  # fmt: skip
+    assert isinstance(ack, BridgeAck) and not ack.ok and "implausible" in ack.reason
+    assert rig.core.counters["control_implausible_response_id"] == 1
+    assert to_sim(rig.frame(robot.home))  # the live response is not frozen
+
+
+def test_a_command_the_codec_cannot_encode_is_counted_not_raised(robot: RobotDescription) -> None:
+    rig = Rig(robot)
+    packet = Packet(PacketKind.HOLD, bytes(16), 1, 2**32, rig.now)
+    assert isinstance(rig.core.encode_for_sim(packet), type(None))
+    assert rig.core.counters["unsendable_out_of_range"] == 1

@@ -125,3 +125,70 @@ def test_active_response_records_its_kind(kind: MotionKind) -> None:
     gate = SessionGate()
     gate.open(S2, 1, kind)
     assert gate.active is not None and gate.active.kind is kind
+
+
+# --- plausible floors and sequence numbers (issue 32) ---------------------------------------------------
+
+
+def test_a_sequence_number_far_ahead_is_rejected_not_adopted() -> None:
+    """Probe: one signed frame with seq 2³²−1 made every later frame of the producer `out_of_order`."""
+    gate = SessionGate(max_seq_jump=100)
+    gate.open(S1, 1, MotionKind.SPEAK)
+    assert [reason(gate.admit(frame(1, seq))) for seq in (1, 2)] == ["accepted", "accepted"]
+    assert reason(gate.admit(frame(1, 2**32 - 1))) == "seq_jump"
+    assert reason(gate.admit(frame(1, 103))) == "seq_jump"  # the window is counted from the last accepted
+    assert [reason(gate.admit(frame(1, seq))) for seq in (3, 102)] == ["accepted", "accepted"]
+    assert gate.rejected["seq_jump"] == 2
+
+
+def test_the_first_datagram_of_a_response_is_judged_from_zero() -> None:
+    gate = SessionGate(max_seq_jump=100)
+    gate.open(S1, 1, MotionKind.SPEAK)
+    assert reason(gate.admit(frame(1, 2**32 - 1))) == "seq_jump"
+    assert reason(gate.admit(frame(1, 1))) == "accepted"
+
+
+def test_an_abort_far_beyond_the_session_cannot_raise_its_floor() -> None:
+    """Probe: `bridge_abort` with response_id 2⁶⁴−1 froze the live response and refused every later one."""
+    gate = SessionGate(max_response_id_jump=1000)
+    assert gate.open(S1, 3, MotionKind.SPEAK).ok
+    result = gate.abort(S1, 2**64 - 1)
+    assert not result.ok and "implausible" in result.reason
+    assert gate.rejected_control["implausible_response_id"] == 1
+    assert reason(gate.admit(frame(3, 1))) == "accepted"  # the live response plays on
+    assert gate.floor(S1) == -1
+    assert gate.open(S1, 4, MotionKind.SPEAK).ok  # and the next one opens
+    assert gate.abort(S1, 1004).ok  # within the window of the newest response (4): invalidated in advance
+    assert not gate.open(S1, 2010, MotionKind.SPEAK).ok  # beyond the window of the floor (1004)
+    assert gate.open(S1, 2004, MotionKind.SPEAK).ok
+
+
+def test_a_new_session_starts_within_the_window() -> None:
+    gate = SessionGate(max_response_id_jump=1000)
+    assert not gate.open(S2, 5000, MotionKind.SPEAK).ok
+    assert not gate.abort(S2, 5000).ok
+    assert gate.floor(S2) == -1 and gate.active is None
+    assert gate.open(S2, 1, MotionKind.SPEAK).ok
+
+
+@given(
+    st.lists(
+        st.tuples(
+            st.sampled_from(["open", "end", "abort", "frame"]),
+            st.one_of(st.integers(1, 6), st.integers(10**6, 2**64 - 1)),
+            st.one_of(st.integers(0, 20), st.integers(10**6, 2**32 - 1)),
+        ),
+        max_size=60,
+    )
+)
+def test_implausible_ids_never_move_a_floor_or_a_sequence(ops: list[tuple[str, int, int]]) -> None:
+    gate = SessionGate(max_response_id_jump=1000, max_seq_jump=1000)
+    for op, response, seq in ops:
+        if op == "open":
+            gate.open(S1, response, MotionKind.SPEAK)
+        elif op in ("end", "abort"):
+            getattr(gate, op)(S1, response)
+        else:
+            gate.admit(frame(response, seq))
+        assert gate.floor(S1) <= 6
+        assert gate.active is None or (gate.active.response_id <= 6 and gate.active.last_seq <= 20)

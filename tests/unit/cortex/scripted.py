@@ -172,7 +172,7 @@ class Harness:
 
     def run(self, until: float) -> None:
         while self.now < until:
-            step_end = min(until, self.now + TICK_S)
+            step_start, step_end = self.now, min(until, self.now + TICK_S)
             while self._queue and self._queue[0][0] <= step_end:
                 t, _, event, stream = heapq.heappop(self._queue)
                 if stream is not None and stream in self._cancelled and t > self._cancelled[stream] + self.straggle_s:
@@ -181,7 +181,7 @@ class Harness:
                 self._execute(self.controller.handle(event, self.now))
             self.now = step_end
             self._execute(self.controller.tick(self.now))
-            self._play()
+            self._play(step_end - step_start)
 
     # --- what the shell would do with each command ----------------------------------------------------
 
@@ -255,11 +255,11 @@ class Harness:
             case TtsEnd():
                 player.ended = True
 
-    def _play(self) -> None:
+    def _play(self, elapsed: float) -> None:
         for player in self.players.values():
             if player.done or player.paused or self.now < player.started:
                 continue
-            player.played_s = min(player.received_s, player.played_s + TICK_S)
+            player.played_s = min(player.received_s, player.played_s + elapsed)  # a short last step plays less
             if not self.reports_playback:
                 continue
             response_id = player.response_id

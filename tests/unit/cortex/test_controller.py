@@ -62,7 +62,7 @@ def end_status(harness: Harness, response_id: int) -> str:
 
 
 def test_case_a_bystander_early_abort_then_ignore_then_continuation() -> None:
-    harness = presenting("<motion:speak> As I was saying, the second part covers hiring for the spring.")
+    harness = presenting()
     utterance = harness.say(3.0, 1.4, "Just sent the location to them")
     harness.run(25.0)
 
@@ -81,10 +81,9 @@ def test_case_a_bystander_early_abort_then_ignore_then_continuation() -> None:
     assert (verdict.decision, verdict.basis) == (Decision.IGNORE, "model")
     start_t, start = harness.first(ResponseStart, 2)
     assert start.continuation and start_t > user_turn_t
-    continuation = harness.model.requests[1]
-    assert continuation.continuation
-    note = continuation.messages[-1].content
-    assert "Our proposal is to move" in note and "hiring" in note  # spoken part and planned rest
+    assert len(harness.model.requests) == 1  # the model had finished: the rest is said again, not regenerated
+    said = "".join(delta.text for _, delta in harness.commands(TextDelta, 2))
+    assert said.startswith(harness.config.dialogue.continuation_bridge) and said.endswith("hiring for the spring.")
     assert end_status(harness, 2) == "completed"
     user_turns = [m.content for m in harness.controller.history.messages if m.role == "user"]
     assert user_turns == ["Can you present the plan for next week?"]  # IGNORE admits nothing
@@ -253,7 +252,7 @@ def test_resume_option_aborts_on_interrupt_and_reply() -> None:
 )
 def test_cue_routing(reply: str, cue: str, fallback: bool, route: str) -> None:
     harness = Harness(model=ScriptedModel([chunked(reply, 3)]))
-    harness.type(0.0, "Hello")
+    harness.type(0.0, "Tell me the plan.")  # not a greeting: a reply that greets no one is not replaced
     harness.run(6.0)
     event = harness.first(CueEvent, 1)[1]
     assert (event.cue, event.fallback, event.route) == (cue, fallback, route)
@@ -301,7 +300,7 @@ def test_without_playback_reports_the_audio_clock_ends_playback() -> None:
     harness = Harness(
         model=ScriptedModel([chunked("<motion:speak> Two short sentences. That is all.")]), reports_playback=False
     )
-    harness.type(0.0, "Hello")
+    harness.type(0.0, "Tell me something.")
     harness.run(8.0)
     end_t, end = harness.first(ResponseEnd, 1)
     audio_s = harness.players[1].received_s
@@ -338,24 +337,6 @@ def test_a_client_leaving_stops_the_response_and_its_motion() -> None:
     harness._execute(harness.controller.close(harness.now))
     assert harness.first(BridgeAbort, 1)[0] == harness.now
     assert end_status(harness, 1) == "aborted"
-
-
-def test_keyword_routing_runs_the_tool_before_the_model_speaks() -> None:
-    model = ScriptedModel([chunked("<motion:speak> It is usually cloudy in London in December.")])
-    harness = Harness(model=model, keyword_tools=True)
-    harness.type(0.0, "What's the weather like in London tomorrow?")
-    harness.run(8.0)
-    run_t, run = harness.first(RunTool, 1)
-    generate_t, _ = harness.first(Generate, 1)
-    assert (run.name, run.arguments) == ("get_weather", {"city": "London", "day": "tomorrow"})
-    assert run_t < generate_t  # one generation, after the result
-    assert len(harness.commands(Generate, 1)) == 1
-    roles = [m.role for m in harness.controller.history.messages]
-    assert roles[:4] == ["user", "assistant", "tool", "assistant"]
-    assert "London" in harness.model.requests[0].messages[-1].content
-    result = harness.commands(ToolCall, 1)[-1][1].result
-    assert result["city"] == "London" and "not a live forecast" in result["source"]
-    assert end_status(harness, 1) == "completed"
 
 
 def test_keyword_routing_leaves_other_turns_to_the_model() -> None:

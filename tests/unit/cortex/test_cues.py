@@ -48,6 +48,8 @@ def test_a_valid_cue_is_found_however_the_reply_is_chunked(cue: str, text: str, 
     decision, spoken = parse(data.draw(chunked(reply)))
     assert decision == CueDecision(cue, False)
     expected = text.lstrip() if sep.strip() in ("", ";") else text
+    if ";" not in sep and expected.startswith(";"):
+        expected = expected[1:].lstrip()  # the text's own ';' is the one separator the tag may have
     assert spoken == expected
 
 
@@ -98,3 +100,20 @@ def test_parse_cue_cli(monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFi
     assert out[0] == {"cue": "wave", "text": "Hi", "fallback": False}
     assert out[1] == {"cue": "speak", "text": "no cue here", "fallback": True}
     assert "error" in out[2]
+
+
+@pytest.mark.parametrize(
+    "chunks",
+    [
+        ["<motion:speak> is called Mars."],  # the grammar makes the embedded model write its cue again
+        ["<mo", "tion:sp", "eak>", " is", " called Mars."],
+        ["is called Mars."],  # a model without the grammar may write none
+        ["  ", "\n", "is called", " Mars."],
+    ],
+)
+def test_a_resumed_parser_keeps_the_cue_and_sets_the_continuation_off_by_one_space(chunks: list[str]) -> None:
+    parser = CueParser(VOCABULARY, CUES.fallback_nonempty, CUES.fallback_empty)
+    parser.resume(CueDecision("speak", False))
+    events = [event for chunk in chunks for event in parser.feed(chunk)] + parser.finish()
+    assert all(isinstance(event, TextChunk) for event in events)  # no second cue decision
+    assert "".join(event.text for event in events) == " is called Mars."

@@ -16,19 +16,38 @@ def response(*segments: tuple[str, float, bool]) -> Response:
     return r
 
 
+def split(r: Response, played_s: float, generation_done: bool = True) -> tuple[str, str]:
+    saved = r.resumption(played_s, "word", generation_done)
+    return saved.heard, saved.remainder
+
+
 def test_split_at_the_playhead() -> None:
     r = response(("One two three four.", 2.0, True), ("Five six seven eight.", 2.0, True), ("Nine ten.", 0.0, False))
-    assert r.split_at_playhead(0.0) == ("", "One two three four. Five six seven eight. Nine ten.")
-    assert r.split_at_playhead(1.0) == ("One two", "three four. Five six seven eight. Nine ten.")
-    assert r.split_at_playhead(2.0) == ("One two three four.", "Five six seven eight. Nine ten.")
-    assert r.split_at_playhead(3.5) == ("One two three four. Five six seven", "eight. Nine ten.")
-    assert r.split_at_playhead(9.0) == ("One two three four. Five six seven eight.", "Nine ten.")
+    assert split(r, 0.0) == ("", "One two three four. Five six seven eight. Nine ten.")
+    assert split(r, 1.0) == ("One two", "three four. Five six seven eight. Nine ten.")
+    assert split(r, 2.0) == ("One two three four.", "Five six seven eight. Nine ten.")
+    assert split(r, 3.5) == ("One two three four. Five six seven", "eight. Nine ten.")
+    assert split(r, 9.0) == ("One two three four. Five six seven eight.", "Nine ten.")
 
 
 def test_a_segment_still_synthesizing_is_never_counted_as_fully_heard() -> None:
     r = response(("One two three four.", 1.0, False))
-    assert r.split_at_playhead(5.0) == ("One two three four.", "")  # every word of its audio so far has played
-    assert r.split_at_playhead(0.5) == ("One two", "three four.")
+    assert split(r, 5.0) == ("One two three four.", "")  # every word of its audio so far has played
+    assert split(r, 0.5) == ("One two", "three four.")
+
+
+def test_a_segment_still_synthesizing_is_timed_at_the_speech_rate_of_the_finished_ones() -> None:
+    # 19 characters took 2 s: the second segment's 20 will take 2.1 s, though only 1 s of it has arrived so far.
+    r = response(("Ones twos threes 4.", 2.0, True), ("Five six seven eight", 1.0, False))
+    assert split(r, 2.9) == ("Ones twos threes 4. Five six", "seven eight")
+
+
+def test_the_remainder_keeps_text_past_the_last_sentence_but_not_a_word_still_being_written() -> None:
+    r = response(("One two three four.", 2.0, True))
+    r.splitter.feed("Five six sev")
+    assert split(r, 1.0, generation_done=False) == ("One two", "three four. Five six")
+    r.splitter.feed("en ")
+    assert split(r, 1.0, generation_done=False) == ("One two", "three four. Five six seven")
 
 
 def test_history_keeps_the_last_user_turns_whole() -> None:

@@ -43,11 +43,26 @@ def test_time_uses_the_configured_zone(registry: ToolRegistry) -> None:
     assert "error" in registry.call("get_time", {"timezone": "Mars/Olympus"})
 
 
+def test_time_in_a_city_uses_its_zone(registry: ToolRegistry) -> None:
+    """Keyword routing passes the place asked about ("What time is it in Tokyo?")."""
+    assert registry.call("get_time", {"timezone": "Tokyo"})["timezone"] == "Asia/Tokyo"
+    assert registry.call("get_time", {"timezone": "new york"})["time"] == "07:00"
+    assert registry.call("get_time", {"timezone": "Springfield"}) == {"error": "unknown time zone 'Springfield'"}
+
+
+def test_weather_without_a_city_is_the_home_citys_or_an_error_without_one() -> None:
+    tools = load_config().tools
+    assert ToolRegistry(tools, lambda: NOON_UTC).call("get_weather", {})["city"] == "Berlin"
+    homeless = ToolRegistry(tools.model_copy(update={"home_city": None}), lambda: NOON_UTC)
+    assert "error" in homeless.call("get_weather", {})
+
+
 def test_music_and_timer(registry: ToolRegistry) -> None:
     assert registry.call("play_music", {"query": "joplin"})["playing"] == "The Entertainer"
     assert "available" in registry.call("play_music", {"query": "heavy metal"})
     assert registry.call("set_timer", {"seconds": 90, "label": "eggs"}) == {"timer": "eggs", "seconds": 90.0}
-    assert "error" in registry.call("set_timer", {"seconds": 10**6})
+    too_long = registry.call("set_timer", {"seconds": 10**6})
+    assert "error" in too_long and too_long["max_seconds"] == load_config().tools.max_timer_s
 
 
 @pytest.mark.parametrize(

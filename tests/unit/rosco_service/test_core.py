@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 import torch
 
 from mira_common.config import load_config
 from mira_common.protocol.audio_frame import AudioFrame
+from mira_common.protocol.base import ErrorMessage
 from mira_common.protocol.rosco import CoSpeechAbort, CoSpeechAudioEnd, CoSpeechClock, CoSpeechClosed, CoSpeechOpen
-from mira_common.udp import PacketKind
+from mira_common.udp import PacketKind, UdpCodec
 from models.rosco.features import StreamingFeatureExtractor
 from models.rosco.rhpc import RecedingHorizon
 from services.rosco.core import Command, RoscoCore, ToBridge, ToCortex
@@ -26,7 +28,16 @@ def new_core() -> RoscoCore:
             sampler, decode, config.rhpc, CONFIG.motion_dim, CONFIG.audio_dim, np.zeros(NQ), response_id
         )
 
-    return RoscoCore(horizon, StreamingFeatureExtractor, FPS, RATE, max_lead_s=1.0, deadline_margin_s=0.05)
+    return RoscoCore(
+        horizon,
+        StreamingFeatureExtractor,
+        FPS,
+        RATE,
+        max_lead_s=1.0,
+        deadline_margin_s=0.05,
+        max_clock_ahead_s=config.rosco.max_clock_ahead_s,
+        max_clock_behind_s=config.rosco.max_clock_behind_s,
+    )
 
 
 def run(core: RoscoCore, now_ns: int) -> list[Command]:
@@ -104,3 +115,39 @@ def test_a_newer_response_on_the_connection_supersedes_the_older() -> None:
     closed = [c.message for c in commands if isinstance(c, ToCortex) and isinstance(c.message, CoSpeechClosed)]
     assert [(m.response_id, m.status) for m in closed] == [(1, "aborted")]
     assert list(core.sessions) == [(SESSION, 2)]
+
+
+# --- bounded inputs (issue 32) ----------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("start_ns", [2**63 - 1, 10**18, -(10**19)])
+def test_an_audio_clock_far_from_now_is_refused_and_the_next_one_is_taken(start_ns: int) -> None:
+    """Probe: a clock beyond int64 (from played_ms = 1e13) killed the scheduler on struct.error, unwatched."""
+    core = new_core()
+    ids = {"session_id": SESSION, "response_id": 1}
+    core.on_control(CoSpeechOpen(**ids, sample_rate_hz=RATE), 1, 0)
+    clock = CoSpeechClock.model_construct(**ids, audio_start_ns=start_ns)  # as if the protocol had let it through
+    [refused] = core.on_control(clock, 1, 5 * 10**9)
+    assert isinstance(refused, ToCortex) and isinstance(refused.message, ErrorMessage)
+    assert refused.message.code == "bad_clock" and refused.message.response_id == 1
+    assert core.counters["bad_clock"] == 1
+    assert frames(stream(core, 1, seconds=1.0, until_s=0.5, end=False)) == []  # no clock adopted: nothing due
+    assert core.on_control(CoSpeechClock(**ids, audio_start_ns=200_000_000), 1, 0) == []
+    commands = core.on_control(CoSpeechAudioEnd(**ids), 1, 0)
+    for tick in range(150):
+        commands += run(core, tick * 20_000_000)
+    sent = frames(commands)
+    assert len(sent) == 3 * 15 + config.rosco.settle_frames and sent[0].play_ns == 200_000_000  # 1 s: 31 frames
+    codec = UdpCodec(b"unit-test-key", NQ)
+    assert all(codec.decode(codec.encode(packet)) == packet for packet in sent)
+
+
+def test_after_a_scheduler_crash_every_open_session_is_closed_as_failed_and_new_ones_start_clean() -> None:
+    core = new_core()
+    open_session(core, 1, 200_000_000)
+    commands = core.fail_all("the scheduler crashed: error: argument out of range", 10**9)
+    [closed] = [c.message for c in commands if isinstance(c, ToCortex)]
+    assert isinstance(closed, CoSpeechClosed) and closed.status == "failed" and "crashed" in closed.reason
+    assert core.sessions == {} and core.counters["sessions_failed_by_crash"] == 1
+    open_session(core, 2, 200_000_000)
+    assert frames(stream(core, 2, seconds=1.0, until_s=3.0))  # the next response moves

@@ -151,3 +151,18 @@ def test_non_increasing_sequence_numbers_are_dropped(robot: RobotDescription) ->
     h.send(PacketKind.FRAME, pose(robot, robot.home[ELBOW] + 0.2), h.t + 0.2)
     assert h.core.counters["out_of_order_dropped"] == 1
     assert len(h.core.knots) == 1
+
+
+def test_a_sequence_jump_or_an_implausible_play_time_is_dropped_not_adopted(robot: RobotDescription) -> None:
+    """The bridge → controller stream has the same lock-out as the producers' (issue 32): windows apply."""
+    h = Harness(robot, SimConfig(max_seq_jump=100))
+    h.send(PacketKind.FRAME, pose(robot, robot.home[ELBOW] + 0.1), h.t + 0.1)
+    h.seq = 2**32 - 2
+    h.send(PacketKind.FRAME, pose(robot, robot.home[ELBOW] + 0.1), h.t + 0.2)
+    assert h.core.counters["seq_jump_dropped"] == 1
+    h.seq = 1
+    h.send(PacketKind.FRAME, pose(robot, robot.home[ELBOW] + 0.1), h.t + 0.2)  # the next legitimate frame
+    h.send(PacketKind.FRAME, pose(robot, robot.home[ELBOW] + 0.1), h.t + 3600.0)
+    h.send(PacketKind.FRAME, pose(robot, robot.home[ELBOW] + 0.1), 2**63 / 1e9)
+    assert h.core.counters["implausible_play_time_dropped"] == 2
+    assert len(h.core.knots) == 2

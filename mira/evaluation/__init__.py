@@ -1,0 +1,1 @@
+"""Evaluations of the running system from the outside, as a client sees it (`mira eval dialogue`)."""
