@@ -10,7 +10,9 @@ x-mira: &mira
     - ./configs:/app/configs:ro
     - ./runs:/app/runs
   environment:
-    MIRA_UDP__KEY: ${MIRA_UDP__KEY:-mira-dev-key-change-me}
+    # No default: compose cannot generate a secret shared by the containers (as `mira up` does), and a default
+    # here would be a public key. `MIRA_UDP__KEY=$(openssl rand -hex 32) docker-compose up`, or an .env file.
+    MIRA_UDP__KEY: ${MIRA_UDP__KEY:?set MIRA_UDP__KEY to a deployment secret, e.g. the output of openssl rand -hex 32}
 
 services:
   sim:

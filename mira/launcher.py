@@ -1,8 +1,11 @@
-"""`mira up`: one OS process per service, health-checked, logs prefixed, stopped together.
+"""`mira up`: one OS process per service, health-checked, logs prefixed, restarted, stopped together.
 
-Policy: start services in dependency order, each only after the previous one is healthy; if any
-child exits while the stack runs, report its exit status, stop the rest and exit non-zero; on
-SIGINT/SIGTERM stop all children (SIGTERM, then SIGKILL after a grace period) and exit 0.
+Policy: start services in dependency order, each only after the previous one is healthy. A child that
+exits while the stack runs is reported and restarted after a back-off (doubling per quick crash), the
+others running on: every link between services reconnects, so one dead process costs its own work, not
+the stack's. A child that keeps dying young (`RestartPolicy.max_quick_crashes`) is given up: the rest
+are stopped and the launcher exits non-zero. On SIGINT/SIGTERM stop all children (SIGTERM, then SIGKILL
+after a grace period) and exit 0.
 """
 
 from __future__ import annotations
@@ -19,7 +22,7 @@ from dataclasses import dataclass, field
 
 import httpx
 
-from mira_common.config import MiraConfig
+from mira_common.config import LauncherConfig, MiraConfig
 
 SERVICE_ORDER = ("sim", "bridge", "behavior", "rosco", "cortex")
 COLORS = ("\033[36m", "\033[33m", "\033[35m", "\033[32m", "\033[34m")
@@ -33,6 +36,26 @@ class ServiceProcess:
     health_url: str
     urls: tuple[str, ...] = ()
     env: Mapping[str, str] = field(default_factory=dict)  # over the launcher's own environment (`mira up --llm`)
+
+
+@dataclass(frozen=True)
+class RestartPolicy:
+    """When a dead child is started again (launcher.* in mira_common/config/sections.py)."""
+
+    backoff_s: float = 0.5
+    max_backoff_s: float = 10.0
+    stable_after_s: float = 30.0
+    max_quick_crashes: int = 5
+
+    @classmethod
+    def from_config(cls, config: LauncherConfig) -> RestartPolicy:
+        return cls(
+            config.restart_backoff_s, config.max_restart_backoff_s, config.stable_after_s, config.max_quick_crashes
+        )
+
+    def delay_s(self, quick_crashes: int) -> float:
+        """The wait before the restart that follows the `quick_crashes`-th crash in a row (from 1)."""
+        return min(self.backoff_s * 2 ** (quick_crashes - 1), self.max_backoff_s)
 
 
 def service_module(name: str) -> str:
@@ -70,12 +93,15 @@ class Launcher:
         health_timeout_s: float = 60.0,
         stop_grace_s: float = 4.0,
         color: bool | None = None,
+        restart: RestartPolicy | None = None,
     ) -> None:
         self.processes = list(processes)
         self.health_timeout_s = health_timeout_s
         self.stop_grace_s = stop_grace_s
+        self.restart = restart or RestartPolicy()
         self.color = sys.stdout.isatty() if color is None else color
-        self.children: dict[str, asyncio.subprocess.Process] = {}
+        self.children: dict[str, asyncio.subprocess.Process] = {}  # the latest process of each service
+        self._started_at: dict[str, float] = {}
         self._log_tasks: list[asyncio.Task[None]] = []
         self._stop = asyncio.Event()
         self.ready = asyncio.Event()  # set once every service is healthy
@@ -114,6 +140,7 @@ class Launcher:
             start_new_session=True,  # Ctrl-C reaches the launcher only; it stops children in order
         )
         self.children[process.name] = child
+        self._started_at[process.name] = time.monotonic()
         self._log_tasks.append(asyncio.create_task(self._pump_logs(process.name, index, child)))
         deadline = time.monotonic() + self.health_timeout_s
         async with httpx.AsyncClient(timeout=1.0) as http:
@@ -139,18 +166,43 @@ class Launcher:
             print(f"{prefix} | {raw.decode(errors='replace').rstrip()}", flush=True)
 
     async def _supervise(self) -> int:
-        waits = {asyncio.create_task(child.wait()): name for name, child in self.children.items()}
+        keepers = [asyncio.create_task(self._keep(process, i)) for i, process in enumerate(self.processes)]
         stop = asyncio.create_task(self._stop.wait())
-        done, _ = await asyncio.wait([stop, *waits], return_when=asyncio.FIRST_COMPLETED)
-        for task in waits:
+        done, _ = await asyncio.wait([stop, *keepers], return_when=asyncio.FIRST_COMPLETED)
+        for task in [stop, *keepers]:
             task.cancel()
+        # A keeper cancelled mid-restart leaves its new child in `children`, where `_stop_all` stops it.
+        await asyncio.gather(*keepers, return_exceptions=True)
         if stop in done:
             self.say("stopping")
             return 0
-        stop.cancel()
-        for task in done:
-            self.say(f"{waits[task]} exited unexpectedly with status {task.result()}; stopping the rest")
-        return 1
+        return 1  # a keeper only returns when it gave its service up
+
+    async def _keep(self, process: ServiceProcess, index: int) -> None:
+        """Restart `process` whenever it dies, until it dies young too often in a row; then return."""
+        quick_crashes = 0
+        while True:
+            status = await self.children[process.name].wait()
+            if time.monotonic() - self._started_at[process.name] >= self.restart.stable_after_s:
+                quick_crashes = 0  # it ran long enough: this crash is a first one, not part of a loop
+            quick_crashes += 1
+            if quick_crashes > self.restart.max_quick_crashes:
+                self.say(
+                    f"{process.name} exited ({status}) {quick_crashes} times in a row, each within "
+                    f"{self.restart.stable_after_s:.0f} s of its start; giving up, stopping the rest"
+                )
+                return
+            delay = self.restart.delay_s(quick_crashes)
+            self.say(f"{process.name} exited ({status}); restarting in {delay:.1f} s")
+            await asyncio.sleep(delay)
+            if not await self._start(process, index):
+                child = self.children[process.name]
+                if child.returncode is None:  # running but never healthy: end it, and count it as a crash
+                    with contextlib.suppress(ProcessLookupError):
+                        child.kill()
+                    await child.wait()
+                continue
+            self.say(f"{process.name} restarted")
 
     async def _stop_all(self) -> None:
         running = {name: c for name, c in self.children.items() if c.returncode is None}
@@ -172,18 +224,28 @@ class Launcher:
             task.cancel()
 
 
-def launch(processes: Sequence[ServiceProcess], health_timeout_s: float, stop_grace_s: float) -> int:
+def launch(
+    processes: Sequence[ServiceProcess],
+    health_timeout_s: float,
+    stop_grace_s: float,
+    restart: RestartPolicy | None = None,
+) -> int:
     if not processes:
         print("mira up: no services are built yet", file=sys.stderr)
         return 1
-    return asyncio.run(Launcher(processes, health_timeout_s, stop_grace_s).run())
+    return asyncio.run(Launcher(processes, health_timeout_s, stop_grace_s, restart=restart).run())
 
 
 @contextlib.asynccontextmanager
 async def running_stack(config: MiraConfig, names: Sequence[str]) -> AsyncIterator[Launcher]:
     """Start `names` as `mira up` would, yield once all are healthy, stop them on exit."""
     limits = config.launcher
-    launcher = Launcher(service_processes(config, names), limits.health_timeout_s, limits.stop_grace_s)
+    launcher = Launcher(
+        service_processes(config, names),
+        limits.health_timeout_s,
+        limits.stop_grace_s,
+        restart=RestartPolicy.from_config(limits),
+    )
     stack = asyncio.create_task(launcher.run())
     try:
         while not launcher.ready.is_set():

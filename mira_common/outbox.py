@@ -68,10 +68,10 @@ class Outbox:
         """Items still to send."""
         return self._items
 
-    def finish(self) -> None:
-        """No more items: what is queued is still sent, then the socket closes normally."""
+    def finish(self, closing: Closing = FINISHED) -> None:
+        """No more items: what is queued is still sent, then the socket closes (normally, unless `closing` says)."""
         if not self.closed:
-            self._close(FINISHED)
+            self._close(closing)
 
     async def next(self) -> str | bytes | Closing:
         """The next item to send, or how to close once the outbox has closed."""

@@ -25,6 +25,11 @@ time may be from now, and how far `seq` may jump, the receivers judge (they know
 `try_encode` never raises either: a value the header cannot hold (`struct.pack` would raise) or a time
 a receiver would reject is a `Rejection` with a reason in `ENCODE_REJECTIONS`, for the sender to count;
 `encode` raises it as `EncodeError`, for senders whose packets are their own.
+
+Two keys per deployment: the motion key (`udp.key`, held by every producer: ROSCO, behavior, the bridge)
+and the controller link key (`controller_key`, derived from it), under which only the bridge and the
+controller talk. A producer's datagram sent straight to the controller fails there as `bad_tag`, so the
+controller moves only to what the bridge's safety projection let through.
 """
 
 from __future__ import annotations
@@ -60,6 +65,7 @@ REJECTION_REASONS = (
     "bad_time",
 )
 ENCODE_REJECTIONS = ("joint_count", "out_of_range", "bad_time")
+CONTROLLER_KEY_LABEL = b"mira-sim-command/1"  # versioned: a new derivation gets a new label
 U32_MAX = 2**32 - 1
 U64_MAX = 2**64 - 1
 I64_MAX = 2**63 - 1
@@ -198,6 +204,11 @@ class UdpCodec:
         if emit_ns < 0 or play_ns < NO_PLAY_TIME:
             return Rejection("bad_time", f"emit_ns {emit_ns}, play_ns {play_ns}: monotonic times are never negative")
         return Packet(packet_kind, session, response, seq, emit_ns, play_ns, joints.copy())
+
+
+def controller_key(motion_key: bytes) -> bytes:
+    """The bridge↔controller key: HMAC(motion key, label), so both ends derive it and no producer holds it."""
+    return hmac.new(motion_key, CONTROLLER_KEY_LABEL, hashlib.sha256).digest()
 
 
 def max_datagram_size(joint_count: int) -> int:

@@ -18,6 +18,7 @@ import websockets
 from mira.bench.load import cpu_load
 from mira.launcher import running_stack
 from mira_common.config import MiraConfig
+from mira_common.control_auth import auth_headers
 from mira_common.protocol.base import new_session_id, session_id_bytes
 from mira_common.robot import load_robot
 from mira_common.safety.projector import Outcome, SafetyProjector
@@ -64,7 +65,9 @@ async def live_stack(config: MiraConfig, stream_s: float, aborts: int) -> dict[s
     halted_ms: list[float] = []
     with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as sock:
         async with (
-            websockets.connect(f"{services.bridge.ws_url}/v1/control") as ws,
+            websockets.connect(
+                f"{services.bridge.ws_url}/v1/control", additional_headers=auth_headers(config.udp.key_bytes, "bridge")
+            ) as ws,
             httpx.AsyncClient(timeout=5.0) as http,
         ):
 
@@ -88,7 +91,10 @@ async def live_stack(config: MiraConfig, stream_s: float, aborts: int) -> dict[s
 
             await control("bridge_open", 1, kind="speak")
             await stream(1, 0.5)
-            await http.post(f"{services.sim.http_url}/stats/reset")
+            reset = await http.post(
+                f"{services.sim.http_url}/stats/reset", headers=auth_headers(config.udp.key_bytes, "sim")
+            )
+            reset.raise_for_status()  # a refused reset would measure the warm-up too
             await stream(1, stream_s)
             ticks = (await http.get(f"{services.sim.http_url}/stats")).json()["telemetry"]
             for response_id in range(2, aborts + 2):

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 from pathlib import Path
 
@@ -13,7 +14,8 @@ from mira.remote_backends import backend_env, config_with, endpoint_url
 
 
 def cmd_up(args: argparse.Namespace) -> int:
-    from mira.launcher import service_processes
+    from mira.deployment_key import generated_key_env
+    from mira.launcher import RestartPolicy, service_processes
     from mira_common.config import get_config
 
     env = backend_env(args.llm, args.llm_model, args.asr, args.asr_model)
@@ -33,8 +35,12 @@ def cmd_up(args: argparse.Namespace) -> int:
         print("\n".join(f"mira up: {name}={value}" for name, value in env.items()))
         if probes := check_endpoints(config):  # a warning, not a refusal: the server may start later
             print(format_results(probes))
+    if key := generated_key_env(config, os.environ):
+        env = {**env, **key}
+        print("mira up: no udp.key configured; generated a per-deployment key for this run's services only")
     processes = service_processes(config, names, env)
-    return launch(processes, config.launcher.health_timeout_s, config.launcher.stop_grace_s)
+    limits = config.launcher
+    return launch(processes, limits.health_timeout_s, limits.stop_grace_s, RestartPolicy.from_config(limits))
 
 
 def cmd_service(args: argparse.Namespace) -> int:

@@ -377,8 +377,25 @@ class CortexConfig(Section):
     """CORTEX's client endpoint: authentication, message limits and per-connection queues."""
 
     auth_token: SecretStr = Field(SecretStr(""), description="required in `hello` when CORTEX binds beyond loopback")
+    max_bad_tokens: int = Field(
+        3, ge=1, description="a connection is closed (1008) after this many `hello`s with a missing or wrong token"
+    )
     max_message_bytes: int = Field(65_536, ge=1024, description="larger client messages get an error event")
     max_input_frame_ms: float = Field(100.0, gt=0, description="longest microphone frame accepted")
+    max_sessions: int = Field(
+        8,
+        ge=1,
+        le=1024,
+        description="open sessions at most (each holds ASR, TTS and an LLM stream); a `hello` beyond it gets an "
+        "`error` event with code `busy` and the connection closes (1013, try again later)",
+    )
+    hello_timeout_s: float = Field(
+        10.0,
+        gt=0,
+        le=600,
+        description="a connection that sends no valid `hello` this long after it opened is closed (1008), so "
+        "idle sockets cannot hold the service's file descriptors",
+    )
     outbox_messages: int = Field(
         512, ge=16, description="per-client queue; when full, TTS audio is dropped first (mira_common/outbox.py)"
     )

@@ -9,6 +9,8 @@ from typing import Literal, Self
 
 from pydantic import BaseModel, ConfigDict, Field, SecretStr, field_validator, model_validator
 
+from mira_common.udp import controller_key
+
 DEV_UDP_KEY = "mira-dev-key-change-me"  # documented, loopback-only development key
 
 
@@ -169,18 +171,30 @@ class UdpConfig(Section):
     """Motion/control datagrams: authenticated with a truncated HMAC-SHA256 over a deployment key."""
 
     key: SecretStr = SecretStr(DEV_UDP_KEY)
+    controller_key: SecretStr | None = Field(
+        None,
+        description="the bridge↔controller key; unset: derived from `key` (HMAC, mira_common/udp.py). Set it, for "
+        "the bridge and the sim only, where a process holding `key` must not be able to derive it either",
+    )
     max_datagram_bytes: int = Field(1400, ge=256, description="Stay under a typical path MTU")
 
-    @field_validator("key")
+    @field_validator("key", "controller_key")
     @classmethod
-    def _key_not_empty(cls, value: SecretStr) -> SecretStr:
-        if len(value.get_secret_value()) < 8:
+    def _key_not_empty(cls, value: SecretStr | None) -> SecretStr | None:
+        if value is not None and len(value.get_secret_value()) < 8:
             raise ValueError("the UDP key must be at least 8 characters")
         return value
 
     @property
     def key_bytes(self) -> bytes:
         return self.key.get_secret_value().encode()
+
+    @property
+    def controller_key_bytes(self) -> bytes:
+        """What the bridge and the controller sign their link with: never the producers' motion key."""
+        if self.controller_key is not None:
+            return self.controller_key.get_secret_value().encode()
+        return controller_key(self.key_bytes)
 
 
 class SupervisionConfig(Section):
@@ -213,3 +227,23 @@ class LauncherConfig(Section):
     probe_timeout_s: float = Field(
         2.0, gt=0, description="How long `mira doctor` and `mira up --llm/--asr` wait for a server's GET /models"
     )
+    restart_backoff_s: float = Field(
+        0.5, gt=0, le=10, description="`mira up` restarts a service that died after this; each quick crash doubles it"
+    )
+    max_restart_backoff_s: float = Field(10.0, gt=0, le=300, description="the longest wait before a restart")
+    stable_after_s: float = Field(
+        30.0, gt=0, description="a service that ran this long since its start counts its next exit as a first crash"
+    )
+    max_quick_crashes: int = Field(
+        5,
+        ge=1,
+        le=1000,
+        description="a service that died this often in a row, each time before `stable_after_s`, is given up: "
+        "`mira up` stops the rest and exits non-zero (a crash loop needs a person, not more restarts)",
+    )
+
+    @model_validator(mode="after")
+    def _backoff_ordered(self) -> Self:
+        if self.max_restart_backoff_s < self.restart_backoff_s:
+            raise ValueError("launcher.max_restart_backoff_s must be >= launcher.restart_backoff_s")
+        return self

@@ -7,7 +7,8 @@ Pure and synchronous with the time passed in (host-monotonic ns). Policy:
   play replaces whatever was playing (that one is reported `stopped`).
 - Frames leave `lead_s` before their play time (the bridge and controller buffer them), tagged with
   the session_id and response_id; after the last frame an END datagram closes the stream.
-- `stop(response_id)` stops sending at once; the bridge/controller hold where the robot is.
+- `stop(response_id)` stops sending at once; the bridge/controller hold where the robot is. Only the
+  connection that asked for the clip (`owner`) may stop it: another gets `not_owner` and the clip plays on.
 - Families in `hold_families` (listen) play up to their most expressive frame — the one farthest from
   the first — and hold it while the user speaks; `stop(response_id)` then plays the rest, back to
   neutral.
@@ -48,6 +49,7 @@ class Playback:
     response_id: int
     clip: Clip
     start_ns: int
+    owner: int = 0  # the connection that asked for it: only it may stop it
     next_frame: int = 0
     hold_frame: int | None = None  # frames after this wait for stop(response_id)
 
@@ -80,7 +82,7 @@ class BehaviorCore:
 
     # --- inputs --------------------------------------------------------------------------------
 
-    def play(self, cue: str, session_id: str, response_id: int, now_ns: int) -> list[Command]:
+    def play(self, cue: str, session_id: str, response_id: int, now_ns: int, owner: int = 0) -> list[Command]:
         if cue not in self.library:
             self.counters["unknown_cue"] += 1
             error = ErrorMessage(
@@ -98,7 +100,7 @@ class BehaviorCore:
             else None
         )
         self.playing = Playback(
-            session_id, response_id, clip, now_ns + round(self.config.lead_s * 1e9), hold_frame=hold
+            session_id, response_id, clip, now_ns + round(self.config.lead_s * 1e9), owner=owner, hold_frame=hold
         )
         self.counters["plays"] += 1
         started = BehaviorStarted(
@@ -106,10 +108,19 @@ class BehaviorCore:
         )
         return [*commands, ToCortex(started)]
 
-    def stop(self, session_id: str, response_id: int, now_ns: int) -> list[Command]:
+    def stop(self, session_id: str, response_id: int, now_ns: int, owner: int = 0) -> list[Command]:
         playing = self.playing
         if playing is None or (playing.session_id, playing.response_id) != (session_id, response_id):
             return []
+        if playing.owner != owner:
+            self.counters["stop_not_owner"] += 1
+            error = ErrorMessage(
+                code="not_owner",
+                message="the clip was asked for by another connection; it plays on",
+                session_id=session_id,
+                response_id=response_id,
+            )
+            return [ToCortex(error)]
         if playing.hold_frame is not None:
             # Release the hold: the rest of the clip follows on, one frame period after now + lead.
             frame = playing.hold_frame + 1

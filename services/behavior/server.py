@@ -12,6 +12,7 @@ from prometheus_client import CollectorRegistry, Counter
 from mira_common.config import MiraConfig
 from mira_common.connections import Connections, Outbox
 from mira_common.protocol import ProtocolError, encode, parse
+from mira_common.protocol.base import ErrorMessage
 from mira_common.protocol.behavior import TO_BEHAVIOR, BehaviorCatalog, BehaviorList, BehaviorPlay, BehaviorStop
 from mira_common.robot import load_robot
 from mira_common.service import (
@@ -43,21 +44,30 @@ class BehaviorService:
             on_reject=lambda reason: self.events.labels(kind=f"unsendable_{reason}").inc(),
         )
         self.connections = Connections(
-            config.behavior.outbox_messages, on_drop=lambda kind: self.events.labels(kind=f"outbox_{kind}").inc()
+            config.behavior.outbox_messages,
+            config.udp.key_bytes,
+            "behavior",
+            on_drop=lambda kind: self.events.labels(kind=f"outbox_{kind}").inc(),
+            on_refused=lambda code: self.events.labels(kind=f"refused_{code}").inc(),
         )
         self.supervisor = Supervisor(TaskMetrics(registry), config.supervision, log)
 
-    def execute(self, commands: list[Command], reply: Outbox | None = None) -> None:
+    def execute(self, commands: list[Command], reply: Outbox | None = None, requester: Outbox | None = None) -> None:
+        """Events go to every peer, or to `reply`; a refusal (an `error`) only to the `requester` who caused it."""
         for command in commands:
             if isinstance(command, ToBridge):
                 self.motion.send(command.packet)
                 self.events.labels(kind=f"datagram_{command.packet.kind.name.lower()}").inc()
             elif isinstance(command, ToCortex):
                 text = encode(command.message)
-                if reply is None:
+                target = reply
+                if isinstance(command.message, ErrorMessage):
+                    self.events.labels(kind=f"refused_{command.message.code}").inc()
+                    target = reply or requester
+                if target is None:
                     self.connections.broadcast(text)
                 else:
-                    self.connections.offer(reply, text)
+                    self.connections.offer(target, text)
 
     async def start(self) -> None:
         await self.motion.open()
@@ -86,11 +96,11 @@ class BehaviorService:
             self.events.labels(kind="refused_message").inc()
             self.connections.offer(outbox, encode(exc.to_message()))
             return
-        now = time.monotonic_ns()
+        now, owner = time.monotonic_ns(), self.connections.peer_id(outbox)
         if isinstance(message, BehaviorPlay):
-            self.execute(self.core.play(message.cue, message.session_id, message.response_id, now))
+            self.execute(self.core.play(message.cue, message.session_id, message.response_id, now, owner), None, outbox)
         elif isinstance(message, BehaviorStop):
-            self.execute(self.core.stop(message.session_id, message.response_id, now))
+            self.execute(self.core.stop(message.session_id, message.response_id, now, owner), None, outbox)
         elif isinstance(message, BehaviorList):
             self.execute([ToCortex(BehaviorCatalog(cues=self.core.families()))], reply=outbox)
 

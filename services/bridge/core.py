@@ -100,10 +100,20 @@ class ResponseTimeline:
 
 
 class BridgeCore:
-    def __init__(self, robot: RobotDescription, config: BridgeConfig, codec: UdpCodec, source_rate_hz: float) -> None:
+    def __init__(
+        self,
+        robot: RobotDescription,
+        config: BridgeConfig,
+        codec: UdpCodec,
+        source_rate_hz: float,
+        controller_codec: UdpCodec | None = None,
+    ) -> None:
         self.robot = robot
         self.config = config
-        self.codec = codec
+        self.codec = codec  # the producers' motion datagrams
+        # Commands to and state from the controller, under the controller link key (mira_common/udp.py), so
+        # that no producer can command the controller past the projection; None: the motion codec (unit tests).
+        self.controller_codec = controller_codec or codec
         self.gate = SessionGate(max_response_id_jump=config.max_response_id_jump, max_seq_jump=config.max_seq_jump)
         self._max_ahead_ns = round(config.max_play_ahead_s * 1e9)
         self._max_late_ns = round(config.max_play_late_s * 1e9)
@@ -121,14 +131,15 @@ class BridgeCore:
 
     # --- control channel ---------------------------------------------------------------------
 
-    def on_control(self, message: ToBridge, now_ns: int) -> list[Command]:
+    def on_control(self, message: ToBridge, now_ns: int, owner: int = 0) -> list[Command]:
+        """`owner` names the control connection: a response answers only to the one that opened it."""
         if not isinstance(message, BridgeOpen | BridgeEnd | BridgeAbort | BridgePause | BridgeResume):
             return []
         session = session_id_bytes(message.session_id)
         response_id = message.response_id
         commands: list[Command] = []
         if isinstance(message, BridgeOpen):
-            result = self.gate.open(session, response_id, message.kind)
+            result = self.gate.open(session, response_id, message.kind, owner)
             if result.ok:
                 if result.closed is not None:  # superseded: its queued motion must not play on
                     self.counters["superseded"] += 1
@@ -136,18 +147,18 @@ class BridgeCore:
                     commands.append(self._to_sim(PacketKind.ABORT, closed.session_id, closed.response_id, now_ns))
                 self.timeline = ResponseTimeline(message.session_id)  # its first frame restarts the projector
         elif isinstance(message, BridgeEnd):
-            result = self.gate.end(session, response_id)
+            result = self.gate.end(session, response_id, owner)
             if result.closed is not None:
                 commands.append(self._to_sim(PacketKind.END, session, response_id, now_ns))
                 self._finish(response_id)
         elif isinstance(message, BridgeAbort):
-            result = self.gate.abort(session, response_id)
+            result = self.gate.abort(session, response_id, owner)
             commands.append(Trace(EventName.ABORT_CMD_RECEIVED, now_ns, message.session_id, response_id))
             if result.closed is not None:
                 commands += self._halt(session, response_id, message.session_id, now_ns)
         else:
             paused = isinstance(message, BridgePause)
-            result = self.gate.pause(session, response_id, paused)
+            result = self.gate.pause(session, response_id, paused, owner)
             if result.ok and paused:
                 commands.append(self._to_sim(PacketKind.HOLD, session, response_id, now_ns))
             elif result.ok and self.timeline is not None:
@@ -294,7 +305,7 @@ class BridgeCore:
     # --- controller state ----------------------------------------------------------------------
 
     def on_state(self, data: bytes, now_ns: int) -> list[Command]:
-        decoded = self.codec.decode(data)
+        decoded = self.controller_codec.decode(data)
         if isinstance(decoded, Rejection) or decoded.kind is not PacketKind.STATE:
             self.counters["state_rejected"] += 1
             return []
@@ -340,7 +351,7 @@ class BridgeCore:
 
     def encode_for_sim(self, packet: Packet) -> bytes | None:
         """The datagram for the controller, or None, counted, when the codec refuses it (never `struct.error`)."""
-        data = self.codec.try_encode(packet)
+        data = self.controller_codec.try_encode(packet)
         if isinstance(data, Rejection):
             self.counters[f"unsendable_{data.reason}"] += 1
             return None

@@ -49,12 +49,16 @@ class ExecutionBridge:
         self.config = config
         robot = load_robot()
         codec = UdpCodec(config.udp.key_bytes, robot.nq)
-        self.core = BridgeCore(robot, config.bridge, codec, config.motion.source_rate_hz)
+        controller = UdpCodec(config.udp.controller_key_bytes, robot.nq)
+        self.core = BridgeCore(robot, config.bridge, codec, config.motion.source_rate_hz, controller_codec=controller)
         self.metrics = BridgeMetrics(registry)
         self.tracer = TraceWriter(config.tracing.runs_dir, "bridge", config.tracing.enabled)
         self.connections = Connections(
             config.bridge.outbox_messages,
+            config.udp.key_bytes,
+            "bridge",
             on_drop=lambda kind: self.metrics.events.labels(kind=f"control_outbox_{kind}").inc(),
+            on_refused=self._refused,
         )
         self._sim_tx: asyncio.DatagramTransport | None = None
         self._transports: list[asyncio.BaseTransport] = []
@@ -122,6 +126,11 @@ class ExecutionBridge:
             transport.close()
         self.tracer.close()
 
+    def _refused(self, code: str) -> None:
+        """A peer or frame the control endpoint refused before parsing (unauthorized, binary)."""
+        self.metrics.control_errors.inc()
+        self.metrics.events.labels(kind=f"control_refused_{code}").inc()
+
     def on_control_text(self, raw: str, outbox: Outbox) -> None:
         try:
             message = parse(TO_BRIDGE, raw, self.config.bridge.max_control_message_bytes)
@@ -133,7 +142,8 @@ class ExecutionBridge:
         if isinstance(message, ErrorMessage):
             log.warning("peer reported an error: %s %s", message.code, message.message)
             return
-        self.execute(self.core.on_control(message, time.monotonic_ns()), reply=outbox)
+        owner = self.connections.peer_id(outbox)
+        self.execute(self.core.on_control(message, time.monotonic_ns(), owner), reply=outbox)
 
     def stats(self) -> dict[str, object]:
         return {"counters": dict(self.core.counters), "gate_rejected": dict(self.core.gate.rejected)}

@@ -35,6 +35,7 @@ class ActiveResponse:
     session_id: SessionKey
     response_id: int
     kind: MotionKind
+    owner: int = 0  # the control connection that opened it: only it may end, abort, pause or resume it
     paused: bool = False
     last_seq: int = -1  # none yet; producers number each response from 1
     stream_ended: bool = False
@@ -66,31 +67,37 @@ class SessionGate:
 
     # --- control (from CORTEX) ---------------------------------------------------------------
 
-    def open(self, session_id: SessionKey, response_id: int, kind: MotionKind) -> ControlResult:
+    def open(self, session_id: SessionKey, response_id: int, kind: MotionKind, owner: int = 0) -> ControlResult:
         if response_id <= self.floor(session_id):
             return ControlResult(False, f"response {response_id} is already closed (stale open)")
         if (implausible := self._implausible(session_id, response_id)) is not None:
             return implausible
         closed = self._close_active() if self.active is not None else None
-        self.active = ActiveResponse(session_id, response_id, kind)
+        self.active = ActiveResponse(session_id, response_id, kind, owner)
         return ControlResult(True, closed=closed)
 
-    def end(self, session_id: SessionKey, response_id: int) -> ControlResult:
-        return self._close(session_id, response_id)
+    def end(self, session_id: SessionKey, response_id: int, owner: int = 0) -> ControlResult:
+        return self._close(session_id, response_id, owner)
 
-    def abort(self, session_id: SessionKey, response_id: int) -> ControlResult:
+    def abort(self, session_id: SessionKey, response_id: int, owner: int = 0) -> ControlResult:
         """Invalidate the response now; also works before its open arrives, so a late open is refused."""
-        return self._close(session_id, response_id, allow_unknown=True)
+        return self._close(session_id, response_id, owner, allow_unknown=True)
 
-    def pause(self, session_id: SessionKey, response_id: int, paused: bool) -> ControlResult:
+    def pause(self, session_id: SessionKey, response_id: int, paused: bool, owner: int = 0) -> ControlResult:
         if not self.is_active(session_id, response_id):
             return ControlResult(False, "not the active response")
+        if (foreign := self._not_owner(owner)) is not None:
+            return foreign
         assert self.active is not None
         self.active.paused = paused
         return ControlResult(True)
 
-    def _close(self, session_id: SessionKey, response_id: int, allow_unknown: bool = False) -> ControlResult:
+    def _close(
+        self, session_id: SessionKey, response_id: int, owner: int, allow_unknown: bool = False
+    ) -> ControlResult:
         if self.is_active(session_id, response_id):
+            if (foreign := self._not_owner(owner)) is not None:
+                return foreign
             return ControlResult(True, closed=self._close_active())
         if response_id <= self.floor(session_id):
             return ControlResult(True, "already closed")
@@ -100,6 +107,14 @@ class SessionGate:
             self._raise_floor(session_id, response_id)
             return ControlResult(True, "not open yet; invalidated in advance")
         return ControlResult(False, "not the active response")
+
+    def _not_owner(self, owner: int) -> ControlResult | None:
+        """A refusal when the active response was opened by another control connection (it stays as it is)."""
+        assert self.active is not None
+        if self.active.owner == owner:
+            return None
+        self.rejected_control["not_owner"] += 1
+        return ControlResult(False, "the response was opened by another connection", refused="not_owner")
 
     def newest(self, session_id: SessionKey) -> int:
         """The session's newest response the gate knows of: its floor, or its open response (-1: none yet)."""

@@ -34,9 +34,11 @@ class Link:
         on_message: Callable[[Payload], None],
         on_state: Callable[[Link], None],
         outbox_size: int,
+        headers: dict[str, str],
     ) -> None:
         self.name = name
         self.url = url
+        self.headers = headers  # the service's credential (mira_common/control_auth.py): it refuses a link without
         self.retry_s = retry_s
         self.on_message = on_message
         self.on_state = on_state
@@ -60,7 +62,9 @@ class Link:
         """Connect and keep reconnecting, forever: the owner runs it as a supervised task and cancels it."""
         while True:
             try:
-                async with connect(self.url, open_timeout=self.retry_s * 2, max_size=2**20) as ws:
+                async with connect(
+                    self.url, additional_headers=self.headers, open_timeout=self.retry_s * 2, max_size=2**20
+                ) as ws:
                     self._set_up(True, "")
                     await self._pump(ws)
             except (OSError, TimeoutError, WebSocketException) as exc:

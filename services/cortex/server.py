@@ -23,7 +23,7 @@ from prometheus_client import CollectorRegistry, Gauge
 from prometheus_client import Counter as PromCounter
 
 from mira_common.config import MiraConfig
-from mira_common.outbox import Outbox, send_until_closed
+from mira_common.outbox import Closing, Outbox, send_until_closed
 from mira_common.protocol import ProtocolError, encode, parse
 from mira_common.protocol.audio_frame import decode_audio_frame
 from mira_common.protocol.base import ErrorMessage, new_session_id
@@ -39,6 +39,9 @@ from services.cortex.session import Session, SessionEnded
 log = logging.getLogger("mira.cortex")
 WEB_ROOT = Path(__file__).parent / "web"
 THREE_BUILD = WEB_ROOT / "node_modules" / "three" / "build"  # npm install (make setup); never a CDN
+TOO_MANY_BAD_TOKENS = Closing(1008, "too many bad hello tokens")  # 1008: policy violation
+NO_HELLO = Closing(1008, "no hello in time")
+BUSY = Closing(1013, "busy: too many sessions")  # 1013: try again later
 
 
 class CortexService:
@@ -80,17 +83,19 @@ class CortexService:
         return {**health, "healthy": False, "failed_tasks": failed} if failed else health
 
     def stats(self) -> dict[str, Any]:
+        """Counters only: `/stats` is open to any local process, and a session id is what a client's messages
+        (and a forged control message) name, so the sessions are listed without theirs."""
         return {
             "service": dict(self.counters),
-            "sessions": {
-                sid: {
+            "sessions": [
+                {
                     "controller": dict(s.controller.counters),
                     "listener": dict(s.listener.counters),
                     "session": dict(s.counters),
                     "links": {name: {"up": link.up, **link.counters} for name, link in s.links.items()},
                 }
-                for sid, s in self.sessions.items()
-            },
+                for s in self.sessions.values()
+            ],
         }
 
     # --- one client connection ------------------------------------------------------------------
@@ -102,11 +107,24 @@ class CortexService:
         sender = asyncio.create_task(send_until_closed(websocket, channel))
         session: Session | None = None
         try:
-            hello = await self._await_hello(websocket, channel)
+            limits = self.config.cortex
+            try:
+                hello = await asyncio.wait_for(self._await_hello(websocket, channel), limits.hello_timeout_s)
+            except TimeoutError:
+                self._refuse(channel, "hello_timeout", f"no valid `hello` within {limits.hello_timeout_s:g} s")
+                channel.finish(NO_HELLO)
+                return
             if hello is None:
                 return
             if self.components is None:
                 channel.offer(encode(ErrorMessage(code="not_ready", message=self.health().get("error", ""))))
+                return
+            # Checked after the hello (and its token): an unauthenticated peer learns nothing about the load.
+            # No await between this check and the insertion below, so concurrent hellos cannot overshoot it.
+            if len(self.sessions) >= limits.max_sessions:
+                self._refuse(channel, "busy", f"{len(self.sessions)} sessions open, cortex.max_sessions allows no more")
+                log.warning("refused a session: %d open (cortex.max_sessions)", len(self.sessions))
+                channel.finish(BUSY)
                 return
             session_id = new_session_id()
             session = Session(
@@ -137,6 +155,8 @@ class CortexService:
                 await asyncio.wait_for(sender, self.config.cortex.client_drain_ms / 1000)
 
     async def _await_hello(self, websocket: WebSocket, channel: Outbox) -> Hello | None:
+        """The client's `hello`, or None when it left or guessed the token `cortex.max_bad_tokens` times."""
+        bad_tokens = 0
         while True:
             received = await websocket.receive()
             if received["type"] == "websocket.disconnect":
@@ -156,6 +176,13 @@ class CortexService:
             expected = self.config.cortex.auth_token.get_secret_value()
             if expected and not secrets.compare_digest((message.token or "").encode(), expected.encode()):
                 self._refuse(channel, "bad_token", "the hello token is missing or wrong")
+                bad_tokens += 1
+                if bad_tokens >= self.config.cortex.max_bad_tokens:  # a guesser gets a few tries per connection
+                    self.counters["closed_bad_tokens"] += 1
+                    self.refusals.labels(code="too_many_bad_tokens").inc()
+                    log.warning("closed a client after %d bad hello tokens", bad_tokens)
+                    channel.finish(TOO_MANY_BAD_TOKENS)
+                    return None
                 continue
             return message
 

@@ -19,6 +19,7 @@ from typing import Any
 
 from mira_common.audio import pcm16_to_float, resample, resample_pcm16
 from mira_common.config import MiraConfig
+from mira_common.control_auth import auth_headers
 from mira_common.outbox import Outbox
 from mira_common.protocol import ProtocolError, encode, parse
 from mira_common.protocol.audio_frame import AudioFrame
@@ -159,6 +160,7 @@ class Session:
                 ),
                 self._link_state,
                 config.cortex.link_outbox_messages,
+                auth_headers(config.udp.key_bytes, name),
             )
             for name, endpoint, path in (
                 ("rosco", config.services.rosco, "/v1/cospeech"),

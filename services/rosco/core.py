@@ -122,6 +122,10 @@ class RoscoCore:
         if session is None:
             self.counters[f"stale_{message.type}"] += 1
             return []
+        if session.connection != connection:  # a response answers only to the connection that opened it
+            self.counters[f"not_owner_{message.type}"] += 1
+            detail = f"`{message.type}` for a response opened by another connection; ignored"
+            return [ToCortex(connection, self._error("not_owner", detail, key))]
         if isinstance(message, CoSpeechClock):
             start = message.audio_start_ns
             if not (max(0, now_ns - self.max_clock_behind_ns) <= start <= now_ns + self.max_clock_ahead_ns):

@@ -21,6 +21,7 @@ from fastapi import FastAPI, WebSocket, WebSocketDisconnect
 from prometheus_client import CollectorRegistry, Counter
 
 from mira_common.config import MiraConfig
+from mira_common.connections import accept_authorized
 from mira_common.outbox import Outbox, send_until_closed
 from mira_common.protocol import ProtocolError, encode, parse
 from mira_common.protocol.audio_frame import decode_audio_frame
@@ -143,7 +144,9 @@ class RoscoService:
                 self.execute(self.core.on_windows(list(zip(batch, windows, strict=True)), started, time.monotonic_ns()))
 
     async def serve(self, websocket: WebSocket) -> None:
-        await websocket.accept()
+        if not await accept_authorized(websocket, self.config.udp.key_bytes, "rosco"):
+            self.events.labels(kind="refused_unauthorized").inc()
+            return
         if self.core is None:
             await websocket.close(code=1013, reason=self.load_error or "loading")
             return

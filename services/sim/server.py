@@ -13,11 +13,13 @@ import time
 from dataclasses import asdict
 
 import numpy as np
-from fastapi import FastAPI, WebSocket, WebSocketDisconnect
+from fastapi import FastAPI, Request, WebSocket, WebSocketDisconnect
+from fastapi.responses import JSONResponse
 from prometheus_client import CollectorRegistry, Counter, Gauge
 
 from mira_common.collision import SelfCollisionChecker
 from mira_common.config import MiraConfig
+from mira_common.control_auth import HEADER, check_authorization
 from mira_common.protocol import encode
 from mira_common.protocol.sim import SimHello, SimState
 from mira_common.rejection import Rejection
@@ -52,7 +54,8 @@ class SimulatedController:
         self.robot = robot
         self.rate = config.motion.control_rate_hz
         self.dt = 1.0 / self.rate
-        self.codec = UdpCodec(config.udp.key_bytes, robot.nq)
+        # The bridge's key, not the producers': only the bridge's projected commands move the robot.
+        self.codec = UdpCodec(config.udp.controller_key_bytes, robot.nq)
         self.plant = Plant(robot, config.sim.physics, self.dt)
         self.checker = SelfCollisionChecker(self.plant.model, robot)
         guard = SelfCollisionChecker(robot.load_model(), robot)
@@ -205,9 +208,17 @@ def build_app(config: MiraConfig) -> FastAPI:
         supervisor=sim.supervisor,
     )
 
-    @app.post("/stats/reset")
-    def reset_stats() -> dict[str, object]:
-        """Start a fresh telemetry window (benchmarks measure one phase at a time)."""
+    refused = Counter("mira_sim_http_refused", "HTTP requests refused, by reason", ["reason"], registry=registry)
+
+    @app.post("/stats/reset", response_model=None)
+    def reset_stats(request: Request) -> dict[str, object] | JSONResponse:
+        """Start a fresh telemetry window (benchmarks measure one phase at a time).
+
+        It changes what `/stats` reports, so, unlike reading it, it takes the sim's credential."""
+        if not check_authorization(config.udp.key_bytes, "sim", request.headers.get(HEADER)):
+            refused.labels(reason="unauthorized").inc()
+            log.warning("refused POST /stats/reset without a valid credential")
+            return JSONResponse({"error": "unauthorized", "message": "missing or bad credential"}, status_code=401)
         sim.telemetry = TickTelemetry(config.sim.telemetry_window)
         return sim.stats()
 

@@ -15,6 +15,9 @@ from pathlib import Path
 import httpx
 import pytest
 
+from mira_common.config import DEV_UDP_KEY
+from mira_common.control_auth import auth_headers
+
 
 def free_ports(kinds: Sequence[int]) -> list[int]:
     """One free loopback port per socket kind, distinct: each stays bound until all are chosen."""
@@ -27,6 +30,11 @@ def free_ports(kinds: Sequence[int]) -> list[int]:
 
 def free_port(kind: int = socket.SOCK_STREAM) -> int:
     return free_ports([kind])[0]
+
+
+def service_auth(service: str) -> dict[str, str]:
+    """The handshake header a test's peer sends to `service` (the test stacks run on the development key)."""
+    return auth_headers(DEV_UDP_KEY.encode(), service)
 
 
 @dataclass

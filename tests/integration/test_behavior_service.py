@@ -10,7 +10,7 @@ import websockets.sync.client
 
 from mira_common.config import load_config
 from mira_common.protocol.base import new_session_id
-from tests.integration.conftest import Deployment
+from tests.integration.conftest import Deployment, service_auth
 
 
 def recv_until(ws: websockets.sync.client.ClientConnection, kind: str, timeout: float = 15.0) -> dict:
@@ -29,8 +29,12 @@ def test_every_cue_plays_through_the_bridge_unprojected(deployment: Deployment, 
     session = new_session_id()
     ports = deployment.ports
     with (
-        websockets.sync.client.connect(f"ws://127.0.0.1:{ports['bridge']}/v1/control") as control,
-        websockets.sync.client.connect(f"ws://127.0.0.1:{ports['behavior']}/v1/behavior") as library,
+        websockets.sync.client.connect(
+            f"ws://127.0.0.1:{ports['bridge']}/v1/control", additional_headers=service_auth("bridge")
+        ) as control,
+        websockets.sync.client.connect(
+            f"ws://127.0.0.1:{ports['behavior']}/v1/behavior", additional_headers=service_auth("behavior")
+        ) as library,
     ):
         library.send(json.dumps({"type": "behavior_list"}))
         families = recv_until(library, "behavior_catalog")["cues"]

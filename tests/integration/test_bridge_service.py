@@ -15,7 +15,7 @@ from mira_common.config import DEV_UDP_KEY
 from mira_common.protocol.base import new_session_id, session_id_bytes
 from mira_common.robot import load_robot
 from mira_common.udp import Packet, PacketKind, UdpCodec
-from tests.integration.conftest import Deployment
+from tests.integration.conftest import Deployment, service_auth
 
 SOURCE_DT = 1 / 30
 
@@ -59,7 +59,9 @@ def test_stream_then_abort_no_frame_of_the_aborted_response_reaches_the_controll
     bridge = start_service("bridge")
     session = new_session_id()
     producer = Producer(deployment, session, response_id=1)
-    with websockets.sync.client.connect(f"ws://127.0.0.1:{deployment.ports['bridge']}/v1/control") as ws:
+    with websockets.sync.client.connect(
+        f"ws://127.0.0.1:{deployment.ports['bridge']}/v1/control", additional_headers=service_auth("bridge")
+    ) as ws:
         ack = control(ws, {"type": "bridge_open", "session_id": session, "response_id": 1, "kind": "speak"})
         assert ack["ok"], ack
         start = time.monotonic_ns() + 50_000_000

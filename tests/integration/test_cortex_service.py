@@ -7,6 +7,7 @@ and the bridge are not running here: CORTEX must say so and go on speaking.
 
 from __future__ import annotations
 
+import json
 import time
 from collections.abc import Iterator
 from pathlib import Path
@@ -14,6 +15,8 @@ from pathlib import Path
 import httpx
 import numpy as np
 import pytest
+import websockets.sync.client
+from websockets.exceptions import ConnectionClosed
 
 from mira.client import CortexClient
 from mira.fake_llm import FakeOpenAI, ScriptedReply
@@ -205,6 +208,30 @@ def test_a_wrong_token_is_refused(deployment: Deployment, start_service, fake: F
     right.close()
 
 
+def test_a_connection_is_closed_after_too_many_bad_tokens(
+    deployment: Deployment, start_service, fake: FakeOpenAI
+) -> None:
+    """Probe (issue 32): a client could guess the hello token without limit on one connection."""
+    cortex = start_service(
+        "cortex", MIRA_CORTEX__AUTH_TOKEN="s3cret", MIRA_LLM__BACKEND="openai", MIRA_LLM__URL=fake.base_url
+    )
+    url = f"ws://127.0.0.1:{deployment.ports['cortex']}/v1/session"
+    with websockets.sync.client.connect(url) as ws:
+        codes = []
+        with pytest.raises(websockets.ConnectionClosed) as closed:
+            for guess in range(10):
+                ws.send(json.dumps({"type": "hello", "token": f"guess-{guess}"}))
+                codes.append(json.loads(ws.recv(timeout=5))["code"])
+        assert closed.value.rcvd is not None and closed.value.rcvd.code == 1008
+        assert codes == ["bad_token"] * 3  # the default `cortex.max_bad_tokens`
+    assert httpx.get(f"{cortex.url}/stats").json()["service"]["closed_bad_tokens"] == 1
+    right = connect(deployment, token="s3cret")  # a new connection with the right token is served
+    assert right.hello()["session_id"]
+    sessions = httpx.get(f"{cortex.url}/stats").json()["sessions"]
+    assert isinstance(sessions, list) and len(sessions) == 1  # counters, without the session ids
+    right.close()
+
+
 def test_audio_frames_carry_the_response_id_and_sequence(deployment: Deployment, cortex: ServiceProcess) -> None:
     client = connect(deployment)
     client.hello()
@@ -271,7 +298,7 @@ def test_links_come_up_when_a_downstream_service_starts_later(
 
     def behavior_link_up() -> bool:
         sessions = httpx.get(f"{cortex.url}/stats").json()["sessions"]
-        return all(s["links"]["behavior"]["up"] for s in sessions.values()) and bool(sessions)
+        return all(s["links"]["behavior"]["up"] for s in sessions) and bool(sessions)
 
     assert not behavior_link_up()
     start_service("behavior")
@@ -280,3 +307,42 @@ def test_links_come_up_when_a_downstream_service_starts_later(
         time.sleep(0.1)
     assert behavior_link_up()
     client.close()
+
+
+def test_sessions_beyond_the_cap_are_busy_and_a_silent_connection_times_out(
+    deployment: Deployment, start_service, fake: FakeOpenAI
+) -> None:
+    cortex = start_service(
+        "cortex",
+        MIRA_LLM__BACKEND="openai",
+        MIRA_LLM__URL=fake.base_url,
+        MIRA_CORTEX__MAX_SESSIONS="1",
+        MIRA_CORTEX__HELLO_TIMEOUT_S="1",
+    )
+    url = f"ws://127.0.0.1:{deployment.ports['cortex']}/v1/session"
+
+    def refused(ws: websockets.sync.client.ClientConnection) -> tuple[str, int | None]:
+        """The error code of the refusal, and the close code that followed it."""
+        error = json.loads(ws.recv(timeout=5))
+        with pytest.raises(ConnectionClosed):
+            ws.recv(timeout=5)
+        return error["code"], ws.close_code
+
+    first = connect(deployment)
+    assert first.hello()["session_id"]
+    with websockets.sync.client.connect(url) as second:
+        second.send(json.dumps({"type": "hello", "client": "second"}))
+        assert refused(second) == ("busy", 1013)
+    with websockets.sync.client.connect(url) as silent:
+        started = time.monotonic()
+        assert refused(silent) == ("hello_timeout", 1008)
+        assert 0.8 < time.monotonic() - started < 4.0
+    counters = httpx.get(f"{cortex.url}/stats").json()["service"]
+    assert counters["refused_busy"] == 1 and counters["refused_hello_timeout"] == 1
+    first.close()
+    deadline = time.monotonic() + 5.0  # the cap frees once the first session has closed
+    while httpx.get(f"{cortex.url}/healthz").json().get("sessions") and time.monotonic() < deadline:
+        time.sleep(0.1)
+    again = connect(deployment)
+    assert again.hello()["session_id"]
+    again.close()

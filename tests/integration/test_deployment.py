@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import shutil
 import subprocess
 
@@ -28,14 +29,16 @@ def test_compose_lists_every_built_service_with_its_command_and_health_port() ->
 
 
 @pytest.mark.skipif(shutil.which("docker-compose") is None, reason="docker-compose is not installed")
-def test_docker_compose_validates_the_file() -> None:
-    result = subprocess.run(
-        ["docker-compose", "-f", str(repo_root() / "docker-compose.yml"), "config", "-q"],
-        capture_output=True,
-        text=True,
-        check=False,
-    )
+def test_docker_compose_validates_the_file_and_refuses_to_start_without_a_udp_key() -> None:
+    def config(**env: str) -> subprocess.CompletedProcess[str]:
+        environ = {k: v for k, v in os.environ.items() if k != "MIRA_UDP__KEY"} | env
+        argv = ["docker-compose", "-f", str(repo_root() / "docker-compose.yml"), "config", "-q"]
+        return subprocess.run(argv, capture_output=True, text=True, check=False, env=environ)
+
+    result = config(MIRA_UDP__KEY="a-deployment-secret")
     assert result.returncode == 0, result.stderr
+    refused = config()  # no default: a default in the file would be a public key
+    assert refused.returncode != 0 and "MIRA_UDP__KEY" in refused.stderr
 
 
 def test_the_image_carries_what_the_web_client_serves() -> None:

@@ -30,7 +30,7 @@ from models.rosco.inference import RoscoModel
 from models.rosco.offline import stream_wav
 from models.rosco.sampling import SamplingSettings
 from models.rosco.train import LOG_FIELDS
-from tests.integration.conftest import Deployment
+from tests.integration.conftest import Deployment, service_auth
 
 FPS = 30.0
 
@@ -92,7 +92,8 @@ def test_streamed_audio_becomes_gap_free_paced_frames_and_abort_stops_them(
     bridge = Bridge(deployment)
     start_service("rosco", MIRA_ROSCO__CHECKPOINT=str(tiny_checkpoint))
     session = new_session_id()
-    with websockets.sync.client.connect(f"ws://127.0.0.1:{deployment.ports['rosco']}/v1/cospeech") as ws:
+    url = f"ws://127.0.0.1:{deployment.ports['rosco']}/v1/cospeech"
+    with websockets.sync.client.connect(url, additional_headers=service_auth("rosco")) as ws:
         start_ns = time.monotonic_ns() + 300_000_000
         open_stream(ws, session, 1, speech(2.0), start_ns)
         bridge.drain(4.0)
@@ -137,7 +138,7 @@ def test_a_clock_beyond_int64_no_longer_kills_the_scheduler_silently(
     rosco = start_service("rosco", MIRA_ROSCO__CHECKPOINT=str(tiny_checkpoint))
     session = new_session_id()
     url = f"ws://127.0.0.1:{deployment.ports['rosco']}/v1/cospeech"
-    with websockets.sync.client.connect(url) as ws:
+    with websockets.sync.client.connect(url, additional_headers=service_auth("rosco")) as ws:
         open_stream(ws, session, 1, speech(1.0), -(10**19))  # what played_ms = 1e13 made of the clock
         open_stream(ws, session, 2, speech(1.0), 2**63 - 1)  # an int64, but nowhere near now
         errors = []
@@ -158,6 +159,39 @@ def test_a_clock_beyond_int64_no_longer_kills_the_scheduler_silently(
     metrics = httpx.get(f"{rosco.url}/metrics").text.splitlines()
     assert "# TYPE mira_task_crashes_total counter" in metrics  # supervised, and it never crashed:
     assert not [line for line in metrics if line.startswith("mira_task_crashes_total{")]
+
+
+def test_a_response_answers_only_to_the_connection_that_opened_it(
+    deployment: Deployment, start_service, tiny_checkpoint: Path
+) -> None:
+    """Probe (issue 32): any local process could abort, re-clock or end another connection's co-speech response,
+    or open the socket at all. Now a peer needs the credential, and a response takes commands only from its owner."""
+    bridge = Bridge(deployment)
+    rosco = start_service("rosco", MIRA_ROSCO__CHECKPOINT=str(tiny_checkpoint))
+    url = f"ws://127.0.0.1:{deployment.ports['rosco']}/v1/cospeech"
+    session = new_session_id()
+    ids = {"session_id": session, "response_id": 1}
+    with websockets.sync.client.connect(url) as stranger, pytest.raises(websockets.ConnectionClosed) as closed:
+        stranger.send(json.dumps({"type": "cospeech_abort", **ids}))
+        stranger.recv(timeout=5)
+    assert closed.value.rcvd is not None and closed.value.rcvd.code == 1008
+    with (
+        websockets.sync.client.connect(url, additional_headers=service_auth("rosco")) as owner,
+        websockets.sync.client.connect(url, additional_headers=service_auth("rosco")) as other,
+    ):
+        start_ns = time.monotonic_ns() + 300_000_000
+        open_stream(owner, session, 1, speech(2.0), start_ns)
+        for message in ({"type": "cospeech_abort", **ids}, {"type": "cospeech_audio_end", **ids}):
+            other.send(json.dumps(message))
+            refused = json.loads(other.recv(timeout=5))
+            assert refused["type"] == "error" and refused["code"] == "not_owner", refused
+        other.send(json.dumps({"type": "cospeech_clock", "audio_start_ns": time.monotonic_ns(), **ids}))
+        assert json.loads(other.recv(timeout=5))["code"] == "not_owner"
+        bridge.drain(4.0)
+    frames = bridge.of(1)
+    assert len(frames) == 5 * 15 + 30 and frames[0].play_ns == start_ns  # the owner's response, whole, on its clock
+    counters = httpx.get(f"{rosco.url}/stats").json()["counters"]
+    assert counters["not_owner_cospeech_abort"] == 1 and counters["not_owner_cospeech_clock"] == 1
 
 
 def test_eval_rosco_scores_every_method_through_the_same_metrics(tiny_checkpoint: Path, capsys) -> None:

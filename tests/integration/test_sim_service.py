@@ -12,7 +12,7 @@ import websockets.sync.client
 
 from mira_common.config import DEV_UDP_KEY
 from mira_common.robot import load_robot
-from mira_common.udp import Packet, PacketKind, UdpCodec
+from mira_common.udp import Packet, PacketKind, UdpCodec, controller_key
 from tests.integration.conftest import Deployment
 
 SESSION = bytes(range(16))
@@ -20,7 +20,7 @@ SESSION = bytes(range(16))
 
 def test_move_to_over_udp_reaches_the_target_and_state_streams(deployment: Deployment, start_service) -> None:
     robot = load_robot()
-    codec = UdpCodec(DEV_UDP_KEY.encode(), robot.nq)
+    codec = UdpCodec(controller_key(DEV_UDP_KEY.encode()), robot.nq)  # the test plays the bridge
     state_sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
     state_sock.bind(("127.0.0.1", deployment.ports["bridge_state_udp"]))  # where the sim sends state
     state_sock.settimeout(2.0)

@@ -59,7 +59,7 @@ def test_sizes_and_shares_out_of_range_are_refused() -> None:
 
 async def test_a_broadcast_drops_only_the_peer_that_does_not_read() -> None:
     drops: list[str] = []
-    connections = Connections(outbox_size=8, on_drop=drops.append)
+    connections = Connections(outbox_size=8, key=b"k", service="demo", on_drop=drops.append)
     slow, fast = Outbox(8, drops.append), Outbox(8, drops.append)
     connections.open |= {slow, fast}
     for i in range(12):

@@ -128,3 +128,12 @@ def test_after_a_clock_crash_the_playing_clip_ends_as_failed(robot: RobotDescrip
     assert [m.status for m in messages(failed) if isinstance(m, BehaviorFinished)] == ["failed"]
     assert packets(failed)[0].kind is PacketKind.END and core.playing is None
     assert packets(core.play("wave", SESSION, 2, 200 * MS) + core.on_tick(300 * MS))  # the next clip plays
+
+
+def test_only_the_connection_that_asked_for_a_clip_may_stop_it(robot: RobotDescription) -> None:
+    core = BehaviorCore(library(robot), BehaviorConfig())
+    core.play("nod", SESSION, 1, 0, owner=1)
+    refused = messages(core.stop(SESSION, 1, 10 * MS, owner=2))
+    assert [m.code for m in refused if isinstance(m, ErrorMessage)] == ["not_owner"]
+    assert core.playing is not None and core.counters["stop_not_owner"] == 1  # it plays on
+    assert [m.status for m in messages(core.stop(SESSION, 1, 20 * MS, owner=1))] == ["stopped"]

@@ -192,3 +192,14 @@ def test_implausible_ids_never_move_a_floor_or_a_sequence(ops: list[tuple[str, i
             gate.admit(frame(response, seq))
         assert gate.floor(S1) <= 6
         assert gate.active is None or (gate.active.response_id <= 6 and gate.active.last_seq <= 20)
+
+
+def test_only_the_connection_that_opened_a_response_may_end_abort_or_pause_it() -> None:
+    gate = SessionGate()
+    assert gate.open(S1, 1, MotionKind.SPEAK, owner=7).ok
+    for command in (lambda o: gate.pause(S1, 1, True, o), lambda o: gate.end(S1, 1, o), lambda o: gate.abort(S1, 1, o)):
+        refused = command(8)
+        assert not refused.ok and refused.refused == "not_owner" and refused.closed is None
+    assert gate.is_active(S1, 1) and gate.active is not None and not gate.active.paused
+    assert gate.rejected_control["not_owner"] == 3
+    assert gate.pause(S1, 1, True, 7).ok and gate.abort(S1, 1, 7).closed is not None
