@@ -397,7 +397,11 @@ class CortexConfig(Section):
         "idle sockets cannot hold the service's file descriptors",
     )
     outbox_messages: int = Field(
-        512, ge=16, description="per-client queue; when full, TTS audio is dropped first (mira_common/outbox.py)"
+        2048,
+        ge=16,
+        description="per-client queue; audio is dropped above 3/4 of it (mira_common/outbox.py). Synthesized audio "
+        "is sent as soon as it exists, not paced to playback, so 3/4 must hold a whole reply: 1536 frames of "
+        "tts.chunk_ms 40 ms are 61 s (512 held 15 s, and a slow test client lost the end of a 15 s reply)",
     )
     link_outbox_messages: int = Field(
         512,
