@@ -51,7 +51,7 @@ class RoscoServiceConfig(Section):
         0.01, gt=0, le=0.05, description="how often due RHPC steps are looked for (a step starts up to this late)"
     )
     outbox_messages: int = Field(
-        256, ge=8, description="messages buffered per CORTEX connection; when full, further ones are dropped"
+        256, ge=8, description="messages buffered per CORTEX connection; when full, it is closed as too slow"
     )
     max_clock_ahead_s: float = Field(
         10.0,
