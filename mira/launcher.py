@@ -3,7 +3,7 @@
 Policy: start services in dependency order, each only after the previous one is healthy. A child that
 exits while the stack runs is reported and restarted after a back-off (doubling per quick crash), the
 others running on: every link between services reconnects, so one dead process costs its own work, not
-the stack's. A child that keeps dying young (`RestartPolicy.max_quick_crashes`) is given up: the rest
+the stack's. A child that keeps dying young (`launcher.restart.max_crashes`) is given up: the rest
 are stopped and the launcher exits non-zero. On SIGINT/SIGTERM stop all children (SIGTERM, then SIGKILL
 after a grace period) and exit 0.
 """
@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 
 import httpx
 
-from mira_common.config import LauncherConfig, MiraConfig
+from mira_common.config import LauncherConfig, MiraConfig, RestartConfig
 
 SERVICE_ORDER = ("sim", "bridge", "behavior", "rosco", "cortex")
 COLORS = ("\033[36m", "\033[33m", "\033[35m", "\033[32m", "\033[34m")
@@ -36,26 +36,6 @@ class ServiceProcess:
     health_url: str
     urls: tuple[str, ...] = ()
     env: Mapping[str, str] = field(default_factory=dict)  # over the launcher's own environment (`mira up --llm`)
-
-
-@dataclass(frozen=True)
-class RestartPolicy:
-    """When a dead child is started again (launcher.* in mira_common/config/sections.py)."""
-
-    backoff_s: float = 0.5
-    max_backoff_s: float = 10.0
-    stable_after_s: float = 30.0
-    max_quick_crashes: int = 5
-
-    @classmethod
-    def from_config(cls, config: LauncherConfig) -> RestartPolicy:
-        return cls(
-            config.restart_backoff_s, config.max_restart_backoff_s, config.stable_after_s, config.max_quick_crashes
-        )
-
-    def delay_s(self, quick_crashes: int) -> float:
-        """The wait before the restart that follows the `quick_crashes`-th crash in a row (from 1)."""
-        return min(self.backoff_s * 2 ** (quick_crashes - 1), self.max_backoff_s)
 
 
 def service_module(name: str) -> str:
@@ -93,12 +73,12 @@ class Launcher:
         health_timeout_s: float = 60.0,
         stop_grace_s: float = 4.0,
         color: bool | None = None,
-        restart: RestartPolicy | None = None,
+        restart: RestartConfig | None = None,
     ) -> None:
         self.processes = list(processes)
         self.health_timeout_s = health_timeout_s
         self.stop_grace_s = stop_grace_s
-        self.restart = restart or RestartPolicy()
+        self.restart = restart or LauncherConfig().restart
         self.color = sys.stdout.isatty() if color is None else color
         self.children: dict[str, asyncio.subprocess.Process] = {}  # the latest process of each service
         self._started_at: dict[str, float] = {}
@@ -186,7 +166,7 @@ class Launcher:
             if time.monotonic() - self._started_at[process.name] >= self.restart.stable_after_s:
                 quick_crashes = 0  # it ran long enough: this crash is a first one, not part of a loop
             quick_crashes += 1
-            if quick_crashes > self.restart.max_quick_crashes:
+            if self.restart.gives_up(quick_crashes):
                 self.say(
                     f"{process.name} exited ({status}) {quick_crashes} times in a row, each within "
                     f"{self.restart.stable_after_s:.0f} s of its start; giving up, stopping the rest"
@@ -228,7 +208,7 @@ def launch(
     processes: Sequence[ServiceProcess],
     health_timeout_s: float,
     stop_grace_s: float,
-    restart: RestartPolicy | None = None,
+    restart: RestartConfig | None = None,
 ) -> int:
     if not processes:
         print("mira up: no services are built yet", file=sys.stderr)
@@ -244,7 +224,7 @@ async def running_stack(config: MiraConfig, names: Sequence[str]) -> AsyncIterat
         service_processes(config, names),
         limits.health_timeout_s,
         limits.stop_grace_s,
-        restart=RestartPolicy.from_config(limits),
+        restart=limits.restart,
     )
     stack = asyncio.create_task(launcher.run())
     try:

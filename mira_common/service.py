@@ -17,7 +17,7 @@ from fastapi import FastAPI, Response
 from fastapi.responses import JSONResponse
 from prometheus_client import CONTENT_TYPE_LATEST, CollectorRegistry, Counter, generate_latest
 
-from mira_common.config import Endpoint, SupervisionConfig
+from mira_common.config import Endpoint, RestartConfig
 from mira_common.rejection import Rejection
 from mira_common.udp import Packet, UdpCodec
 
@@ -172,15 +172,15 @@ class Supervisor:
     the service stays up, `/healthz` says 200, and whatever the loop did (ROSCO's scheduler: every co-speech
     turn's motion) no longer happens. Here each crash is logged with its exception and counted
     (`mira_task_crashes_total{task}`); then, by the task's `TaskPolicy`, it is restarted after a back-off
-    (doubling from `restart_backoff_s` to `max_backoff_s`, reset once it ran `stable_after_s`) or given up, which
-    `health()` reports: after `max_consecutive_crashes` crashes in a row, or at once for FATAL. `on_crash` lets the
+    (`RestartConfig.delay_s`, reset once it ran `stable_after_s`) or given up, which `health()` reports: at
+    `max_crashes` crashes in a row, or at once for FATAL. `on_crash` lets the
     owner drop what the crashed run was working on before the restart, so one bad item cannot crash every run.
     """
 
     def __init__(
         self,
         metrics: TaskMetrics,
-        config: SupervisionConfig,
+        config: RestartConfig,
         logger: logging.Logger | None = None,
         clock: Callable[[], float] = time.monotonic,
     ) -> None:
@@ -206,7 +206,7 @@ class Supervisor:
     async def _supervise(
         self, name: str, body: TaskBody, policy: TaskPolicy, on_crash: Callable[[BaseException], None] | None
     ) -> None:
-        backoff, in_a_row = self.config.restart_backoff_s, 0
+        in_a_row = 0
         while True:
             started = self.clock()
             try:
@@ -225,17 +225,17 @@ class Supervisor:
                 except Exception:
                     self.log.exception("task %s: its crash handler failed too", name)
             if self.clock() - started >= self.config.stable_after_s:
-                backoff, in_a_row = self.config.restart_backoff_s, 0
+                in_a_row = 0  # it ran long enough: this crash is a first one, not part of a loop
             in_a_row += 1
-            if policy is TaskPolicy.FATAL or in_a_row >= self.config.max_consecutive_crashes:
+            if policy is TaskPolicy.FATAL or self.config.gives_up(in_a_row):
                 why = "not restarted" if policy is TaskPolicy.FATAL else f"given up after {in_a_row} crashes in a row"
                 self.failed[name] = f"{reason} ({why})"
                 self.log.critical("task %s stopped for good (%s): /healthz reports it", name, why)
                 return
             self.metrics.restarts.labels(task=name).inc()
+            backoff = self.config.delay_s(in_a_row)
             self.log.warning("task %s restarts in %.3g s (crash %d in a row)", name, backoff, in_a_row)
             await asyncio.sleep(backoff)
-            backoff = min(2 * backoff, self.config.max_backoff_s)
 
     def guard(self, name: str, callback: Callable[[T], None]) -> Callable[[T], None]:
         """`callback` for an event source that must outlive any one event (a UDP receiver): what it raises is

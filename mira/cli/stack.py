@@ -15,7 +15,7 @@ from mira.remote_backends import backend_env, config_with, endpoint_url
 
 def cmd_up(args: argparse.Namespace) -> int:
     from mira.deployment_key import generated_key_env
-    from mira.launcher import RestartPolicy, service_processes
+    from mira.launcher import service_processes
     from mira_common.config import get_config
 
     env = backend_env(args.llm, args.llm_model, args.asr, args.asr_model)
@@ -40,7 +40,7 @@ def cmd_up(args: argparse.Namespace) -> int:
         print("mira up: no udp.key configured; generated a per-deployment key for this run's services only")
     processes = service_processes(config, names, env)
     limits = config.launcher
-    return launch(processes, limits.health_timeout_s, limits.stop_grace_s, RestartPolicy.from_config(limits))
+    return launch(processes, limits.health_timeout_s, limits.stop_grace_s, limits.restart)
 
 
 def cmd_service(args: argparse.Namespace) -> int:

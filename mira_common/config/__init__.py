@@ -44,9 +44,9 @@ from mira_common.config.sections import (
     InterruptionConfig,
     LauncherConfig,
     MotionConfig,
+    RestartConfig,
     RhpcConfig,
     ServicesConfig,
-    SupervisionConfig,
     TracingConfig,
     UdpConfig,
 )
@@ -85,7 +85,7 @@ class MiraConfig(BaseSettings):
     services: ServicesConfig = ServicesConfig()
     udp: UdpConfig = UdpConfig()
     tracing: TracingConfig = TracingConfig()
-    supervision: SupervisionConfig = SupervisionConfig()
+    supervision: RestartConfig = RestartConfig()
     launcher: LauncherConfig = LauncherConfig()
     sim: SimConfig = SimConfig()
     bridge: BridgeConfig = BridgeConfig()
@@ -197,12 +197,12 @@ __all__ = [
     "LlmConfig",
     "MiraConfig",
     "MotionConfig",
+    "RestartConfig",
     "RhpcConfig",
     "RoscoServiceConfig",
     "SafetyConfig",
     "ServicesConfig",
     "SimConfig",
-    "SupervisionConfig",
     "ToolsConfig",
     "TracingConfig",
     "TtsConfig",

@@ -197,23 +197,37 @@ class UdpConfig(Section):
         return controller_key(self.key_bytes)
 
 
-class SupervisionConfig(Section):
-    """How every service shell supervises its long-lived asyncio tasks (mira_common/service.py)."""
+class RestartConfig(Section):
+    """When something that died is started again: a service shell's asyncio task (`supervision`) or a service
+    process under `mira up` (`launcher.restart`). One policy, two scales."""
 
-    restart_backoff_s: float = Field(
-        0.1, gt=0, le=10, description="a crashed task restarts after this; each consecutive crash doubles it"
+    backoff_s: float = Field(
+        0.1, gt=0, le=300, description="the first restart comes after this; each crash in a row doubles it"
     )
-    max_backoff_s: float = Field(5.0, gt=0, le=60, description="the longest wait before a restart")
+    max_backoff_s: float = Field(5.0, gt=0, le=300, description="the longest wait before a restart")
     stable_after_s: float = Field(
-        30.0, gt=0, description="a task that ran this long since its restart starts over from the first back-off"
+        30.0, gt=0, description="what ran this long since its start counts its next crash as a first one"
     )
-    max_consecutive_crashes: int = Field(
+    max_crashes: int = Field(
         5,
         ge=1,
         le=1000,
-        description="a task that crashed this often in a row (never stable in between) is given up: /healthz "
-        "turns 503 and says which task and why",
+        description="the crash in a row (never stable in between) that is not restarted: a crash loop needs a "
+        "person, not more restarts (a task: /healthz turns 503 and says why; a service: `mira up` stops all)",
     )
+
+    @model_validator(mode="after")
+    def _backoff_ordered(self) -> Self:
+        if self.max_backoff_s < self.backoff_s:
+            raise ValueError("max_backoff_s must be >= backoff_s")
+        return self
+
+    def delay_s(self, crashes_in_a_row: int) -> float:
+        """The wait before the restart that follows the `crashes_in_a_row`-th crash in a row (from 1)."""
+        return min(self.backoff_s * 2 ** (crashes_in_a_row - 1), self.max_backoff_s)
+
+    def gives_up(self, crashes_in_a_row: int) -> bool:
+        return crashes_in_a_row >= self.max_crashes
 
 
 class TracingConfig(Section):
@@ -227,23 +241,7 @@ class LauncherConfig(Section):
     probe_timeout_s: float = Field(
         2.0, gt=0, description="How long `mira doctor` and `mira up --llm/--asr` wait for a server's GET /models"
     )
-    restart_backoff_s: float = Field(
-        0.5, gt=0, le=10, description="`mira up` restarts a service that died after this; each quick crash doubles it"
+    restart: RestartConfig = Field(
+        RestartConfig(backoff_s=0.5, max_backoff_s=10.0, max_crashes=6),
+        description="`mira up` restarts a service that died; the 6th quick death in a row stops the stack",
     )
-    max_restart_backoff_s: float = Field(10.0, gt=0, le=300, description="the longest wait before a restart")
-    stable_after_s: float = Field(
-        30.0, gt=0, description="a service that ran this long since its start counts its next exit as a first crash"
-    )
-    max_quick_crashes: int = Field(
-        5,
-        ge=1,
-        le=1000,
-        description="a service that died this often in a row, each time before `stable_after_s`, is given up: "
-        "`mira up` stops the rest and exits non-zero (a crash loop needs a person, not more restarts)",
-    )
-
-    @model_validator(mode="after")
-    def _backoff_ordered(self) -> Self:
-        if self.max_restart_backoff_s < self.restart_backoff_s:
-            raise ValueError("launcher.max_restart_backoff_s must be >= launcher.restart_backoff_s")
-        return self

@@ -18,8 +18,11 @@ from tests.integration.conftest import Deployment, free_port
 FAKE = Path(__file__).with_name("fake_service.py")
 
 
+QUICK_RESTARTS = "RestartConfig(backoff_s=0.2, max_backoff_s=0.4, stable_after_s=30.0, max_crashes=3)"
+
+
 def start_launcher(
-    services: list[tuple[str, list[str]]], grace_s: float = 2.0, restart: str = "RestartPolicy(0.2, 0.4, 30.0, 2)"
+    services: list[tuple[str, list[str]]], grace_s: float = 2.0, restart: str = QUICK_RESTARTS
 ) -> subprocess.Popen[str]:
     """Run a launcher over fake services in its own process, as `mira up` would."""
     specs = []
@@ -30,7 +33,8 @@ def start_launcher(
     script = textwrap.dedent(
         f"""
         import sys
-        from mira.launcher import RestartPolicy, ServiceProcess, launch
+        from mira.launcher import ServiceProcess, launch
+        from mira_common.config import RestartConfig
         sys.exit(launch([{", ".join(specs)}], health_timeout_s=20, stop_grace_s={grace_s}, restart={restart}))
         """
     )
@@ -82,7 +86,8 @@ def test_a_dying_child_is_restarted_with_back_off_then_given_up_and_the_rest_sto
 
 def test_ctrl_c_during_a_restart_back_off_stops_everything_within_the_grace() -> None:
     proc = start_launcher(
-        [("steady", []), ("flaky", ["--exit-after", "1.0"])], restart="RestartPolicy(30.0, 30.0, 30.0, 5)"
+        [("steady", []), ("flaky", ["--exit-after", "1.0"])],
+        restart="RestartConfig(backoff_s=30.0, max_backoff_s=30.0, max_crashes=6)",
     )
     wait_for_line(proc, "flaky exited (3); restarting in 30.0 s")
     started = time.monotonic()

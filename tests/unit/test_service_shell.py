@@ -9,7 +9,7 @@ import pytest
 from fastapi.testclient import TestClient
 from prometheus_client import CollectorRegistry, Counter
 
-from mira_common.config import SupervisionConfig
+from mira_common.config import RestartConfig
 from mira_common.service import Supervisor, TaskMetrics, TaskPolicy, create_app
 
 
@@ -34,7 +34,7 @@ def test_healthz_and_metrics() -> None:
 
 # --- supervised tasks (issue 32) --------------------------------------------------------------------
 
-QUICK = SupervisionConfig(restart_backoff_s=0.001, max_backoff_s=0.004, stable_after_s=60, max_consecutive_crashes=3)
+QUICK = RestartConfig(backoff_s=0.001, max_backoff_s=0.004, stable_after_s=60, max_crashes=3)
 
 
 def crashes(registry: CollectorRegistry, task: str) -> float:
@@ -78,7 +78,7 @@ async def test_a_task_that_keeps_crashing_turns_health_503_with_the_reason() -> 
         if not supervisor.health()["healthy"]:
             break
         await asyncio.sleep(0.005)
-    assert crashes(registry, "broken") == QUICK.max_consecutive_crashes
+    assert crashes(registry, "broken") == QUICK.max_crashes
     client = TestClient(create_app("demo", registry, health=supervisor.health))
     response = client.get("/healthz")
     assert response.status_code == 503
