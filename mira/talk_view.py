@@ -31,8 +31,8 @@ def call_text(name: str, arguments: dict[str, Any]) -> str:
 class ReadableView:
     """Lines for a person; the robot's words grow on their line until its response ends."""
 
-    def __init__(self, out: TextIO = sys.stdout) -> None:
-        self.out = out
+    def __init__(self, out: TextIO | None = None) -> None:
+        self.out = out or sys.stdout  # looked up now, not at import: the stream may have been replaced since
         self._words: int | None = None  # the response whose words are on the unfinished last line
         self._has_cue = self._has_text = False  # what that line holds so far
         self._held = ""  # trailing blanks, written only before the next word: the line ends with a word
@@ -124,8 +124,8 @@ class ReadableView:
 class JsonLinesView:
     """One JSON object per line: each event as CORTEX sent it, plus `text_input` (what was typed) and `saved`."""
 
-    def __init__(self, out: TextIO = sys.stdout) -> None:
-        self.out = out
+    def __init__(self, out: TextIO | None = None) -> None:
+        self.out = out or sys.stdout  # looked up now, not at import
 
     def typed(self, text: str) -> None:
         self._write({"type": "text_input", "text": text})
