@@ -23,6 +23,14 @@ class ToClient:
 
 
 @dataclass(frozen=True)
+class ClientError:
+    """Refuse a client's message: an error event to the client, counted by the shell as `error_<code>`."""
+
+    code: str
+    message: str
+
+
+@dataclass(frozen=True)
 class ClientAudio:
     """A response's TTS audio to the client, at the voice's native rate; `seq` counts its frames."""
 
@@ -105,6 +113,7 @@ class CancelTool:
 
 Command = (
     ToClient
+    | ClientError
     | ClientAudio
     | ToRosco
     | RoscoAudio

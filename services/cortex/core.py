@@ -88,6 +88,7 @@ from services.cortex.commands import (
     CancelTool,
     ClearTts,
     ClientAudio,
+    ClientError,
     Command,
     Generate,
     RoscoAudio,
@@ -907,6 +908,12 @@ class InteractionController:
         response = self._current(event.response_id, event.type)
         if response is None or not response.has_audio:
             return []
+        sent_ms = response.audio_sent_s * 1000
+        if event.played_ms > sent_ms + self.config.cortex.playback_slack_ms:
+            # No client plays audio it was not sent; adopted, such a playhead would put the audio clock (now −
+            # played) far from now, and every motion frame with it. The protocol bounds it to an hour.
+            reason = f"played_ms {event.played_ms:.0f} is beyond the {sent_ms:.0f} ms of audio sent"
+            return [ClientError("implausible_playback", f"{reason} for r{response.id}")]
         response.played_s = event.played_ms / 1000
         if isinstance(event, PlaybackDone):
             response.playback_done = True

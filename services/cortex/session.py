@@ -48,6 +48,7 @@ from services.cortex.commands import (
     CancelTool,
     ClearTts,
     ClientAudio,
+    ClientError,
     Command,
     Generate,
     RoscoAudio,
@@ -213,9 +214,6 @@ class Session:
             if message.session_id != self.session_id:
                 self._error("wrong_session", f"session {message.session_id} is not this connection's")
                 return
-            if (implausible := self._implausible_playhead(message)) is not None:
-                self._error("implausible_playback", implausible)
-                return
             self._handle_client(message)
         elif isinstance(message, TextInput):
             self._handle_client(UserText(self.listener.next_utterance_id(), message.text))
@@ -226,22 +224,6 @@ class Session:
         else:
             self.counters["client_error_messages"] += 1
             log.info("client reported an error: %s", message)
-
-    def _implausible_playhead(self, report: PlaybackProgress | PlaybackDone) -> str | None:
-        """Why a playhead cannot be true, or None: no client plays audio it was not sent.
-
-        The protocol bounds `played_ms` (an hour); this bounds it by the response's audio sent so far, so the
-        audio clock it anchors (now − played) stays near now. Reports of a response the controller no longer
-        knows go on to it, which drops them as stale and counts them."""
-        response = self.controller.responses.get(report.response_id)
-        if response is None:
-            return None
-        sent_ms = response.audio_sent_s * 1000
-        if report.played_ms <= sent_ms + self.config.cortex.playback_slack_ms:
-            return None
-        return (
-            f"played_ms {report.played_ms:.0f} is beyond the {sent_ms:.0f} ms of audio sent for r{report.response_id}"
-        )
 
     def _handle_client(self, event: Event) -> None:
         """A client's message into the controller. Input it still cannot take (a value out of range that got past
@@ -281,6 +263,8 @@ class Session:
     def execute(self, commands: list[Command]) -> None:
         for command in commands:
             match command:
+                case ClientError(code=code, message=text):
+                    self._error(code, text)
                 case ToClient(message=message):
                     self.client.offer(encode(message))
                     if isinstance(message, TtsStop | TtsPause):
