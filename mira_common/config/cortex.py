@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Literal, Self
 
-from pydantic import Field, SecretStr, field_validator
+from pydantic import Field, SecretStr, field_validator, model_validator
 
 from mira_common.config.sections import Section
 
@@ -309,6 +309,28 @@ class VadConfig(Section):
     max_utterance_s: float = Field(30.0, gt=0, description="a longer segment is closed and finalised")
 
 
+class TurnConfig(Section):
+    """When a pause ends the user's turn: a short pause asks the end-of-turn model whether the utterance is
+    complete; a complete one ends at once, an incomplete one waits for more speech up to `max_silence_ms`.
+    `detector: silence` ends every turn after `vad.min_silence_ms` of silence instead (no model)."""
+
+    detector: Literal["smart_turn", "silence"] = "smart_turn"
+    model: str = Field(
+        "bundled", description="'bundled' = smart-turn-v3.2-cpu.onnx from the pipecat-ai wheel, or a local .onnx path"
+    )
+    pause_ms: float = Field(192.0, gt=0, description="silence that asks the end-of-turn model")
+    complete_threshold: float = Field(0.5, gt=0, lt=1, description="the model's probability that ends the turn")
+    max_silence_ms: float = Field(1200.0, gt=0, description="a pause judged incomplete still ends the turn this late")
+    window_s: float = Field(8.0, gt=0, le=8.0, description="the utterance's last seconds the model hears (at most 8)")
+    cpu_threads: int = Field(1, ge=1)
+
+    @model_validator(mode="after")
+    def _pause_before_max(self) -> Self:
+        if self.pause_ms >= self.max_silence_ms:
+            raise ValueError("turn.pause_ms must be shorter than turn.max_silence_ms")
+        return self
+
+
 class EchoConfig(Section):
     """The robot must not barge in on itself: mic audio explained by the robot's own playback is not speech."""
 
@@ -326,6 +348,10 @@ class AsrConfig(Section):
     language: str = "en"
     beam_size: int = Field(1, ge=1)
     partial_interval_ms: float = Field(500.0, gt=0, description="re-decode the growing utterance this often")
+    window: Literal["fitted", "full"] = Field(
+        "fitted", description="whisper: encode the utterance plus `fitted_tail_s` of silence, or 30 s as trained"
+    )
+    fitted_tail_s: float = Field(4.0, ge=1.0, le=10.0, description="silence after the utterance in a fitted window")
     cpu_threads: int = Field(1, ge=1)
     url: str = Field("http://127.0.0.1:8000/v1", description="openai backend: base URL")
     api_key: SecretStr = SecretStr("")

@@ -43,13 +43,16 @@ class WhisperRecognizer:
     """faster-whisper on the CPU (int8): partial and final passes decode alike, deterministically.
 
     Temperature fallback is off (temperature 0 only), so the same audio always gives the same text: a
-    partial is simply the transcript of the audio so far.
+    partial is simply the transcript of the audio so far. With `asr.window: fitted` an utterance is
+    encoded in a window fitted to it (`whisper_fit.py`), a few times faster than the 30 s one.
     """
 
     name = "whisper"
 
     def __init__(self, config: AsrConfig) -> None:
-        from faster_whisper import WhisperModel  # heavy import: only when this backend is chosen
+        from faster_whisper import WhisperModel  # heavy imports: only when this backend is chosen
+
+        from services.cortex.backends.whisper_fit import FittedWindowDecoder
 
         self._config = config
         path = whisper_model_dir(config.model)
@@ -64,25 +67,34 @@ class WhisperRecognizer:
             )
         except Exception as exc:
             raise RecognizerError(f"cannot load the whisper model from {path}: {exc}") from exc
+        self._fitted = FittedWindowDecoder(self._model, config.fitted_tail_s) if config.window == "fitted" else None
 
     def transcribe(self, audio: np.ndarray, final: bool) -> str:
         samples = _utterance(audio)
         if _too_short(samples):
             return ""
         try:
-            segments, _ = self._model.transcribe(
-                samples,
-                language=self._config.language,
-                beam_size=self._config.beam_size,
-                temperature=0.0,
-                without_timestamps=True,
-                condition_on_previous_text=False,
-                vad_filter=False,
-            )
-            text = "".join(segment.text for segment in segments)  # segments decode lazily, here
+            fitted = self._fitted
+            fits = fitted is not None and samples.size <= fitted.max_audio_s * SAMPLE_RATE_HZ
+            # Nothing heard in the fitted window: the 30 s decode has the last word (on speech it never came back
+            # empty in our tests with the default tail; with a 2 s tail long utterances did).
+            if fits and (text := fitted.transcribe(samples)):
+                return text
+            return self._full_window(samples)
         except Exception as exc:
             raise RecognizerError(f"whisper failed on {samples.size / SAMPLE_RATE_HZ:.2f} s of audio: {exc}") from exc
-        return " ".join(text.split())
+
+    def _full_window(self, samples: np.ndarray) -> str:
+        segments, _ = self._model.transcribe(
+            samples,
+            language=self._config.language,
+            beam_size=self._config.beam_size,
+            temperature=0.0,
+            without_timestamps=True,
+            condition_on_previous_text=False,
+            vad_filter=False,
+        )
+        return " ".join("".join(segment.text for segment in segments).split())  # segments decode lazily, here
 
 
 def whisper_model_dir(model: str) -> Path:
