@@ -6,7 +6,9 @@ acknowledges what it plays: `playback_progress` every 100 ms of playback and
 With `instant_playback` it reports each response's audio as played as soon as all of it has arrived, and
 sends no progress: for evaluations that judge the words (`mira eval dialogue`), a response then ends when
 CORTEX has synthesized it rather than seconds of real-time listening later.
-A reader thread records every event and audio frame with its arrival time.
+A reader thread records every event and audio frame with its arrival time; each streamed utterance is
+kept with the time each of its frames was sent. Times are `time.monotonic()`, the clock of the services'
+traces (in seconds where they have nanoseconds), so client and service times compare.
 """
 
 from __future__ import annotations
@@ -34,6 +36,20 @@ class Playback:
     done: bool = False
 
 
+@dataclass(frozen=True)
+class Streamed:
+    """One `stream()` call: the samples and when each frame of them was sent."""
+
+    samples: np.ndarray
+    rate_hz: int
+    frame_samples: int
+    sent_s: tuple[float, ...]  # per frame, time.monotonic() once the socket took it
+
+    def sent_at(self, sample: int) -> float:
+        """When the frame holding `sample` was sent: a frame's samples leave together."""
+        return self.sent_s[sample // self.frame_samples]
+
+
 @dataclass
 class CortexClient:
     url: str
@@ -43,6 +59,7 @@ class CortexClient:
     frame_s: float = field(default_factory=lambda: get_config().audio.client_frame_ms / 1000)
     events: list[tuple[float, dict[str, Any]]] = field(default_factory=list)
     audio: list[tuple[float, AudioFrame]] = field(default_factory=list)
+    streamed: list[Streamed] = field(default_factory=list)
 
     def __post_init__(self) -> None:
         self.ws = websockets.sync.client.connect(self.url, max_size=2**22, legacy=True)  # closed by close()
@@ -69,13 +86,16 @@ class CortexClient:
         self.ws.send(data)
 
     def stream(self, samples: np.ndarray, rate: int = 16_000, realtime: bool = True) -> None:
-        """Microphone audio in `frame_s` frames, paced like a live microphone."""
+        """Microphone audio in `frame_s` frames, paced like a live microphone; recorded in `streamed`."""
         step = round(self.frame_s * rate)
         start = time.monotonic()
+        sent = []
         for index, offset in enumerate(range(0, len(samples), step)):
             self.send_bytes(AudioFrame.from_samples(samples[offset : offset + step], rate, 0, index).encode())
+            sent.append(time.monotonic())
             if realtime:
                 time.sleep(max(0.0, start + (index + 1) * self.frame_s - time.monotonic()))
+        self.streamed.append(Streamed(samples, rate, step, tuple(sent)))
 
     def close(self) -> None:
         self._closed.set()

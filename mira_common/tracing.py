@@ -40,6 +40,7 @@ class EventName(StrEnum):
     RESPONSE_RESUMED = "response_resumed"
     MOTION_DELAY = "motion_delay"  # the bridge plays a response's frames this much after their audio-clock times
     MOTION_SYNC = "motion_sync"  # a frame's audio-clock time and its play time at the controller (1 per s)
+    FIRST_MOTION_PLAYED = "first_motion_played"  # the controller's first tick at or past a response's first frame
     AUDIO_CLOCK = "audio_clock"  # CORTEX (re)anchors a response's audio clock: host time of its sample 0
     CUE_PARSED = "cue_parsed"
     STALE_REJECTED = "stale_rejected"

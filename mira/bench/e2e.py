@@ -1,6 +1,6 @@
 """The paper's runtime table (Table 3) from a scripted conversation, plus what the paper leaves out.
 
-Rows from the services' traces (`mira_common.tracing.RUNTIME_WINDOWS`), and three more:
+Rows from the services' traces (`mira_common.tracing.RUNTIME_WINDOWS`), and five more:
 
 - speech_started → motion halted: the bridge's `motion_halted` (the controller measured the arm at
   rest after the response's abort), per early abort.
@@ -9,6 +9,9 @@ Rows from the services' traces (`mira_common.tracing.RUNTIME_WINDOWS`), and thre
   that frame. The bridge traces a frame's audio-clock time and its play time once a second
   (`motion_sync`); CORTEX traces each anchor of a response's audio clock (`audio_clock`); the client
   knows when it really began playing the response. Positive: motion late.
+- voice-to-voice and voice-to-motion: from the user's last voiced sample, as the client sent it, to the
+  reply's first sample played at the client and its first frame played at the controller
+  (`mira.bench.perceived`).
 
 `mira bench e2e --sessions N` runs N scripted sessions one after another on the whole stack (one
 simulated robot; concurrent ROSCO streams are `mira bench rosco`'s), with the configured LLM, or with
@@ -25,6 +28,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from mira.bench.perceived import answered, voice_to_motion_ms, voice_to_voice_ms
 from mira.client import CortexClient
 from mira.conversation import DEMO_SCRIPT, Conversation, Turn, TurnRecord
 from mira.launcher import SERVICE_ORDER, running_stack
@@ -86,14 +90,35 @@ def runtime_rows(events: list[TraceEvent], clients: Sequence[CortexClient], t_mo
     own = {client.session_id: [e for e in events if e.session_id == client.session_id] for client in clients}
     stopped = [d for client in clients for d in audio_stopped_ms(own[client.session_id], client)]
     sync = [d for client in clients for d in sync_offsets_ms(own[client.session_id], client)]
+    voice: list[float] = []
+    motion: list[float] = []
+    for client in clients:
+        turns = answered(client.streamed, client.events)
+        voice += voice_to_voice_ms(turns, client.playback)
+        motion += voice_to_motion_ms(turns, own[client.session_id])
     extra = [
         (HALTED.label, f"{HALTED.start} → motion_halted (sim)", halted, "ms"),
         ("Reply audio stopped", "speech_started → tts_stop at the client", stopped, "ms"),
         ("Audio–motion sync offset", "motion play time − audio play time", sync, "ms"),
+        ("Voice-to-voice", "last voiced sample sent → reply's first sample played (client)", voice, "ms"),
+        ("Voice-to-motion", "last voiced sample sent → reply's first frame played (sim)", motion, "ms"),
     ]
     for label, window, values, unit in extra:
         rows.append(summary_row(label, window, "Beyond the paper", values, unit))
     return rows
+
+
+def rows_by_label(rows: list[WindowSummary]) -> dict[str, dict[str, Any]]:
+    """The table for `--json`: label → P50, P90 (ms, or as ratios for an RTF, which has no unit) and n."""
+    suffix = {"ms": "_ms", "x": ""}
+
+    def value(p: float | None) -> float | None:
+        return None if p is None else round(p, 3)  # µs, or a thousandth of a ratio: beyond what a run resolves
+
+    return {
+        row.label: {f"p50{suffix[row.unit]}": value(row.p50), f"p90{suffix[row.unit]}": value(row.p90), "n": row.count}
+        for row in rows
+    }
 
 
 def format_runtime(rows: list[WindowSummary]) -> str:
@@ -154,7 +179,7 @@ async def _bench(config: MiraConfig, sessions: int) -> dict[str, Any]:
         "sessions": sessions,
         "turns_behaving": f"{turns_ok}/{turns}",
         "elapsed_s": round(time.monotonic() - started, 1),
-        "rows": [row.__dict__ for row in rows],
+        "rows": rows_by_label(rows),
         "table": format_runtime(rows),
     }
 

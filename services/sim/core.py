@@ -13,6 +13,8 @@ clock in tests). Policy:
   `step_limit_scale`) and the result clamped to the joint limits. An optional guard checks each
   command for self-collision; a command that fails it stops the robot dead where it is. The bridge
   upstream should make both of these never trigger; they are the last line of defence.
+- The first tick at or past the play time of a response's first frame is reported (`first_motion_played`):
+  when the robot, not the bridge, begins the response's motion, for latency measured at the robot.
 - Frames of an aborted or ended response, and non-increasing sequence numbers, are dropped and counted;
   so are a seq more than `max_seq_jump` past its response's last (the bridge numbers each response from 1,
   so a forged 2**32 - 1 would lock the real commands out) and a play time outside `max_play_late_s` /
@@ -31,6 +33,7 @@ import numpy as np
 
 from mira_common.config import SimConfig
 from mira_common.robot import RobotDescription
+from mira_common.tracing import EventName, Trace
 from mira_common.udp import NO_PLAY_TIME, Packet, PacketKind
 from services.sim.trajectory import JointState, Quintic, stopping_segment
 
@@ -54,6 +57,7 @@ class TickResult:
     q: np.ndarray
     step_limited: bool
     max_step_ratio: float  # largest |Δq| / per-tick limit over joints (<= 1 by construction)
+    trace: Trace | None = None  # `first_motion_played`, on the tick that plays a response's first frame
 
 
 class ControllerCore:
@@ -81,6 +85,8 @@ class ControllerCore:
         self.knots: list[Knot] = []
         self.last_knot: Knot | None = None
         self.active: tuple[bytes, int] | None = None
+        self._first_frame_t: float | None = None  # play time of the active response's first queued frame, unplayed
+        self._motion_played = False  # a frame of the active response has played
         self.closed: set[tuple[bytes, int]] = set()
         self.last_seq: dict[tuple[bytes, int], int] = {}
         self.counters: Counter[str] = Counter()
@@ -129,6 +135,8 @@ class ControllerCore:
             self.knots.clear()
             self.last_knot = None
             self.active = key
+            self._first_frame_t = None
+            self._motion_played = False
 
     def _on_frame(self, key: tuple[bytes, int], packet: Packet, now: float) -> None:
         self._take_over(key)
@@ -139,6 +147,8 @@ class ControllerCore:
             self.counters["queue_full_dropped"] += 1
             return
         bisect.insort(self.knots, Knot(t, self.robot.clip(packet.joints.astype(np.float64))))
+        if not self._motion_played and (self._first_frame_t is None or t < self._first_frame_t):
+            self._first_frame_t = t
         if self.mode is not Mode.MOVE_TO:
             self._replan = True
 
@@ -157,6 +167,7 @@ class ControllerCore:
     def hold(self, now: float) -> None:
         self.knots.clear()
         self.last_knot = None
+        self._first_frame_t = None  # dropped unplayed: the response's next accepted frame is its first to play
         self.mode = Mode.HOLD
         self.segment = self._stop(*self._plan_origin(now))
         self._replan = False
@@ -187,7 +198,16 @@ class ControllerCore:
         else:
             self.state = JointState(q, desired.v, desired.a)
         ratio = float(np.max(np.abs(q - previous) / self.step_limit))
-        return TickResult(q, limited, ratio)
+        return TickResult(q, limited, ratio, self._first_played(now))
+
+    def _first_played(self, now: float) -> Trace | None:
+        if self._first_frame_t is None or self.active is None or now < self._first_frame_t:
+            return None
+        (session, response_id), frame_ns = self.active, round(self._first_frame_t * 1e9)
+        self._first_frame_t, self._motion_played = None, True
+        return Trace(
+            EventName.FIRST_MOTION_PLAYED, round(now * 1e9), session.hex(), response_id, {"frame_ns": frame_ns}
+        )
 
     def _guard_stop(self, previous: np.ndarray) -> TickResult:
         """The command would self-collide: stop dead at the last commanded pose (an emergency stop)."""
@@ -195,6 +215,7 @@ class ControllerCore:
             self.counters["guard_stops"] += 1  # episodes, not the ticks spent stopped
         self.knots.clear()
         self.last_knot = None
+        self._first_frame_t = None
         self.segment = None
         self.mode = Mode.HOLD
         self._hold_q = previous

@@ -25,6 +25,7 @@ from mira_common.protocol.sim import SimHello, SimState
 from mira_common.rejection import Rejection
 from mira_common.robot import RobotDescription, load_robot
 from mira_common.service import Supervisor, TaskMetrics, TaskPolicy, bind_udp, configure_logging, create_app, serve
+from mira_common.tracing import TraceWriter
 from mira_common.udp import NO_PLAY_TIME, Packet, PacketKind, UdpCodec
 from services.sim.core import ControllerCore
 from services.sim.plant import Plant
@@ -69,6 +70,7 @@ class SimulatedController:
         )
         self.telemetry = TickTelemetry(config.sim.telemetry_window)
         self.metrics = SimMetrics(registry)
+        self.tracer = TraceWriter(config.tracing.runs_dir, "sim", config.tracing.enabled)
         self.measured = robot.home.copy()
         self.viewers: set[asyncio.Queue[str]] = set()
         self._transport: asyncio.DatagramTransport | None = None
@@ -125,6 +127,8 @@ class SimulatedController:
                 tick += skipped
                 due = t0 + tick * self.dt
             result = self.core.tick(now)
+            if result.trace is not None:
+                self.tracer.record(result.trace)
             self.measured = self.plant.apply(result.q)
             contacts = len(self.checker.check(self.measured))
             tracking = float(np.max(np.abs(result.q - self.measured)))
@@ -193,6 +197,7 @@ class SimulatedController:
         await self.supervisor.stop()
         if self._transport is not None:
             self._transport.close()
+        self.tracer.close()
 
 
 def build_app(config: MiraConfig) -> FastAPI:

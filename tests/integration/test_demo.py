@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import subprocess
 import sys
 
@@ -24,6 +25,9 @@ def test_demo_holds_the_scripted_conversation_and_writes_its_report(deployment: 
     names = [t["turn"]["name"] for t in turns]
     assert names[:3] == ["greeting", "open question", "objection"] and names[-1] == "stop command"
     assert "Interruption preemption" in result.stdout and "Audio–motion sync offset" in result.stdout
+    for label in ("Voice-to-voice", "Voice-to-motion"):  # what a person feels, per answered turn
+        [row] = [line for line in result.stdout.splitlines() if line.startswith(label)]
+        assert int(re.split(r"\s{2,}", row)[2]) > 0, row
     report = (folder / "report.html").read_text()
     assert report.count("<svg") >= 3 and "scripted turns behaved as described" in report
     state = np.load(folder / "sim_state.npz")

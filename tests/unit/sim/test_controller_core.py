@@ -166,3 +166,40 @@ def test_a_sequence_jump_or_an_implausible_play_time_is_dropped_not_adopted(robo
     h.send(PacketKind.FRAME, pose(robot, robot.home[ELBOW] + 0.1), 2**63 / 1e9)
     assert h.core.counters["implausible_play_time_dropped"] == 2
     assert len(h.core.knots) == 2
+
+
+def played_first(h: Harness, seconds: float) -> list[tuple[float, object]]:
+    """(tick time, trace) for each tick in `seconds` that reports a response's first frame played."""
+    played = []
+    for _ in range(round(seconds * RATE)):
+        h.t += DT
+        trace = h.core.tick(h.t).trace
+        if trace is not None:
+            played.append((h.t, trace))
+    return played
+
+
+def test_the_tick_that_plays_a_responses_first_frame_reports_it_once(robot: RobotDescription) -> None:
+    h = Harness(robot)
+    first = h.t + 0.1
+    h.send(PacketKind.FRAME, pose(robot, 0.2), first + 1 / SOURCE)
+    h.send(PacketKind.FRAME, pose(robot, 0.1), first)  # out of order: the earlier frame is still the first
+    [(t, trace)] = played_first(h, 0.5)
+    assert first <= t < first + DT
+    assert trace.name == "first_motion_played" and trace.response_id == 1 and trace.session_id == SESSION.hex()
+    assert trace.t_ns == round(t * 1e9) and trace.attrs["frame_ns"] == round(first * 1e9)
+    h.send(PacketKind.FRAME, pose(robot, 0.3), h.t + 0.1)  # later frames of the same response: not reported
+    assert played_first(h, 0.3) == []
+    h.send(PacketKind.FRAME, pose(robot, 0.3), h.t + 0.1, response=2)  # a new response: reported
+    assert [trace.response_id for _, trace in played_first(h, 0.3)] == [2]
+
+
+def test_a_first_frame_dropped_by_a_hold_before_it_plays_is_not_reported(robot: RobotDescription) -> None:
+    h = Harness(robot)
+    h.send(PacketKind.FRAME, pose(robot, 0.2), h.t + 0.2)
+    h.send(PacketKind.HOLD)
+    assert played_first(h, 0.4) == []
+    resumed = h.t + 0.1
+    h.send(PacketKind.FRAME, pose(robot, 0.2), resumed)  # after a resume: its first frame to play
+    [(t, _)] = played_first(h, 0.3)
+    assert resumed <= t < resumed + DT
