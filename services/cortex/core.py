@@ -457,7 +457,7 @@ class InteractionController:
         response = Response(
             id=self._last_response_id,
             parser=CueParser(cues.names(), cues.fallback_nonempty, cues.fallback_empty),
-            splitter=SentenceSplitter(self.config.dialogue.sentence_max_chars),
+            splitter=SentenceSplitter(self.config.dialogue.sentence_max_chars, self.config.dialogue.first_piece_words),
             utterance_id=utterance_id,
             continuation_of=continuation_of,
             request=request,
@@ -647,10 +647,18 @@ class InteractionController:
         return [self._client(TextDelta, response.id, text=text)]
 
     def _sentences(self, response: Response, sentences: list[str], now: float, final: bool = False) -> list[Command]:
-        """Complete sentences go to TTS; a pending screen judges the first (at the round's end: whatever there is)."""
+        """Pieces go to TTS; a pending screen judges the first (at the round's end: whatever there is).
+
+        A first piece cut before its sentence ended (sentences.py) is spoken at once if it passes the screen on
+        its own; if not, it is held and the whole sentence is judged when it is complete."""
         screen = response.screen
         if screen is None or not (sentences or final):
             return self._synthesize(response, sentences)
+        if response.held_piece:
+            sentences = [" ".join([response.held_piece, *sentences[:1]]), *sentences[1:]]
+            response.held_piece = ""
+        elif self._hold_piece(response, screen, sentences, final):
+            return []
         response.screen = None
         held, response.held_text = response.held_text, ""
         first = sentences[0] if sentences else ""
@@ -658,6 +666,15 @@ class InteractionController:
             return self._replace(response, screen, first, now)
         shown = [self._client(TextDelta, response.id, text=held)] if held else []
         return shown + self._synthesize(response, sentences)
+
+    @staticmethod
+    def _hold_piece(response: Response, screen: Screen, pieces: list[str], final: bool) -> bool:
+        """Hold a first piece that ends before its sentence and fails the screen on its own words."""
+        partial = response.splitter.first_is_partial and len(pieces) == 1 and not final
+        if partial and not passes(screen, pieces[0]):
+            response.held_piece = pieces[0]
+            return True
+        return False
 
     def _replace(self, response: Response, screen: Screen, sentence: str, now: float) -> list[Command]:
         """The round's first sentence failed its screen: neither it nor the rest of the round is spoken."""
@@ -695,7 +712,8 @@ class InteractionController:
             cue = (response.request.cues or (self.config.cues.fallback_nonempty,))[0]
             commands += self._parsed(response, response.parser.feed(f"<motion:{cue}> "), now)
         shown = f" {text}" if response.segments else text
-        splitter = SentenceSplitter(self.config.dialogue.sentence_max_chars)
+        first_words = 0 if response.segments else self.config.dialogue.first_piece_words
+        splitter = SentenceSplitter(self.config.dialogue.sentence_max_chars, first_words)
         commands.append(self._client(TextDelta, response.id, text=shown))
         return commands + self._synthesize(response, splitter.feed(text) + splitter.flush())
 

@@ -72,6 +72,7 @@ class Response:
     guard: RepetitionGuard | None = None  # the loop guard (set by the controller; None: no guard)
     screen: Screen | None = None  # what the round's first sentence must pass before it is spoken
     held_text: str = ""  # model text not yet shown to the client, while the screen is pending
+    held_piece: str = ""  # a first piece cut before its sentence ended that failed the screen: judged with the rest
     muted: bool = False  # the rest of the round's model text is dropped: replaced, or cut as a loop
     retry_note: str | None = None  # after a bare refusal: the note for the round that tries again
     round_results: list[tuple[ToolCallRequest, dict[str, Any]]] = field(default_factory=list)  # its tool results

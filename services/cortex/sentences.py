@@ -4,6 +4,13 @@ whole reply exists).
 A sentence ends at `.`, `!`, `?` or `…` (with any closing quotes or brackets) followed by whitespace, except
 after a known abbreviation or a single initial. A sentence longer than `max_chars` is cut at its last
 clause boundary (`,` `;` `:` `—`) before the limit, or its last space, so a run-on reply cannot starve TTS.
+
+With `first_words`, a response's first piece leaves early: at its first sentence end or clause boundary,
+or at a phrase boundary after `first_words` words, whichever comes first, so speech starts before the
+model has finished the first sentence (later pieces stay whole sentences: the voice's prosody is built
+per piece). A phrase boundary is taken to be a function word after a content word ("cloudy in Berlin |
+this month"): the cut never falls inside a number ("three | hundred") or after a word that cannot end a
+phrase ("the | moon").
 """
 
 from __future__ import annotations
@@ -13,11 +20,31 @@ import re
 END = re.compile(r"[.!?…]+[\"')\]]*(?=\s)")
 CLAUSE = re.compile(r"[,;:—–](?=\s)")
 ABBREVIATIONS = {"mr", "mrs", "ms", "dr", "prof", "st", "vs", "etc", "e.g", "i.e", "approx", "no", "jr", "sr"}
+COMPLETE_WORD = re.compile(r"\S+(?=\s)")
+NUMBER_WORDS = {
+    "zero", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten", "eleven", "twelve",
+    "thirteen", "fourteen", "fifteen", "sixteen", "seventeen", "eighteen", "nineteen", "twenty", "thirty", "forty",
+    "fifty", "sixty", "seventy", "eighty", "ninety", "hundred", "thousand", "million", "billion", "point", "and",
+}  # fmt: skip
+# Words a phrase often starts with, and (with the rest) words a phrase does not end on.
+PHRASE_STARTS = {
+    "a", "an", "the", "this", "these", "those", "my", "your", "his", "our", "their", "to", "of", "in", "on",
+    "at", "by", "for", "with", "from", "into", "about", "and", "or", "but", "so", "if", "as", "than", "because",
+    "when", "while", "is", "are", "was", "were", "will", "would", "can", "could", "should",
+}  # fmt: skip
+FUNCTION_WORDS = PHRASE_STARTS | {
+    "that", "her", "its", "be", "been", "am", "do", "does", "did", "has", "have", "had", "not", "very", "more",
+    "most", "some", "any", "no", "every", "each", "i", "you", "we", "they", "he", "she", "it", "i'm", "you're",
+    "we're", "they're", "it's", "there", "what",
+}  # fmt: skip
 
 
 class SentenceSplitter:
-    def __init__(self, max_chars: int) -> None:
+    def __init__(self, max_chars: int, first_words: int = 0) -> None:
         self.max_chars = max_chars
+        self.first_words = first_words  # 0: the first piece is a whole sentence too
+        self.first_is_partial = False  # the first piece was cut before its sentence ended
+        self._first_pending = first_words > 0
         self._buffer = ""
 
     def feed(self, text: str) -> list[str]:
@@ -39,6 +66,33 @@ class SentenceSplitter:
         return [rest] if rest else []
 
     def _next_cut(self) -> int | None:
+        if self._first_pending:
+            return self._first_cut()
+        return self._sentence_cut()
+
+    def _first_cut(self) -> int | None:
+        sentence = self._sentence_cut()
+        clause = next((m.end() for m in CLAUSE.finditer(self._buffer)), None)
+        candidates = [cut for cut in (sentence, clause, self._word_cut()) if cut is not None]
+        if not candidates:
+            return None
+        cut = min(candidates)
+        self._first_pending = False
+        self.first_is_partial = cut != sentence
+        return cut
+
+    def _word_cut(self) -> int | None:
+        """The first phrase boundary after `first_words` words (the next word must be complete to judge it)."""
+        words = [(m.end(), _bare(m.group())) for m in COMPLETE_WORD.finditer(self._buffer)]
+        for index in range(self.first_words - 1, len(words) - 1):
+            end, word = words[index]
+            following = words[index + 1][1]
+            content = word not in FUNCTION_WORDS and not _numeric(word)
+            if content and following in PHRASE_STARTS:
+                return end
+        return None
+
+    def _sentence_cut(self) -> int | None:
         for match in END.finditer(self._buffer):
             if not self._is_abbreviation(match.start()):
                 return match.end()
@@ -58,3 +112,11 @@ class SentenceSplitter:
             return False
         token = word.group(1).lower().strip(".")
         return token in ABBREVIATIONS or (len(token) == 1 and word.group(1).isupper())
+
+
+def _bare(word: str) -> str:
+    return word.lower().strip("\"'()[]“”‘’")
+
+
+def _numeric(word: str) -> bool:
+    return word in NUMBER_WORDS or any(c.isdigit() for c in word)

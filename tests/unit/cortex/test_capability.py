@@ -121,4 +121,4 @@ def test_the_capability_guard_can_be_turned_off() -> None:
     harness = Harness(config=config, model=model)
     harness.type(0.0, "Can you bring me a glass of water?")
     harness.run(8.0)
-    assert [s.text for _, s in harness.commands(Synthesize, 1)] == ["I cannot carry things, sorry about that."]
+    assert " ".join(s.text for _, s in harness.commands(Synthesize, 1)) == "I cannot carry things, sorry about that."

@@ -72,7 +72,10 @@ def ignored(harness: Harness, utterance: int) -> None:
 def interrupted(sentence: int, word: str, *later_replies: str, bridge: str = "As I was saying,", **options) -> Harness:
     """The robot says BODY; a bystander's remark trips the gate while `word` of `sentence` plays, and is IGNOREd."""
     resume = options.pop("resume", "word")
-    config = load_config(dialogue={"continuation_bridge": bridge, "continuation_resume": resume})
+    # Whole sentences from the first (no early first piece): the expectations below count sentences.
+    config = load_config(
+        dialogue={"continuation_bridge": bridge, "continuation_resume": resume, "first_piece_words": 0}
+    )
     model = ScriptedModel([chunked("<motion:speak> " + BODY), *(chunked(reply) for reply in later_replies)])
     harness = Harness(config=config, model=model, tts=EvenTts(), report_interval_s=0.01, **options)
     harness.type(0.0, "Tell me about the planets")
