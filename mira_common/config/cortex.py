@@ -59,6 +59,9 @@ class ArbiterConfig(Section):
         "stop", "stop talking", "please stop", "please stop talking", "be quiet", "quiet", "shut up",
         "that's enough", "enough", "cancel", "never mind", "nevermind", "stop it",
     )  # fmt: skip
+    # Heard at the start of a partial transcript while the robot speaks, these stop its speech at once, before
+    # the turn ends (the stop phrases too); the final transcript's decision then says what follows.
+    hold_phrases: tuple[str, ...] = ("wait", "hold on", "hang on", "one moment", "one second", "just a second")
     echo_overlap: float = Field(0.8, gt=0, le=1, description="share of words also in the robot's utterance")
     echo_min_words: int = Field(2, ge=1)
     backend_timeout_ms: float = Field(3000.0, gt=0, description="model/classifier query budget")

@@ -123,6 +123,7 @@ from services.cortex.events import (
     UserText,
 )
 from services.cortex.gate import EarlyAbort, InterruptionGate
+from services.cortex.hold import HoldPhrases
 from services.cortex.recall import recall
 from services.cortex.refusal import answerable_act, is_bare_refusal, mentions, uses_refusal_guard
 from services.cortex.repetition import RepetitionGuard
@@ -174,6 +175,7 @@ class InteractionController:
         self.cue_prior = CuePrior(config.cues) if uses_cue_prior(config) else None
         self.client_reports_playback = client_reports_playback
         self.gate = InterruptionGate(config.interruption.threshold_ms / 1000)
+        self.holds = HoldPhrases(config.arbiter)
         self.prompts = PromptBuilder(config.dialogue, config.cues.names())
         self.history = DialogueHistory(config.dialogue.history_turns)
         self.response: Response | None = None  # the newest response
@@ -245,7 +247,8 @@ class InteractionController:
             case SpeechEnded():
                 return self._on_speech_ended(event, now)
             case TranscriptPartial():
-                return [self._client(TranscriptEvent, utterance_id=event.utterance_id, text=event.text, final=False)]
+                shown = self._client(TranscriptEvent, utterance_id=event.utterance_id, text=event.text, final=False)
+                return [shown, *self._on_partial(event, now)]
             case TranscriptFinal():
                 return self._on_final(event.utterance_id, event.text, event.affect, now, spoken=True)
             case UserText():
@@ -303,14 +306,32 @@ class InteractionController:
         if fired is None or response is None or not response.active:
             return []
         utterance = self.utterances.get(self._speaking) if self._speaking is not None else None
+        sustained_ms = round(fired.sustained_s * 1e3, 1)
+        return self._interrupt(response, utterance, now, "early barge-in", sustained_ms=sustained_ms)
+
+    def _on_partial(self, event: TranscriptPartial, now: float) -> list[Command]:
+        """A stop or hold phrase heard while the robot speaks stops it now, before the turn ends (hold.py)."""
+        response, utterance = self.response, self.utterances.get(event.utterance_id)
+        if response is None or utterance is None or utterance.interrupted is not None or not self.playback_active:
+            return []
+        held = self.holds.heard(event.text)
+        if held is None:
+            return []
+        self.counters["stopped_on_partial"] += 1
+        return self._interrupt(response, utterance, now, f"'{held}' heard", phrase=held)
+
+    def _interrupt(
+        self, response: Response, utterance: Utterance | None, now: float, reason: str, **attrs: Any
+    ) -> list[Command]:
+        """The user cut in: the response stops (or pauses) until the utterance's arbitration says what follows."""
         if utterance is not None:
             utterance.interrupted = response.id
         pause = self.config.interruption.false_interruption == "resume"
-        attrs = {"sustained_ms": round(fired.sustained_s * 1e3, 1), "action": "pause" if pause else "abort"}
+        attrs["action"] = "pause" if pause else "abort"
         commands: list[Command] = [self._trace(EventName.EARLY_BARGE_IN_ABORT, now, response.id, **attrs)]
         if pause:
             return commands + self._pause(response, now)
-        return commands + self._abort(response, now, "early barge-in")
+        return commands + self._abort(response, now, reason)
 
     def _on_final(self, utterance_id: int, text: str, affect: str | None, now: float, spoken: bool) -> list[Command]:
         utterance = self.utterances.setdefault(

@@ -54,6 +54,7 @@ from services.cortex.events import (
     SpeechStarted,
     ToolDone,
     TranscriptFinal,
+    TranscriptPartial,
     TtsAudio,
     TtsSegmentDone,
     UserText,
@@ -153,14 +154,25 @@ class Harness:
     def at(self, t: float, event: Event, stream: tuple[str, int] | None = None) -> None:
         heapq.heappush(self._queue, (t, next(self._order), event, stream))
 
-    def say(self, start: float, duration: float, text: str, affect: str | None = None) -> int:
-        """The user speaks for `duration` s; VAD reports every chunk, ASR finalises after it ends."""
+    def say(
+        self,
+        start: float,
+        duration: float,
+        text: str,
+        affect: str | None = None,
+        partial: tuple[float, str] | None = None,
+    ) -> int:
+        """The user speaks for `duration` s; VAD reports every chunk, ASR finalises after it ends.
+
+        `partial`: (seconds into the speech, text) of a partial transcript ASR delivers on the way."""
         utterance = next(self._utterances)
         self.at(start, SpeechStarted(utterance, start * 1e3, start * 1e3))
         t = start + VAD_CHUNK_S
         while t < start + duration:
             self.at(t, SpeechContinues(utterance, t * 1e3))
             t += VAD_CHUNK_S
+        if partial is not None:
+            self.at(start + partial[0], TranscriptPartial(utterance, partial[1]))
         self.at(start + duration, SpeechEnded(utterance, (start + duration) * 1e3))
         self.at(start + duration + self.asr_final_s, TranscriptFinal(utterance, text, affect))
         return utterance
