@@ -63,8 +63,13 @@ class RoscoModel:
             **self.settings.as_dict(),
         }
 
-    def sample(self, requests: list[WindowRequest], frames: int | None = None) -> list[torch.Tensor]:
-        """One batched denoising of several sessions' windows; each row keeps its own generator."""
+    def sample(
+        self, requests: list[WindowRequest], frames: int | None = None, settings: SamplingSettings | None = None
+    ) -> list[torch.Tensor]:
+        """One batched denoising of several sessions' windows; each row keeps its own generator.
+
+        `settings` replaces the model's sampler settings for this batch (the decode stays the model's)."""
+        settings = settings or self.settings
         prefix = torch.stack([r.prefix for r in requests])
         audio = torch.stack([r.audio for r in requests])
         length = frames if frames is not None else audio.shape[1] - prefix.shape[1]
@@ -76,12 +81,12 @@ class RoscoModel:
             audio,
             length,
             generators,
-            self.settings.sampler,
-            self.settings.sample_steps,
-            guidance=self.settings.guidance,
-            temperature=self.settings.temperature,
-            timing_guidance=self.settings.timing_guidance,
-            timing_shift=self.settings.timing_shift_frames,
+            settings.sampler,
+            settings.sample_steps,
+            guidance=settings.guidance,
+            temperature=settings.temperature,
+            timing_guidance=settings.timing_guidance,
+            timing_shift=settings.timing_shift_frames,
             timing_channels=self.timing_channels,
         )
         return list(windows)
@@ -98,9 +103,10 @@ class RoscoModel:
 
     def horizon(self, rhpc: RhpcConfig, seed: int, settle_frames: int) -> RecedingHorizon:
         def sampler(prefix: torch.Tensor, audio: torch.Tensor, generator: torch.Generator) -> torch.Tensor:
-            return self.sample([WindowRequest(prefix, audio, generator)], rhpc.window_frames)[0]
+            settings = self.settings.for_step(horizon.steps)
+            return self.sample([WindowRequest(prefix, audio, generator)], rhpc.window_frames, settings)[0]
 
-        return RecedingHorizon(
+        horizon = RecedingHorizon(
             sampler,
             self.decode,
             rhpc,
@@ -113,3 +119,4 @@ class RoscoModel:
             audio_lookahead=self.config.audio_lookahead_frames,
             silence=self.silence,
         )
+        return horizon

@@ -24,6 +24,7 @@ class SamplingSettings:
     timing_guidance: float = 0.0  # weight of x0(audio) − x0(audio heard timing_shift_frames frames late)
     timing_shift_frames: int = 8
     timing_components: tuple[str, ...] = ("dq",)
+    first_window_steps: int | None = None  # steps of a response's first window; None: `sample_steps`
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "timing_components", tuple(self.timing_components))  # frozen, hashable
@@ -36,6 +37,13 @@ class SamplingSettings:
     def overridden(self, **values: Any) -> SamplingSettings:
         """These settings with every value given (not None) replaced; an unknown name is a TypeError."""
         return replace(self, **{name: value for name, value in values.items() if value is not None})
+
+    def for_step(self, step: int) -> SamplingSettings:
+        """The settings RHPC step `step` samples with: the first window may take fewer steps, since its motion
+        plays under the bridge's cross-fade from the measured pose, where lateness shows and detail does not."""
+        if step == 0 and self.first_window_steps is not None:
+            return replace(self, sample_steps=self.first_window_steps)
+        return self
 
     def as_dict(self) -> dict[str, Any]:
         return {**asdict(self), "timing_components": list(self.timing_components)}

@@ -42,6 +42,7 @@ from mira_common.udp import UdpCodec
 from models.rosco.features import StreamingFeatureExtractor
 from models.rosco.inference import RoscoModel
 from models.rosco.rhpc import RecedingHorizon
+from models.rosco.sampling import SamplingSettings
 from services.rosco.core import Command, Due, RoscoCore, ToBridge, ToCortex
 
 log = logging.getLogger("mira.rosco")
@@ -138,10 +139,18 @@ class RoscoService:
             await asyncio.sleep(self.config.rosco.schedule_s)
             due, commands = self.core.due(time.monotonic_ns())
             self.execute(commands)
-            for batch in _batches(due, self.config.rosco.max_batch):
-                started = time.monotonic_ns()
-                windows = await loop.run_in_executor(self._pool, self.model.sample, [d.request for d in batch])
-                self.execute(self.core.on_windows(list(zip(batch, windows, strict=True)), started, time.monotonic_ns()))
+            # A response's first window may take fewer denoising steps (`first_window_steps`) so that motion
+            # starts with its speech: windows are batched with those that sample alike, first windows first.
+            groups: dict[SamplingSettings, list[Due]] = {}
+            for item in sorted(due, key=lambda d: d.step != 0):
+                groups.setdefault(self.model.settings.for_step(item.step), []).append(item)
+            for settings, group in groups.items():
+                for batch in _batches(group, self.config.rosco.max_batch):
+                    started = time.monotonic_ns()
+                    requests = [d.request for d in batch]
+                    windows = await loop.run_in_executor(self._pool, self.model.sample, requests, None, settings)
+                    results = list(zip(batch, windows, strict=True))
+                    self.execute(self.core.on_windows(results, started, time.monotonic_ns()))
 
     async def serve(self, websocket: WebSocket) -> None:
         if not await accept_authorized(websocket, self.config.udp.key_bytes, "rosco"):
