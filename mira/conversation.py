@@ -34,12 +34,13 @@ class Turn:
     says: str
     timing: Literal["idle", "mid_answer"]
     decision: str | None  # the arbiter's expected verdict
-    early_abort: bool = False  # the gate aborts the reply in progress before any transcript
+    early_abort: bool = False  # the reply in progress stops before the turn ends (the gate, or a stop on a partial)
     route: Literal["behavior", "rosco"] | None = None  # how the new reply moves
     tool: str | None = None
     continuation: bool = False  # the interrupted reply goes on
     stops: bool = False  # the reply in progress is aborted and nothing new starts
     content: ReplyContent | None = None  # what the new reply says, in the words played
+    pause_after: str | None = None  # the user pauses mid-sentence after these words: still one turn
 
 
 # The words of a greeting, as `configs/eval/dialogue.yaml` has them (`&hello`).
@@ -75,7 +76,16 @@ DEMO_SCRIPT: tuple[Turn, ...] = (
         "long answer", "Can you tell me a story about a dragon?", "idle", "REPLY", route="rosco", content=DRAGON_STORY
     ),
     Turn("filler", "Um.", "mid_answer", "IGNORE"),
-    Turn("stop command", "Stop.", "mid_answer", "INTERRUPT_AND_REPLY", stops=True),
+    Turn(
+        "paused question",
+        "Can you tell me about the rings of Saturn?",
+        "idle",
+        "REPLY",
+        route="rosco",
+        pause_after="Can you tell me about",
+    ),
+    # Too short for the gate: the stop phrase on its partial transcript stops the reply, before the turn ends.
+    Turn("stop command", "Stop.", "mid_answer", "INTERRUPT_AND_REPLY", early_abort=True, stops=True),
 )
 
 
@@ -158,7 +168,7 @@ class Conversation:
         records = []
         try:
             for turn in script:
-                speech = user_speech(turn.says, self.rate_hz, self.pacing)
+                speech = user_speech(turn.says, self.rate_hz, self.pacing, turn.pause_after)
                 playing = self._wait_for(turn.timing)
                 decisions, response_id = len(self.client.of_type("decision")), self._latest_response_id()
                 heard = self._speech_starts()
@@ -275,6 +285,10 @@ class Conversation:
         if turn.timing == "mid_answer":
             checks.append(Check("spoken while the robot was answering", record.interrupted is not None))
         checks.append(Check(f"heard: {record.heard!r}", bool(record.heard) or turn.decision == "IGNORE"))
+        if turn.pause_after is not None:
+            finals = sum(1 for e in window if e["type"] == "transcript" and e["final"])
+            whole = finals == 1 and record.heard.rstrip(".?!").split()[-1:] == turn.says.rstrip(".?!").split()[-1:]
+            checks.append(Check(f"one turn through the mid-sentence pause ({finals} final transcripts)", whole))
         if turn.decision is not None:
             ok = record.decision == turn.decision or (turn.decision == "IGNORE" and not record.decision)
             checks.append(Check(f"decision {turn.decision} (got {record.decision or 'none'})", ok))

@@ -37,12 +37,26 @@ PAPER_MS = {
 }
 
 
-def user_speech(text: str, rate_hz: int, user: BenchConfig | None = None) -> np.ndarray:
-    """The user's turn in a voice unlike the robot's (`bench.user_voice`), then enough silence to end the utterance."""
+def user_speech(text: str, rate_hz: int, user: BenchConfig | None = None, pause_after: str | None = None) -> np.ndarray:
+    """The user's turn in a voice unlike the robot's (`bench.user_voice`), then enough silence to end the utterance.
+
+    With `pause_after` (the words `text` starts with), the user pauses `bench.mid_sentence_pause_ms` after them,
+    as a person does who is still thinking of the rest."""
     user = user or get_config().bench
     synthesizer = EspeakSynthesizer(TtsConfig(voice=user.user_voice, rate_wpm=user.user_rate_wpm))
-    speech = resample(pcm16_to_float(b"".join(synthesizer.synthesize(text))), synthesizer.sample_rate_hz, rate_hz)
-    return np.concatenate([speech, np.zeros(rate_hz, dtype=np.float32)])
+
+    def spoken(words: str) -> np.ndarray:
+        pcm = b"".join(synthesizer.synthesize(words))
+        return resample(pcm16_to_float(pcm), synthesizer.sample_rate_hz, rate_hz)
+
+    if pause_after is None:
+        parts = [spoken(text)]
+    else:
+        if not text.startswith(pause_after):
+            raise ValueError(f"{text!r} does not start with the words the pause comes after, {pause_after!r}")
+        pause = np.zeros(round(user.mid_sentence_pause_ms / 1000 * rate_hz), dtype=np.float32)
+        parts = [spoken(pause_after), pause, spoken(text[len(pause_after) :].strip())]
+    return np.concatenate([*parts, np.zeros(rate_hz, dtype=np.float32)])
 
 
 def talk(url: str, turns: int, timeout_s: float, rate_hz: int, user: BenchConfig) -> str:

@@ -1,5 +1,6 @@
-"""`mira eval motion` (the paper's Table 2 for any clips), `mira eval rosco` (GT, ROSCO and baselines) and
-`mira eval dialogue` (typed conversations with the real CORTEX, each turn checked)."""
+"""`mira eval motion` (the paper's Table 2 for any clips), `mira eval rosco` (GT, ROSCO and baselines),
+`mira eval dialogue` (typed conversations with the real CORTEX, each turn checked) and `mira eval turn`
+(end of turn: a fixed silence against the end-of-turn model on labelled pauses)."""
 
 from __future__ import annotations
 
@@ -82,6 +83,30 @@ def cmd_eval_dialogue(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_eval_turn(args: argparse.Namespace) -> int:
+    from mira.evaluation.turn.command import default_beat_folder, default_cache, evaluate_turn
+    from mira.evaluation.turn.sentences import sentences
+    from mira.evaluation.turn.synthetic import ENGINES
+    from mira_common.config import get_config
+    from mira_common.voices import SynthesizerError
+    from services.cortex.backends.turn import TurnDetectorError
+
+    config = get_config()
+    cache = Path(args.cache) if args.cache else default_cache(config)
+    beat = None if args.no_beat else Path(args.beat) if args.beat else default_beat_folder()
+
+    def progress(line: str) -> None:  # on stderr: stdout is the table, then the JSON
+        print(line, file=sys.stderr, flush=True)
+
+    try:
+        table, report = evaluate_turn(config, sentences()[: args.sentences], ENGINES, beat, cache, progress)
+    except (OSError, ValueError, SynthesizerError, TurnDetectorError) as error:
+        print(f"mira eval turn: {error}", file=sys.stderr)
+        return 2
+    emit(table, report, args.json)
+    return 0
+
+
 def register(sub: argparse._SubParsersAction) -> None:
     evaluate = sub.add_parser("eval", help="evaluations that print tables").add_subparsers(dest="eval", required=True)
     motion = evaluate.add_parser("motion", help="BC, BeatAlign, FID-G, collisions (paper Table 2)")
@@ -119,3 +144,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     dialogue.add_argument("--token", help="the hello token, when CORTEX requires one")
     add_json_flag(dialogue)
     dialogue.set_defaults(func=cmd_eval_dialogue)
+
+    turn = evaluate.add_parser("turn", help="end of turn: silence vs the end-of-turn model on labelled pauses")
+    turn.add_argument("--sentences", type=int, help="only the first N synthetic sentences (default: all 50)")
+    turn.add_argument("--beat", help="BEAT takes, *.wav (default: ../shared/data/beat_sample; skipped when absent)")
+    turn.add_argument("--no-beat", action="store_true", help="synthetic pauses only")
+    turn.add_argument("--cache", help="synthesized speech and transcripts (default: runs/cache/turn-eval)")
+    add_json_flag(turn)
+    turn.set_defaults(func=cmd_eval_turn)

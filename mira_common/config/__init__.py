@@ -31,6 +31,7 @@ from mira_common.config.cortex import (
     LlmConfig,
     ToolsConfig,
     TtsConfig,
+    TurnConfig,
     VadConfig,
 )
 from mira_common.config.rosco import RoscoServiceConfig
@@ -95,6 +96,7 @@ class MiraConfig(BaseSettings):
     tools: ToolsConfig = ToolsConfig()
     cortex: CortexConfig = CortexConfig()
     vad: VadConfig = VadConfig()
+    turn: TurnConfig = TurnConfig()
     echo: EchoConfig = EchoConfig()
     asr: AsrConfig = AsrConfig()
     tts: TtsConfig = TtsConfig()
@@ -206,6 +208,7 @@ __all__ = [
     "ToolsConfig",
     "TracingConfig",
     "TtsConfig",
+    "TurnConfig",
     "UdpConfig",
     "VadConfig",
     "get_config",

@@ -15,6 +15,9 @@ class BenchConfig(Section):
         "recordings tell the two apart",
     )
     user_rate_wpm: int = Field(160, ge=80, le=450, description="speaking rate of the user's turns")
+    mid_sentence_pause_ms: float = Field(
+        500.0, ge=0, description="how long a scripted user pauses mid-sentence (a turn with `pause_after`)"
+    )
     # Pacing of the scripted conversation (mira/conversation.py): when each turn is spoken.
     mid_answer_s: float = Field(
         1.0, ge=0, description="a mid-answer turn begins once this much of the reply has played"

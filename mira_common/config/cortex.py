@@ -316,11 +316,14 @@ class VadConfig(Section):
 
 
 class TurnConfig(Section):
-    """When a pause ends the user's turn: a short pause asks the end-of-turn model whether the utterance is
-    complete; a complete one ends at once, an incomplete one waits for more speech up to `max_silence_ms`.
-    `detector: silence` ends every turn after `vad.min_silence_ms` of silence instead (no model)."""
+    """When a pause ends the user's turn: a pause of `pause_ms` asks whether the utterance is complete; a
+    complete one ends at once, an incomplete one waits for more speech up to `max_silence_ms`. The judge:
+    `transcript` (a rule on the pause's transcript, services/cortex/end_of_turn.py), `smart_turn` (the Smart
+    Turn v3.2 model on the audio), or `silence` (no judge: `vad.min_silence_ms` of silence ends every turn)."""
 
-    detector: Literal["smart_turn", "silence"] = "smart_turn"
+    detector: Literal["transcript", "smart_turn", "silence"] = Field(
+        "transcript", description="transcript | smart_turn | silence (measured by `mira eval turn`)"
+    )
     model: str = Field(
         "bundled", description="'bundled' = smart-turn-v3.2-cpu.onnx from the pipecat-ai wheel, or a local .onnx path"
     )

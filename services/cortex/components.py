@@ -17,9 +17,16 @@ from services.cortex.affect import AffectEstimator
 from services.cortex.arbiter import TurnArbiter
 from services.cortex.backends import build_arbiter
 from services.cortex.backends.asr import build_recognizer
-from services.cortex.backends.base import DialogueModel, SpeechRecognizer, SpeechSynthesizer, VoiceActivityDetector
+from services.cortex.backends.base import (
+    DialogueModel,
+    SpeechRecognizer,
+    SpeechSynthesizer,
+    TurnDetector,
+    VoiceActivityDetector,
+)
 from services.cortex.backends.llm import build_dialogue_model
 from services.cortex.backends.tts import build_synthesizer
+from services.cortex.backends.turn import build_turn_detector
 from services.cortex.backends.vad import SileroVad
 from services.cortex.tool_router import ToolRouter, uses_keyword_routing
 from services.cortex.tools import ToolRegistry
@@ -38,11 +45,13 @@ class Components:
     arbiter: TurnArbiter
     tools: ToolRegistry
     router: ToolRouter | None = None  # keyword tool routing (tools.routing)
+    turn_detector: TurnDetector | None = None  # the end-of-turn model (turn.detector); None: silence alone
     asr_pool: ThreadPoolExecutor = field(default_factory=lambda: _pool("asr"))
     llm_pool: ThreadPoolExecutor = field(default_factory=lambda: _pool("llm"))
     tts_pool: ThreadPoolExecutor = field(default_factory=lambda: _pool("tts"))
     tool_pool: ThreadPoolExecutor = field(default_factory=lambda: _pool("tools"))
     arbiter_pool: ThreadPoolExecutor = field(default_factory=lambda: _pool("arbiter"))
+    turn_pool: ThreadPoolExecutor = field(default_factory=lambda: _pool("turn"))
 
     @classmethod
     def build(cls, config: MiraConfig) -> Components:
@@ -53,6 +62,7 @@ class Components:
             model=build_dialogue_model(config),
             arbiter=build_arbiter(config),
             tools=ToolRegistry(config.tools, lambda: datetime.now(UTC)),
+            turn_detector=build_turn_detector(config),
         )
         if uses_keyword_routing(config):
             components.router = ToolRouter(config.tools, set(components.tools.tools))
@@ -74,8 +84,9 @@ class Components:
             "llm": self.model.name,
             "arbiter": self.arbiter.backend.name,
             "tool_calls": "keyword routing" if self.router is not None else "by the model",
+            "end_of_turn": self.turn_detector.name if self.turn_detector is not None else "silence",
         }
 
     def shutdown(self) -> None:
-        for pool in {self.asr_pool, self.llm_pool, self.tts_pool, self.tool_pool, self.arbiter_pool}:
+        for pool in {self.asr_pool, self.llm_pool, self.tts_pool, self.tool_pool, self.arbiter_pool, self.turn_pool}:
             pool.shutdown(wait=False, cancel_futures=True)

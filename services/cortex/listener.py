@@ -8,6 +8,12 @@ An open utterance's audio (from `pre_roll_ms` before its speech) is re-transcrib
 utterance, that transcript already covers every voiced chunk and serves as the final one (the shell
 matches them by `voiced_until_s`), so endpointing does not wait for a fresh decode. Audio keeps flowing
 to ASR whatever the gate does. Utterance ids count VAD segments and typed input alike.
+
+End of turn: with an end-of-turn judge (`turn.detector`), a pause of `turn.pause_ms` asks (`JudgeTurn`)
+whether the utterance so far is complete; the shell answers with `judged`. A complete verdict on a pause
+that is still silent ends the utterance then; an incomplete one lets it run on, and only
+`turn.max_silence_ms` of silence ends it unasked, so a person who pauses mid-sentence is not cut off.
+Without a model a fixed `vad.min_silence_ms` of silence ends every utterance.
 """
 
 from __future__ import annotations
@@ -21,7 +27,7 @@ from mira_common.config import MiraConfig
 from services.cortex.backends.base import VoiceActivityDetector
 from services.cortex.echo import EchoGuard
 from services.cortex.events import SpeechContinues, SpeechEnded, SpeechStarted
-from services.cortex.segmenter import Closed, Continues, Opened, VadSegmenter
+from services.cortex.segmenter import Closed, Continues, Opened, Paused, VadSegmenter
 
 
 @dataclass(frozen=True)
@@ -32,7 +38,16 @@ class Transcribe:
     voiced_until_s: float  # input-audio time of the utterance's last voiced chunk so far
 
 
-ListenerOutput = SpeechStarted | SpeechContinues | SpeechEnded | Transcribe
+@dataclass(frozen=True)
+class JudgeTurn:
+    """Is the utterance so far a finished turn? Answer with `Listener.judged`."""
+
+    utterance_id: int
+    audio: np.ndarray  # 16 kHz float32, the utterance through the pause
+    voiced_until_s: float  # the pause's identity: speech since makes the verdict stale
+
+
+ListenerOutput = SpeechStarted | SpeechContinues | SpeechEnded | Transcribe | JudgeTurn
 
 
 class Listener:
@@ -41,7 +56,14 @@ class Listener:
         self.vad = vad
         self.echo = echo
         self.chunk = vad.chunk_samples
-        self.segmenter = VadSegmenter(config.vad, self.chunk / self.rate)
+        turn = config.turn
+        judged = turn.detector != "silence"
+        self.segmenter = VadSegmenter(
+            config.vad,
+            self.chunk / self.rate,
+            pause_s=turn.pause_ms / 1000 if judged else None,
+            close_silence_s=turn.max_silence_ms / 1000 if judged else None,
+        )
         self.partial_every = round(config.asr.partial_interval_ms / 1000 * self.rate)
         self.pre_roll = round(config.vad.pre_roll_ms / 1000 * self.rate)
         self.counters: Counter[str] = Counter()
@@ -84,6 +106,8 @@ class Listener:
                 outputs += self._open(event)
             elif isinstance(event, Continues):
                 outputs += self._continue(chunk, event.voiced)
+            elif isinstance(event, Paused):
+                outputs.append(JudgeTurn(self._utterance_id, self._transcribe(final=False).audio, self._voiced_until_s))
             else:
                 outputs += self._close(event)
         return outputs
@@ -119,6 +143,17 @@ class Listener:
     def _transcribe(self, final: bool) -> Transcribe:
         assert self._utterance is not None
         return Transcribe(self._utterance_id, np.concatenate(self._utterance), final, self._voiced_until_s)
+
+    def judged(self, utterance_id: int, voiced_until_s: float, complete: bool) -> list[ListenerOutput]:
+        """The verdict on `JudgeTurn`: a complete turn whose pause is still silent ends now."""
+        if self._utterance is None or utterance_id != self._utterance_id or voiced_until_s != self._voiced_until_s:
+            self.counters["turn_verdict_stale"] += 1  # the person spoke again (or the silence closed it) first
+            return []
+        if not complete:
+            self.counters["turn_incomplete"] += 1
+            return []
+        self.counters["turn_complete"] += 1
+        return self._close(self.segmenter.close())
 
     def _close(self, event: Closed) -> list[ListenerOutput]:
         final = self._transcribe(final=True)

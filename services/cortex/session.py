@@ -63,6 +63,7 @@ from services.cortex.commands import (
 from services.cortex.components import Components
 from services.cortex.core import InteractionController
 from services.cortex.echo import EchoGuard
+from services.cortex.end_of_turn import transcript_is_complete
 from services.cortex.events import (
     Arbitrated,
     Event,
@@ -79,11 +80,12 @@ from services.cortex.events import (
     UserText,
 )
 from services.cortex.links import Link, Payload
-from services.cortex.listener import Listener, Transcribe
+from services.cortex.listener import JudgeTurn, Listener, ListenerOutput, Transcribe
 from services.cortex.transcription import (
     Count,
     EmitFinal,
     EmitPartial,
+    PauseTranscript,
     ReportFailure,
     StartDecode,
     TranscriptionCommand,
@@ -251,12 +253,39 @@ class Session:
             )
             return
         audio = resample(frame.samples(), frame.sample_rate, self.config.audio.sample_rate_hz)
-        for output in self.listener.feed(audio, time.monotonic()):
+        self._listened(self.listener.feed(audio, time.monotonic()))
+
+    def _listened(self, outputs: list[ListenerOutput]) -> None:
+        for output in outputs:
             if isinstance(output, Transcribe):
                 self.transcription.requested(output)
                 self._asr_turn.set()
+            elif isinstance(output, JudgeTurn):
+                self._judge_turn(output)
             else:
                 self.handle(output)
+
+    def _judge_turn(self, ask: JudgeTurn) -> None:
+        """The transcript rule judges on the pause's own decode; the Smart Turn model runs on its own thread
+        (while the pause's decode runs on the ASR thread)."""
+        detector = self.components.turn_detector
+        if detector is None:
+            self._transcription(self.transcription.judge(ask.utterance_id, ask.voiced_until_s))
+            return
+        threshold = self.config.turn.complete_threshold
+
+        def judge() -> None:
+            try:
+                complete = detector.complete_probability(ask.audio) >= threshold
+            except Exception as exc:  # the pause is judged incomplete: the longest silence still ends the turn
+                self.loop.call_soon_threadsafe(self._error, "turn_detector_failed", f"{detector.name}: {exc}")
+                return
+            self.loop.call_soon_threadsafe(self._verdict, ask.utterance_id, ask.voiced_until_s, complete)
+
+        self._submit(self.components.turn_pool, judge)
+
+    def _verdict(self, utterance_id: int, voiced_until_s: float, complete: bool) -> None:
+        self._listened(self.listener.judged(utterance_id, voiced_until_s, complete))
 
     # --- commands ----------------------------------------------------------------------------------
 
@@ -408,6 +437,8 @@ class Session:
                     estimate = self.affect.estimate(request.audio, text) if self.config.affect.enabled else None
                     affect = estimate.describe() if estimate is not None else None
                     self.handle(TranscriptFinal(request.utterance_id, text, affect))
+                case PauseTranscript(utterance_id=utterance_id, voiced_until_s=voiced_until_s, text=text):
+                    self._verdict(utterance_id, voiced_until_s, transcript_is_complete(text))
                 case ReportFailure(detail=detail):
                     self._error("asr_failed", f"{self.components.recognizer.name}: {detail}")
                 case Count(counter=counter):

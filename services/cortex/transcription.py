@@ -16,6 +16,10 @@ identified by the input-audio position of its last voiced chunk (`voiced_until_s
   decoded.
 - **Results.** A partial's transcript is emitted only when it has words; a final's always is (a failed
   final decode is an empty transcript, so the utterance still ends). A failure is reported either way.
+- **The pause's transcript for the end-of-turn rule.** `judge` asks for the transcript of the decode voiced
+  exactly as far as a pause (`PauseTranscript`): at once when it is done, else when it is. A pause the
+  person spoke on from, a failed decode or the utterance's final request leaves it unanswered: the
+  listener's longest silence ends the turn then.
 """
 
 from __future__ import annotations
@@ -58,7 +62,14 @@ class Count:
     counter: str
 
 
-TranscriptionCommand = StartDecode | EmitPartial | EmitFinal | ReportFailure | Count
+@dataclass(frozen=True)
+class PauseTranscript:
+    utterance_id: int
+    voiced_until_s: float
+    text: str
+
+
+TranscriptionCommand = StartDecode | EmitPartial | EmitFinal | PauseTranscript | ReportFailure | Count
 
 
 @dataclass(frozen=True)
@@ -73,11 +84,14 @@ class TranscriptionScheduler:
         self._waiting: Counter[int] = Counter()  # queued requests per utterance
         self._last: dict[int, _Decoded] = {}  # utterance → its most recent decode
         self._decoding: Transcribe | None = None
+        self._asked: dict[int, float] = {}  # utterance → the pause (voiced_until_s) whose transcript is awaited
 
     def requested(self, request: Transcribe) -> None:
         """The Listener asked for a transcript; the decoder takes it on its next turn."""
         self._queue.append(request)
         self._waiting[request.utterance_id] += 1
+        for older in [uid for uid in self._asked if uid < request.utterance_id]:
+            del self._asked[older]  # a newer utterance has begun: an older one's pause is long past
 
     def turn(self) -> list[TranscriptionCommand]:
         """The decoder's turn: take queued requests until one needs a decode (nothing while one runs)."""
@@ -98,11 +112,24 @@ class TranscriptionScheduler:
                 commands.append(StartDecode(request))
         return commands
 
+    def judge(self, utterance_id: int, voiced_until_s: float) -> list[TranscriptionCommand]:
+        """The end-of-turn rule wants the transcript of the pause at `voiced_until_s`: now, or when it is decoded."""
+        last = self._last.get(utterance_id)
+        if last is not None and last.voiced_until_s == voiced_until_s:
+            return [PauseTranscript(utterance_id, voiced_until_s, last.text)]
+        self._asked[utterance_id] = voiced_until_s
+        return []
+
     def decoded(self, request: Transcribe, text: str) -> list[TranscriptionCommand]:
         """`request`'s decode produced `text`; the decoder then takes its next turn."""
         self._finish(request)
-        self._last[request.utterance_id] = _Decoded(request.voiced_until_s, text)
-        return self._result(request, text) + self.turn()
+        uid = request.utterance_id
+        self._last[uid] = _Decoded(request.voiced_until_s, text)
+        commands = self._result(request, text)
+        if not request.final and self._asked.get(uid) == request.voiced_until_s:
+            del self._asked[uid]
+            commands.append(PauseTranscript(uid, request.voiced_until_s, text))
+        return commands + self.turn()
 
     def failed(self, request: Transcribe, detail: str) -> list[TranscriptionCommand]:
         """`request`'s decode raised: reported; a final ends the utterance with no words."""
@@ -120,5 +147,6 @@ class TranscriptionScheduler:
     def _result(self, request: Transcribe, text: str) -> list[TranscriptionCommand]:
         if request.final:
             self._last.pop(request.utterance_id, None)  # the final is an utterance's last request
+            self._asked.pop(request.utterance_id, None)
             return [EmitFinal(request, text)]
         return [EmitPartial(request.utterance_id, text)] if text else []

@@ -58,6 +58,14 @@ class SpeechSynthesizer(Protocol):
     def synthesize(self, text: str) -> Iterator[bytes]: ...
 
 
+class TurnDetector(Protocol):
+    """How likely the utterance so far (16 kHz float32 mono, ending in the pause) is a finished turn, 0–1."""
+
+    name: str
+
+    def complete_probability(self, audio: np.ndarray) -> float: ...
+
+
 class VoiceActivityDetector(Protocol):
     """Speech probability of one chunk of `chunk_samples` 16 kHz samples; stateful across chunks."""
 

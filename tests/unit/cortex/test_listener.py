@@ -8,11 +8,12 @@ import pytest
 from mira_common.config import load_config
 from services.cortex.echo import EchoGuard, best_correlation
 from services.cortex.events import SpeechContinues, SpeechEnded, SpeechStarted
-from services.cortex.listener import Listener, Transcribe
-from services.cortex.segmenter import Closed, Opened, VadSegmenter
+from services.cortex.listener import JudgeTurn, Listener, Transcribe
+from services.cortex.segmenter import Closed, Opened, Paused, VadSegmenter
 
 RATE = 16_000
-CONFIG = load_config()
+CONFIG = load_config(turn={"detector": "silence"})  # a fixed silence ends each utterance
+JUDGED = load_config()  # an end-of-turn model is asked at each pause
 rng = np.random.default_rng(0)
 
 
@@ -152,3 +153,56 @@ def test_speech_positions_are_the_audio_clocks_however_late_the_audio_is_fed() -
     assert positions == [
         (type(o).__name__, getattr(o, "voiced_until_ms", None)) for o in stalled if not isinstance(o, Transcribe)
     ]
+
+
+# --- end of turn by the end-of-turn model -------------------------------------------------------------
+
+
+def test_a_pause_asks_the_model_and_only_the_longest_silence_closes_unasked() -> None:
+    turn = JUDGED.turn
+    segmenter = VadSegmenter(JUDGED.vad, 0.032, turn.pause_ms / 1000, turn.max_silence_ms / 1000)
+    probabilities = [0.9] * 10 + [0.1] * 8 + [0.9] * 5 + [0.1] * 40
+    events = [(i, e) for i, p in enumerate(probabilities) for e in segmenter.push(p, i * 0.032)]
+    paused = [(i, e) for i, e in events if isinstance(e, Paused)]
+    closed = [i for i, e in events if isinstance(e, Closed)]
+    # 6 silent chunks are 192 ms: each pause is reported once, at its sixth silent chunk.
+    assert [i for i, _ in paused] == [15, 28]
+    assert [e.voiced_until_s for _, e in paused] == pytest.approx([10 * 0.032, 23 * 0.032])
+    assert closed == [23 + round(turn.max_silence_ms / 32) - 1]  # 1.2 s of silence, unasked
+
+
+def judged_listener() -> tuple[Listener, list]:
+    listener = Listener(JUDGED, EnergyVad(), EchoGuard(JUDGED.echo, RATE))
+    return listener, listen(listener, np.concatenate([silence(1.0), voice(1.6), silence(0.5)]))
+
+
+def test_a_complete_verdict_ends_the_turn_at_the_pause() -> None:
+    listener, outputs = judged_listener()
+    asks = [o for o in outputs if isinstance(o, JudgeTurn)]
+    assert len(asks) == 1 and not any(isinstance(o, SpeechEnded) for o in outputs)
+    ask = asks[0]
+    assert ask.voiced_until_s == pytest.approx(2.6, abs=0.04)
+    assert len(ask.audio) / RATE == pytest.approx(JUDGED.vad.pre_roll_ms / 1000 + 1.6 + 0.192, abs=0.04)
+    pause_decode = [o for o in outputs if isinstance(o, Transcribe)][-1]
+    ended = listener.judged(ask.utterance_id, ask.voiced_until_s, complete=True)
+    assert [type(o) for o in ended] == [SpeechEnded, Transcribe]
+    assert ended[1].final and ended[1].voiced_until_s == pause_decode.voiced_until_s  # the pause decode serves
+    assert listener.counters["turn_complete"] == 1
+    assert listener.judged(ask.utterance_id, ask.voiced_until_s, True) == []  # already ended: stale
+
+
+def test_an_incomplete_verdict_waits_for_more_speech() -> None:
+    listener, outputs = judged_listener()
+    ask = next(o for o in outputs if isinstance(o, JudgeTurn))
+    assert listener.judged(ask.utterance_id, ask.voiced_until_s, complete=False) == []
+    assert listener.counters["turn_incomplete"] == 1
+    more = listen(listener, np.concatenate([voice(0.8), silence(0.3)]), start=3.1)
+    assert not any(isinstance(o, SpeechEnded) for o in more)  # the same utterance goes on
+    second = [o for o in more if isinstance(o, JudgeTurn)]
+    assert len(second) == 1 and second[0].utterance_id == ask.utterance_id
+    # A verdict on the first pause, arriving after the speech resumed, is stale.
+    assert listener.judged(ask.utterance_id, ask.voiced_until_s, True) == []
+    assert listener.counters["turn_verdict_stale"] == 1
+    # Nobody answers: 1.2 s of silence ends it anyway.
+    rest = listen(listener, silence(1.0), start=4.2)
+    assert [type(o) for o in rest[-2:]] == [SpeechEnded, Transcribe] and rest[-1].final

@@ -10,6 +10,7 @@ from services.cortex.transcription import (
     Count,
     EmitFinal,
     EmitPartial,
+    PauseTranscript,
     ReportFailure,
     StartDecode,
     TranscriptionCommand,
@@ -178,3 +179,34 @@ def test_a_result_for_a_decode_that_is_not_running_is_refused() -> None:
     assert scheduler.decoded(running, "ok") == [EmitPartial(1, "ok")]
     with pytest.raises(ValueError):
         scheduler.decoded(running, "twice")
+
+
+# --- the pause's transcript for the end-of-turn rule ---------------------------------------------------------
+
+
+def test_the_pause_transcript_is_given_at_once_when_its_decode_is_done() -> None:
+    scheduler = TranscriptionScheduler()
+    alone(scheduler, request(1, 1.6), "Tell me about Mars.")
+    assert scheduler.judge(1, 1.6) == [PauseTranscript(1, 1.6, "Tell me about Mars.")]
+
+
+def test_the_pause_transcript_is_given_when_its_decode_ends() -> None:
+    scheduler = TranscriptionScheduler()
+    pause = request(1, 1.6)
+    assert queued(scheduler, pause).turn() == [StartDecode(pause)]
+    assert scheduler.judge(1, 1.6) == []  # asked while the pause's decode runs
+    assert scheduler.decoded(pause, "Tell me about") == [
+        EmitPartial(1, "Tell me about"),
+        PauseTranscript(1, 1.6, "Tell me about"),
+    ]
+
+
+def test_a_pause_the_person_spoke_on_from_is_never_answered() -> None:
+    scheduler = TranscriptionScheduler()
+    alone(scheduler, request(1, 1.0), "Tell me")
+    assert scheduler.judge(1, 1.6) == []  # no decode voiced as far as this pause yet
+    later = request(1, 2.4)  # the voice went on: the pause's own decode was skipped as stale
+    assert PauseTranscript not in {type(c) for c in alone(scheduler, later, "Tell me about Mars")}
+    final = request(1, 2.4, final=True)
+    queued(scheduler, final).turn()
+    assert scheduler.judge(1, 2.4) == []  # the utterance is over: nothing is awaited any more
