@@ -79,6 +79,13 @@ class Generate:
 
 
 @dataclass(frozen=True)
+class Prefill:
+    """Warm the dialogue model's prompt cache with `request` (nothing is generated, heard or moved)."""
+
+    request: GenerationRequest
+
+
+@dataclass(frozen=True)
 class CancelGeneration:
     response_id: int
 
@@ -113,6 +120,7 @@ class CancelTool:
 
 Command = (
     ToClient
+    | Prefill
     | ClientError
     | ClientAudio
     | ToRosco

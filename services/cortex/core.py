@@ -91,6 +91,7 @@ from services.cortex.commands import (
     ClientError,
     Command,
     Generate,
+    Prefill,
     RoscoAudio,
     RunTool,
     Synthesize,
@@ -189,8 +190,13 @@ class InteractionController:
         self._last_robot_text = ""
         self._asked: Missing | None = None  # the tool argument the robot's last reply asked for
         self._last_call: Call | None = None  # the call the last turn was routed to, for a follow-up ("And tomorrow?")
+        self._prefilled: GenerationRequest | None = None  # the prompt last sent to warm the model's cache
 
     # --- entry points ------------------------------------------------------------------------
+
+    def open(self) -> list[Command]:
+        """The session began: the dialogue model takes in the system prompt before the first turn needs it."""
+        return self._prefill(self._request())
 
     def handle(self, event: Event, now: float) -> list[Command]:
         commands = self._dispatch(event, now)
@@ -286,6 +292,8 @@ class InteractionController:
             self._trace(EventName.SPEECH_STARTED, now, utterance_id=event.utterance_id, during_playback=during),
             self._client(VadEvent, state=VadState.SPEECH_STARTED, at_ms=event.audio_ms),
         ]
+        if not self._busy():
+            commands += self._prefill(self._request())  # while the person speaks: the conversation so far
         return commands + self._on_gate(
             self.gate.on_speech_start(event.audio_ms / 1e3, event.voiced_until_ms / 1e3, now), now
         )
@@ -310,8 +318,13 @@ class InteractionController:
         return self._interrupt(response, utterance, now, "early barge-in", sustained_ms=sustained_ms)
 
     def _on_partial(self, event: TranscriptPartial, now: float) -> list[Command]:
-        """A stop or hold phrase heard while the robot speaks stops it now, before the turn ends (hold.py)."""
+        """To an idle robot, the turn so far is prefilled; a stop or hold phrase heard while the robot speaks
+        stops it now, before the turn ends (hold.py)."""
         response, utterance = self.response, self.utterances.get(event.utterance_id)
+        if utterance is not None and not utterance.during_playback and not self._busy():
+            base = self._request()
+            turn = ChatMessage("user", event.text)
+            return self._prefill(GenerationRequest((*base.messages, turn), base.tools, cues=base.cues))
         if response is None or utterance is None or utterance.interrupted is not None or not self.playback_active:
             return []
         held = self.holds.heard(event.text)
@@ -453,6 +466,16 @@ class InteractionController:
         return Answers(act, mentions(act, self.config)) if act is not None else None
 
     # --- responses ------------------------------------------------------------------------------
+
+    def _busy(self) -> bool:
+        """A response is under way (its model, or its speech): a prefill now would only get in its way."""
+        return self.response is not None and self.response.active
+
+    def _prefill(self, request: GenerationRequest) -> list[Command]:
+        if request == self._prefilled:
+            return []
+        self._prefilled = request
+        return [Prefill(request)]
 
     def _request(
         self, note: str | None = None, continuation: bool = False, cues: tuple[str, ...] = ()

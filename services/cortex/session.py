@@ -51,6 +51,7 @@ from services.cortex.commands import (
     ClientError,
     Command,
     Generate,
+    Prefill,
     RoscoAudio,
     RunTool,
     Synthesize,
@@ -179,6 +180,7 @@ class Session:
         self.client.offer(
             encode(SessionStarted(session_id=self.session_id, output_audio=AudioSpec(sample_rate_hz=tts_rate)))
         )
+        self.execute(self.controller.open())
         for name, link in self.links.items():  # a link's own loop reconnects; a crash of it is restarted
             self.supervisor.spawn(f"link-{name}", link.run)
         # Restarted: each loop's state is the controller's, the transcription scheduler's or its queue, which a
@@ -311,6 +313,8 @@ class Session:
                     self._arbitrate(command)
                 case Generate():
                     self._generate(command)
+                case Prefill():
+                    self._prefill(command)
                 case CancelGeneration():
                     self._cancel("llm", command.response_id)
                 case Synthesize():
@@ -371,6 +375,19 @@ class Session:
             yield LlmDone(response_id)
 
         self._submit(self.components.llm_pool, lambda: stream.run(produce, self._post))
+
+    def _prefill(self, command: Prefill) -> None:
+        """On the dialogue model's thread, so a generation queued after it finds the cache warm."""
+        model = self.components.model
+
+        def prefill() -> None:
+            try:
+                model.prefill(command.request)
+            except Exception as exc:  # a cold cache only costs the next turn time
+                log.warning("session %s: prefill failed: %s", self.session_id, exc)
+                self.counters["prefill_failures"] += 1
+
+        self._submit(self.components.llm_pool, prefill)
 
     def _cancel(self, kind: str, response_id: int) -> None:
         stream = self._streams.pop((kind, response_id), None)

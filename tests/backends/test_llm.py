@@ -337,3 +337,42 @@ def test_an_llm_arbiter_configured_by_name_runs_on_its_own_embedded_model(llama:
     assert isinstance(arbiter.backend.model, LlamaCppModel) and arbiter.backend.model.llama is not llama.llama
     context = TurnContext("can you say that again", playback_active=True, robot_utterance="It is ten.")
     assert arbiter.backend.classify(context, Decision.INTERRUPT_AND_REPLY)[0] in LABELS
+
+
+def evaluated_before_first_piece(model: LlamaCppModel, request: GenerationRequest) -> int:
+    """How many prompt tokens llama.cpp evaluates before the reply's first piece (a spy on its eval)."""
+    evaluated: list[int] = []
+    original = model.llama.eval
+    model.llama.eval = lambda tokens: (evaluated.append(len(tokens)), original(tokens))[1]  # type: ignore[method-assign]
+    try:
+        pieces = model.stream(request)
+        next(pieces)
+        before = sum(evaluated[:-1]) if len(evaluated) > 1 else 0  # the last eval is the sampled token's
+        pieces.close()
+    finally:
+        model.llama.eval = original  # type: ignore[method-assign]
+    return before
+
+
+def conversation(*turns: str) -> DialogueHistory:
+    history = DialogueHistory(CONFIG.dialogue.history_turns)
+    for index, text in enumerate(turns):
+        history.add(ChatMessage("user" if index % 2 == 0 else "assistant", text))
+    return history
+
+
+def test_a_prefill_leaves_a_turn_only_its_own_words_to_evaluate(llama: LlamaCppModel) -> None:
+    prompts = PromptBuilder(CONFIG.dialogue, CUES)
+    history = conversation("Hello!", "<motion:wave> Hello there! I am MIRA, and I love talking about space.")
+    llama.prefill(prompts.build(history, ()))  # while the person speaks: the conversation so far
+    history.add(ChatMessage("user", "Tell me about Mars."))
+    prefilled_history = evaluated_before_first_piece(llama, prompts.build(history, ()))
+    # The same turn after a prefill of the turn itself (the pause's transcript was the final one): nothing left.
+    llama.prefill(prompts.build(conversation("Something else entirely, to clear the cache."), ()))
+    llama.prefill(prompts.build(history, ()))
+    prefilled_turn = evaluated_before_first_piece(llama, prompts.build(history, ()))
+    llama.prefill(prompts.build(conversation("Something else entirely, to clear the cache."), ()))
+    cold = evaluated_before_first_piece(llama, prompts.build(history, ()))
+    print(f"evaluated before the first token: unprefilled {cold}, after a history prefill {prefilled_history}, "
+          f"after a turn prefill {prefilled_turn}")  # fmt: skip
+    assert prefilled_turn <= 1 < prefilled_history <= 20 < cold

@@ -40,6 +40,11 @@ class DialogueModel(Protocol):
 
     def complete(self, request: GenerationRequest, max_tokens: int) -> str: ...
 
+    def prefill(self, request: GenerationRequest) -> None:
+        """Take in `request`'s prompt ahead of its generation (a prompt cache warmed while the user speaks), so
+        that a generation sharing its start begins after the rest only; a no-op where nothing is cached."""
+        ...
+
 
 class SpeechRecognizer(Protocol):
     """Transcribes one utterance so far: 16 kHz float32 mono in [-1, 1]."""

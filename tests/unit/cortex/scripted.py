@@ -86,6 +86,9 @@ class ScriptedModel:
     def complete(self, request: GenerationRequest, max_tokens: int) -> str:
         return "REPLY"
 
+    def prefill(self, request: GenerationRequest) -> None:
+        pass  # nothing cached: replies are scripted
+
 
 @dataclass
 class ScriptedTts:
