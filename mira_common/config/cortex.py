@@ -178,7 +178,7 @@ class DialogueConfig(Section):
     )
     sentence_max_chars: int = Field(160, ge=20, description="a longer sentence is split at a clause boundary")
     first_piece_words: int = Field(
-        5, ge=0, description="a reply's first TTS piece ends at a clause, or at a phrase after this many words (0: off)"
+        3, ge=0, description="a reply's first TTS piece ends at a clause, or at a phrase after this many words (0: off)"
     )
     max_tool_rounds: int = Field(3, ge=1, description="LLM rounds with tool calls per response")
     refusal_guard: Literal["auto", "on", "off"] = Field(

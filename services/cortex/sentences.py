@@ -6,11 +6,11 @@ after a known abbreviation or a single initial. A sentence longer than `max_char
 clause boundary (`,` `;` `:` `—`) before the limit, or its last space, so a run-on reply cannot starve TTS.
 
 With `first_words`, a response's first piece leaves early: at its first sentence end or clause boundary,
-or at a phrase boundary after `first_words` words, whichever comes first, so speech starts before the
-model has finished the first sentence (later pieces stay whole sentences: the voice's prosody is built
-per piece). A phrase boundary is taken to be a function word after a content word ("cloudy in Berlin |
-this month"): the cut never falls inside a number ("three | hundred") or after a word that cannot end a
-phrase ("the | moon").
+or at a phrase boundary after `first_words` words (any word boundary a few words later), whichever comes
+first, so speech starts before the model has finished the first sentence (later pieces stay whole
+sentences: the voice's prosody is built per piece). A phrase boundary is taken to be a word a phrase
+starts with after a content word ("cloudy | in Berlin"): the cut never falls inside a number ("three |
+hundred") or after a word that cannot end a phrase ("the | moon").
 """
 
 from __future__ import annotations
@@ -21,6 +21,7 @@ END = re.compile(r"[.!?…]+[\"')\]]*(?=\s)")
 CLAUSE = re.compile(r"[,;:—–](?=\s)")
 ABBREVIATIONS = {"mr", "mrs", "ms", "dr", "prof", "st", "vs", "etc", "e.g", "i.e", "approx", "no", "jr", "sr"}
 COMPLETE_WORD = re.compile(r"\S+(?=\s)")
+LAST_WORD_CUT = 5  # words past `first_words` after which any boundary after a content word will do
 NUMBER_WORDS = {
     "zero", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten", "eleven", "twelve",
     "thirteen", "fourteen", "fifteen", "sixteen", "seventeen", "eighteen", "nineteen", "twenty", "thirty", "forty",
@@ -30,12 +31,15 @@ NUMBER_WORDS = {
 PHRASE_STARTS = {
     "a", "an", "the", "this", "these", "those", "my", "your", "his", "our", "their", "to", "of", "in", "on",
     "at", "by", "for", "with", "from", "into", "about", "and", "or", "but", "so", "if", "as", "than", "because",
-    "when", "while", "is", "are", "was", "were", "will", "would", "can", "could", "should",
+    "when", "while", "is", "are", "was", "were", "will", "would", "can", "could", "should", "that", "which",
+    "who", "where", "after", "before", "since", "until", "like", "around", "over", "under", "through", "during",
+    "without", "between", "near",
 }  # fmt: skip
+# Object pronouns ("help you | with that") may end a phrase; these may not.
 FUNCTION_WORDS = PHRASE_STARTS | {
-    "that", "her", "its", "be", "been", "am", "do", "does", "did", "has", "have", "had", "not", "very", "more",
-    "most", "some", "any", "no", "every", "each", "i", "you", "we", "they", "he", "she", "it", "i'm", "you're",
-    "we're", "they're", "it's", "there", "what",
+    "its", "be", "been", "am", "do", "does", "did", "has", "have", "had", "not", "very", "more", "most", "some",
+    "any", "no", "every", "each", "i", "we", "they", "he", "she", "i'm", "you're", "we're", "they're", "it's",
+    "there", "what",
 }  # fmt: skip
 
 
@@ -82,13 +86,15 @@ class SentenceSplitter:
         return cut
 
     def _word_cut(self) -> int | None:
-        """The first phrase boundary after `first_words` words (the next word must be complete to judge it)."""
+        """The first phrase boundary after `first_words` words; failing one by `LAST_WORD_CUT` words more, the
+        first boundary after a content word outside a number (the next word must be complete to judge)."""
         words = [(m.end(), _bare(m.group())) for m in COMPLETE_WORD.finditer(self._buffer)]
         for index in range(self.first_words - 1, len(words) - 1):
             end, word = words[index]
             following = words[index + 1][1]
             content = word not in FUNCTION_WORDS and not _numeric(word)
-            if content and following in PHRASE_STARTS:
+            late = index + 1 >= self.first_words + LAST_WORD_CUT
+            if content and (following in PHRASE_STARTS or (late and not _numeric(following))):
                 return end
         return None
 

@@ -99,11 +99,16 @@ def test_each_method_ends_when_it_says(evaluated: tuple[str, dict[str, Any]]) ->
     settings = report["settings"]
     for pause in report["pauses"]:
         assert pause["silence"]["end_ms"] == settings["silence_ms"]
-        for name in ("smart_turn", "transcript"):
+        # Smart Turn is asked at the pause; the transcript rule judges the pause's own decode, begun at its first
+        # silent chunk (32 ms), so it ends the turn at pause_ms or when that decode is done.
+        answered_at = {
+            "smart_turn": lambda ms: settings["pause_ms"] + ms,
+            "transcript": lambda ms: max(settings["pause_ms"], 32 + ms),
+        }
+        for name, answered in answered_at.items():
             decision = pause[name]
             if decision["verdict"] == "complete":
-                expected = settings["pause_ms"] + decision["inference_ms"]
-                assert decision["end_ms"] == pytest.approx(expected, abs=0.2)
+                assert decision["end_ms"] == pytest.approx(answered(decision["inference_ms"]), abs=0.2)
             else:
                 assert decision["end_ms"] == settings["max_silence_ms"]
         smart_turn = pause["smart_turn"]

@@ -4,8 +4,8 @@
 - `smart_turn`: at `turn.pause_ms` the model hears the utterance so far; p ≥ `turn.complete_threshold` ends the
   turn as soon as it answers, otherwise the turn ends only after `turn.max_silence_ms`.
 - `transcript`: the same schedule, but the verdict is a rule on whisper's transcript of the utterance so far
-  (what CORTEX's partial decode gives at a pause): complete when it ends in ".", "?" or "!" and its last word
-  is not one a sentence rarely ends with (an article, a preposition, a conjunction, an auxiliary, …).
+  (`services/cortex/end_of_turn.py`), as CORTEX has it: the pause's decode starts at the pause's first
+  silent VAD chunk, so the turn ends at `turn.pause_ms` or when that decode is done, whichever is later.
 
 A method ends the turn when the pause lasts until its end time; the inference time counts in that time.
 """
@@ -85,13 +85,14 @@ class TranscriptMethod:
 
     def __init__(self, config: MiraConfig) -> None:
         self._turn = config.turn
+        self._chunk_ms = config.audio.vad_chunk_samples / config.audio.sample_rate_hz * 1000
         self._recognizer = WhisperRecognizer(config.asr)
 
     def decide(self, pause: Pause) -> Decision:
-        heard = pause.heard(self._turn.pause_ms)
+        heard = pause.heard(self._chunk_ms)  # the pause decode's audio: through the first silent chunk
         started = time.perf_counter()
         text = self._recognizer.transcribe(heard, final=False)
         complete = transcript_is_complete(text)
         inference_ms = (time.perf_counter() - started) * 1000
-        end_ms = self._turn.pause_ms + inference_ms if complete else self._turn.max_silence_ms
+        end_ms = max(self._turn.pause_ms, self._chunk_ms + inference_ms) if complete else self._turn.max_silence_ms
         return Decision(end_ms, complete, inference_ms=inference_ms, heard=text)

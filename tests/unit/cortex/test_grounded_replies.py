@@ -95,7 +95,7 @@ def test_a_missing_timer_duration_is_asked_for_and_the_answer_sets_the_timer() -
     harness.type(4.0, "Three minutes.")
     harness.run(10.0)
     assert harness.first(RunTool, 2)[1].arguments == {"seconds": 180.0}
-    assert [s.text for _, s in harness.commands(Synthesize, 2)] == ["Your timer is set for three minutes."]
+    assert spoken(harness, 2) == "Your timer is set for three minutes."
     assert harness.controller.timers[0].due == pytest.approx(harness.first(RunTool, 2)[0] + 180.0, abs=0.1)
 
 

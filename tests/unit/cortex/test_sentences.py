@@ -66,9 +66,15 @@ def test_an_early_first_piece_never_changes_the_words_and_chunking_never_changes
         ("It is usually cloudy in Berlin this month, a little above freezing.", "It is usually cloudy in Berlin", True),
         ("As I was saying, the moon is far away.", "As I was saying,", True),  # a clause comes first
         ("Hello! It is lovely to meet you.", "Hello!", False),  # a short sentence is its own first piece
-        # Never inside a number, never after a word that cannot end a phrase, never before a pronoun object:
+        # Never inside a number, never after a word that cannot end a phrase:
         ("The moon is about three hundred eighty thousand kilometres away. It turns.", None, False),
-        ("Sure thing I can help you with that right away.", None, False),
+        ("Sure thing I can help you with that right away.", "Sure thing I can help you", True),
+        # No phrase boundary a few words on: any boundary after a content word outside a number will do.
+        (
+            "Red green blue cyan magenta yellow black white pink gold grey brown.",
+            "Red green blue cyan magenta yellow black white pink gold",
+            True,
+        ),
         (
             "Once upon a time a small green dragon lived on a mountain.",
             "Once upon a time a small green dragon lived",
