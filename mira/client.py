@@ -71,7 +71,13 @@ class CortexClient:
         self._player = threading.Thread(target=self._play, daemon=True)
 
     def hello(self, **fields: Any) -> dict[str, Any]:
-        hello = {"type": "hello", "client": "mira-client", "capabilities": list(self.capabilities)}
+        # Playback starts at the player's next tick after the audio arrives: half a tick later on average.
+        hello = {
+            "type": "hello",
+            "client": "mira-client",
+            "capabilities": list(self.capabilities),
+            "playout_delay_ms": self.frame_s * 1000 / 2,
+        }
         self.send({**hello, "token": self.token, **fields})
         self._reader.start()
         self._player.start()

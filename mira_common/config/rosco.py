@@ -17,8 +17,8 @@ class RoscoServiceConfig(Section):
     first_window_steps: int = Field(
         4,
         ge=1,
-        description="DDIM steps of a response's first window: its motion plays under the bridge's cross-fade from "
-        "the measured pose, so lateness, not detail, is what shows (78 vs 227 ms here)",
+        description="DDIM steps of a response's first window, sampled plain (one pass a step): its motion plays under "
+        "the bridge's cross-fade from the measured pose, so lateness, not detail, is what shows (45 vs 227 ms here)",
     )
     guidance: float = Field(
         3.0, ge=0, description="classifier-free audio guidance scale; 1 = the paper's plain sampler, > 1 costs 2 passes"

@@ -44,6 +44,13 @@ class Hello(Message):
         (), max_length=32, description="e.g. 'playback_progress', 'echo_cancellation', 'text_input'"
     )
     input_audio: AudioSpec = AudioSpec()
+    playout_delay_ms: float | None = Field(
+        None,
+        ge=0,
+        le=2000,
+        description="How long after it arrives the client plays a response's first audio: the audio clock (and with "
+        "it the robot's co-speech motion) starts there. Default: CORTEX's `dialogue.playout_delay_ms`.",
+    )
 
 
 class PlaybackProgress(ResponseScoped):

@@ -39,10 +39,11 @@ class SamplingSettings:
         return replace(self, **{name: value for name, value in values.items() if value is not None})
 
     def for_step(self, step: int) -> SamplingSettings:
-        """The settings RHPC step `step` samples with: the first window may take fewer steps, since its motion
-        plays under the bridge's cross-fade from the measured pose, where lateness shows and detail does not."""
+        """The settings RHPC step `step` samples with. With `first_window_steps`, the first window is the plain
+        conditional sampler (one model pass a step, no guidance) in that many steps: its motion plays under the
+        bridge's cross-fade from the measured pose, where lateness shows and detail does not."""
         if step == 0 and self.first_window_steps is not None:
-            return replace(self, sample_steps=self.first_window_steps)
+            return replace(self, sample_steps=self.first_window_steps, guidance=1.0, timing_guidance=0.0)
         return self
 
     def as_dict(self) -> dict[str, Any]:

@@ -165,6 +165,7 @@ class InteractionController:
         tools: tuple[dict[str, Any], ...] = (),
         client_reports_playback: bool = False,
         router: ToolRouter | None = None,
+        playout_delay_ms: float | None = None,
     ) -> None:
         self.session_id = session_id
         self.config = config
@@ -175,6 +176,10 @@ class InteractionController:
         self.capability_guard = uses_capability_guard(config)
         self.cue_prior = CuePrior(config.cues) if uses_cue_prior(config) else None
         self.client_reports_playback = client_reports_playback
+        # When the client plays a response's first audio after it arrives (its hello says, else the config's).
+        self.playout_delay_s = (
+            playout_delay_ms if playout_delay_ms is not None else config.dialogue.playout_delay_ms
+        ) / 1000
         self.gate = InterruptionGate(config.interruption.threshold_ms / 1000)
         self.holds = HoldPhrases(config.arbiter)
         self.prompts = PromptBuilder(config.dialogue, config.cues.names())
@@ -914,7 +919,7 @@ class InteractionController:
     def _send_audio(self, response: Response, audio: TtsAudio, now: float) -> list[Command]:
         commands: list[Command] = []
         if not response.has_audio:
-            response.audio_start = now + self.config.dialogue.playout_delay_ms / 1000
+            response.audio_start = now + self.playout_delay_s
             commands.append(self._trace(EventName.TTS_FIRST_AUDIO, now, response.id))
             commands += self._clock(response)
         seq = response.audio_seq

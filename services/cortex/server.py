@@ -134,6 +134,7 @@ class CortexService:
                 channel,
                 hello.capabilities,
                 hello.input_audio,
+                hello.playout_delay_ms,
                 self.tracer,
                 counters,
                 self.task_metrics,

@@ -124,6 +124,7 @@ class Session:
         client: Outbox,
         capabilities: tuple[str, ...],
         input_audio: AudioSpec,
+        playout_delay_ms: float | None,
         tracer: TraceWriter,
         counters: Counter[str],
         task_metrics: TaskMetrics,
@@ -141,6 +142,7 @@ class Session:
             components.tools.schemas(),
             client_reports_playback="playback_progress" in capabilities,
             router=components.router,
+            playout_delay_ms=playout_delay_ms,
         )
         self.echo = EchoGuard(config.echo, config.audio.sample_rate_hz)
         self.listener = Listener(config, components.new_vad(), self.echo)

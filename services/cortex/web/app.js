@@ -30,7 +30,10 @@ const player = new Player((type, responseId, playedMs, interrupted) => {
 
 socket.onopen = () => {
   status.textContent = "connected";
-  send({ type: "hello", client: "mira-web", capabilities: ["playback_progress"], token: params.get("token") });
+  send({
+    type: "hello", client: "mira-web", capabilities: ["playback_progress"], token: params.get("token"),
+    playout_delay_ms: player.playoutDelayMs(),
+  });
 };
 socket.onclose = () => { status.textContent = "disconnected"; };
 

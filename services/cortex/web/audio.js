@@ -79,12 +79,19 @@ export class Microphone {
 }
 
 // Reply playback: each response's audio is queued back to back; the playhead is reported as CORTEX asks.
+const START_LEAD_S = 0.05; // a response's first audio is scheduled this far ahead, so its buffers join up
+
 export class Player {
   constructor(report) {
     this.context = new AudioContext();
     this.report = report; // (type, responseId, playedMs, interrupted) → sends the message
     this.responses = new Map();
     setInterval(() => this.tick(), 100);
+  }
+
+  // When a response's first audio is heard after it arrives: the scheduling lead plus the device's own latency.
+  playoutDelayMs() {
+    return 1000 * (START_LEAD_S + (this.context.outputLatency || this.context.baseLatency || 0));
   }
 
   state(responseId) {
@@ -103,7 +110,7 @@ export class Player {
     source.buffer = buffer;
     source.connect(this.context.destination);
     const now = this.context.currentTime;
-    if (state.start === null) { state.start = now + 0.05; state.next = state.start; }
+    if (state.start === null) { state.start = now + START_LEAD_S; state.next = state.start; }
     const at = Math.max(state.next, now);
     if (at > state.next) state.start += at - state.next; // an underrun delays the rest of the response
     source.start(at);

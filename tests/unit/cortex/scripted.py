@@ -135,6 +135,7 @@ class Harness:
     playout_delay_s: float = 0.1
     report_interval_s: float = 0.1
     keyword_tools: bool = False  # keyword tool routing, as for the embedded model
+    declared_playout_ms: float | None = None  # the playout delay the client's hello declares (None: not declared)
     now: float = 0.0
     log: list[tuple[float, Command]] = field(default_factory=list)
 
@@ -143,7 +144,12 @@ class Harness:
         self.registry = ToolRegistry(self.config.tools, lambda: datetime(2026, 12, 14, 12, 0, tzinfo=UTC))
         router = ToolRouter(self.config.tools, set(self.registry.tools)) if self.keyword_tools else None
         self.controller = InteractionController(
-            SESSION, self.config, self.registry.schemas(), client_reports_playback=self.reports_playback, router=router
+            SESSION,
+            self.config,
+            self.registry.schemas(),
+            client_reports_playback=self.reports_playback,
+            router=router,
+            playout_delay_ms=self.declared_playout_ms,
         )
         self._queue: list[tuple[float, int, Event, tuple[str, int] | None]] = []
         self._order = itertools.count()

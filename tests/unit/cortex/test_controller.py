@@ -355,3 +355,14 @@ def test_a_stop_command_stops_speech_and_motion_and_starts_no_reply() -> None:
     assert harness.commands(TtsStop, 1) and harness.commands(BridgeAbort, 1)
     assert not harness.commands(ResponseStart, 2)
     assert harness.controller.history.messages[-1].content == "Stop."
+
+
+@pytest.mark.parametrize("declared_ms", [None, 20.0])
+def test_the_audio_clock_starts_when_the_client_says_it_plays_first_audio(declared_ms: float | None) -> None:
+    harness = Harness(model=ScriptedModel([chunked(PROPOSAL)]), declared_playout_ms=declared_ms)
+    harness.type(0.0, "Can you present the plan for next week?")
+    harness.run(1.5)
+    first_audio_at = harness.commands(ClientAudio, 1)[0][0]
+    (_, clock), *_ = harness.commands(CoSpeechClock, 1)
+    expected_ms = declared_ms if declared_ms is not None else harness.config.dialogue.playout_delay_ms
+    assert clock.audio_start_ns / 1e9 == pytest.approx(first_audio_at + expected_ms / 1000)

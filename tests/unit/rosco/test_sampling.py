@@ -41,7 +41,6 @@ def test_every_setting_is_read_from_the_service_config_field_of_its_name() -> No
 
 def test_only_a_responses_first_window_takes_the_first_window_steps() -> None:
     settings = SamplingSettings(sample_steps=10, guidance=3.0, first_window_steps=4)
-    assert settings.for_step(0) == settings.overridden(sample_steps=4)
-    assert settings.for_step(0).guidance == 3.0  # the same sampler, fewer steps
+    assert settings.for_step(0) == settings.overridden(sample_steps=4, guidance=1.0, timing_guidance=0.0)
     assert settings.for_step(1) is settings and settings.for_step(7) is settings
     assert SamplingSettings(sample_steps=10).for_step(0).sample_steps == 10  # unset: every window alike
