@@ -34,6 +34,20 @@ class Playback:
     ended: bool = False
     stopped: bool = False
     done: bool = False
+    stalled_s: float = 0.0  # time the playhead waited for audio not yet arrived, inside the reply (a gap heard)
+    playhead: list[tuple[float, float]] = field(default_factory=list)  # (time.monotonic(), played_s) per tick
+
+    def played_at(self, audio_s: float) -> float | None:
+        """When the audio `audio_s` into the response was heard (after any gap before it), or None if never."""
+        previous: tuple[float, float] | None = None
+        for t, played in self.playhead:
+            if played >= audio_s:
+                if previous is None or played == previous[1]:
+                    return t
+                t0, p0 = previous
+                return t0 + (t - t0) * (audio_s - p0) / (played - p0)  # the playhead moves evenly between ticks
+            previous = (t, played)
+        return None
 
 
 @dataclass(frozen=True)
@@ -174,7 +188,10 @@ class CortexClient:
                 else:
                     elapsed_here = elapsed
                 played = state.received_s if self.instant_playback else state.played_s + elapsed_here
+                if played > state.received_s and not state.ended and not state.stopped:
+                    state.stalled_s += played - state.received_s
                 state.played_s = min(state.received_s, played)
+                state.playhead.append((now, state.played_s))
                 finished = state.ended and state.played_s >= state.received_s
                 ids = {"session_id": self.session_id, "response_id": response_id, "played_ms": state.played_s * 1000}
                 try:

@@ -70,18 +70,24 @@ def audio_stopped_ms(events: Sequence[TraceEvent], client: CortexClient) -> list
 
 
 def sync_offsets_ms(events: Sequence[TraceEvent], client: CortexClient) -> list[float]:
-    """Per `motion_sync` sample: controller play time − client play time of the same audio instant."""
+    """Per `motion_sync` sample: controller play time − when the client played the same audio instant (its
+    playhead, gaps in the audio included: after a gap, speech and motion are both later than planned)."""
     offsets = []
     for sample in (e for e in events if e.name == EventName.MOTION_SYNC):
         anchors = [e for e in events if e.name == EventName.AUDIO_CLOCK and e.response_id == sample.response_id]
         anchor = max((e for e in anchors if e.t_ns <= sample.t_ns), key=lambda e: e.t_ns, default=None)
         playback = client.playback.get(sample.response_id or -1)
-        if anchor is None or playback is None or playback.started is None:
+        if anchor is None or playback is None:
             continue
-        audio_offset_ns = sample.attrs["audio_ns"] - anchor.attrs["audio_start_ns"]
-        client_play_ns = playback.started * 1e9 + audio_offset_ns
-        offsets.append((sample.attrs["play_ns"] - client_play_ns) / 1e6)
+        heard = playback.played_at((sample.attrs["audio_ns"] - anchor.attrs["audio_start_ns"]) / 1e9)
+        if heard is not None:
+            offsets.append((sample.attrs["play_ns"] - heard * 1e9) / 1e6)
     return offsets
+
+
+def audio_gaps_ms(client: CortexClient) -> list[float]:
+    """Per reply that played: how long its playhead waited for audio that had not arrived (a gap heard)."""
+    return [p.stalled_s * 1e3 for p in client.playback.values() if p.started is not None and p.played_s > 0]
 
 
 def runtime_rows(events: list[TraceEvent], clients: Sequence[CortexClient], t_motion_ms: float) -> list[WindowSummary]:
@@ -90,6 +96,7 @@ def runtime_rows(events: list[TraceEvent], clients: Sequence[CortexClient], t_mo
     own = {client.session_id: [e for e in events if e.session_id == client.session_id] for client in clients}
     stopped = [d for client in clients for d in audio_stopped_ms(own[client.session_id], client)]
     sync = [d for client in clients for d in sync_offsets_ms(own[client.session_id], client)]
+    gaps = [d for client in clients for d in audio_gaps_ms(client)]
     voice: list[float] = []
     motion: list[float] = []
     for client in clients:
@@ -100,6 +107,7 @@ def runtime_rows(events: list[TraceEvent], clients: Sequence[CortexClient], t_mo
         (HALTED.label, f"{HALTED.start} → motion_halted (sim)", halted, "ms"),
         ("Reply audio stopped", "speech_started → tts_stop at the client", stopped, "ms"),
         ("Audio–motion sync offset", "motion play time − audio play time", sync, "ms"),
+        ("Gaps in reply audio", "per reply: playhead waiting for audio (client)", gaps, "ms"),
         ("Voice-to-voice", "last voiced sample sent → reply's first sample played (client)", voice, "ms"),
         ("Voice-to-motion", "last voiced sample sent → reply's first frame played (sim)", motion, "ms"),
     ]

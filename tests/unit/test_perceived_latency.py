@@ -96,3 +96,13 @@ def test_json_rows_map_each_label_to_its_percentiles_and_count() -> None:
         "Emission RTF": {"p50": 0.3, "p90": 0.4, "n": 4},
         "Motion halted": {"p50_ms": None, "p90_ms": None, "n": 0},
     }
+
+
+def test_the_playhead_says_when_an_audio_instant_was_heard_after_a_gap() -> None:
+    playback = Playback(received_s=2.0, started=10.0)
+    # 1 s played, then 0.5 s waiting for audio that had not come, then the next second.
+    playback.playhead = [(10.0, 0.0), (10.5, 0.5), (11.0, 1.0), (11.5, 1.0), (12.0, 1.5), (12.5, 2.0)]
+    assert playback.played_at(0.0) == 10.0
+    assert playback.played_at(0.25) == pytest.approx(10.25)
+    assert playback.played_at(1.25) == pytest.approx(11.75)  # not 11.25: the gap came before it
+    assert playback.played_at(2.5) is None
