@@ -173,6 +173,12 @@ class DialogueConfig(Section):
     clock_resync_ms: float = Field(
         40.0, gt=0, description="a client playhead report this far off the anchor re-anchors the response's audio clock"
     )
+    clock_reports: int = Field(
+        5,
+        ge=1,
+        description="the audio clock follows the earliest start the last this-many playhead reports imply: a report "
+        "delayed on its way only makes the start look later, while a real gap in playback shifts every report",
+    )
     playback_grace_ms: float = Field(
         500.0, ge=0, description="without client playback reports, playback ends this long after the audio"
     )

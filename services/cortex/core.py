@@ -625,7 +625,8 @@ class InteractionController:
             commands.append(ToBridge(self._scoped(BridgeResume, response.id)))
         if response.audio_start is not None:
             response.audio_start += paused_s  # the audio clock stood still while paused
-            commands += self._clock(response)
+            response.reported_starts.clear()  # reports from before the pause imply the old start
+            commands += self._clock(response, now)
         commands.append(self._trace(EventName.RESPONSE_RESUMED, now, response.id, paused_ms=round(paused_s * 1e3, 1)))
         held, response.held_audio = response.held_audio, []
         for audio in held:
@@ -921,7 +922,7 @@ class InteractionController:
         if not response.has_audio:
             response.audio_start = now + self.playout_delay_s
             commands.append(self._trace(EventName.TTS_FIRST_AUDIO, now, response.id))
-            commands += self._clock(response)
+            commands += self._clock(response, now)
         seq = response.audio_seq
         assert response.audio_start is not None
         plays_at = response.audio_start + response.audio_sent_s
@@ -962,13 +963,14 @@ class InteractionController:
             commands.append(ToRosco(self._scoped(CoSpeechAudioEnd, response.id)))
         return commands
 
-    def _clock(self, response: Response) -> list[Command]:
+    def _clock(self, response: Response, now: float) -> list[Command]:
+        """The response's audio clock to ROSCO (traced when sent, so a frame's anchor is the last one before it)."""
         if response.route is not CueRoute.ROSCO or response.audio_start is None:
             return []
         start_ns = round(response.audio_start * 1e9)
         return [
             ToRosco(self._scoped(CoSpeechClock, response.id, audio_start_ns=start_ns)),
-            self._trace(EventName.AUDIO_CLOCK, response.audio_start, response.id, audio_start_ns=start_ns),
+            self._trace(EventName.AUDIO_CLOCK, now, response.id, audio_start_ns=start_ns),
         ]
 
     def _on_playback(self, event: PlaybackProgress | PlaybackDone, now: float) -> list[Command]:
@@ -985,13 +987,17 @@ class InteractionController:
         if isinstance(event, PlaybackDone):
             response.playback_done = True
             return self._maybe_complete(response, now)
-        reported_start = now - response.played_s
+        reports = response.reported_starts
+        reports.append(now - response.played_s)
+        while len(reports) > self.config.dialogue.clock_reports:
+            reports.popleft()
+        reported_start = min(reports)  # a report only arrives late, never early
         assert response.audio_start is not None
         drift = abs(reported_start - response.audio_start)
         if response.paused_at is None and drift > self.config.dialogue.clock_resync_ms / 1000:
             response.audio_start = reported_start  # the client's playhead is the audio clock
             self.counters["audio_clock_resync"] += 1
-            return self._clock(response)
+            return self._clock(response, now)
         return []
 
     # --- motion and other downstream reports ------------------------------------------------------

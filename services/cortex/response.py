@@ -7,6 +7,7 @@ with the text generated past the last sentence — is its remainder.
 
 from __future__ import annotations
 
+from collections import deque
 from dataclasses import dataclass, field
 from enum import StrEnum
 from typing import Any
@@ -61,6 +62,7 @@ class Response:
     audio_sent_s: float = 0.0
     audio_start: float | None = None  # host time at which sample 0 plays (the response's audio clock)
     played_s: float | None = None  # the client's last reported playhead
+    reported_starts: deque[float] = field(default_factory=deque)  # the audio start each recent report implies
     playback_done: bool = False
     paused_at: float | None = None
     held_audio: list[TtsAudio] = field(default_factory=list)  # arrived while paused

@@ -13,6 +13,7 @@ from mira_common.protocol.client import (
     CueEvent,
     Decision,
     DecisionEvent,
+    PlaybackProgress,
     ResponseEnd,
     ResponseStart,
     TextDelta,
@@ -25,7 +26,7 @@ from mira_common.protocol.rosco import CoSpeechAbort, CoSpeechClock, CoSpeechOpe
 from mira_common.tracing import EventName
 from services.cortex.backends.base import ToolCallPiece
 from services.cortex.commands import ClientAudio, Generate, RoscoAudio, RunTool, Synthesize
-from tests.unit.cortex.scripted import Harness, ScriptedModel
+from tests.unit.cortex.scripted import SESSION, Harness, ScriptedModel
 from tests.unit.cortex.test_cues import chunked as chunked_randomly
 from tests.unit.cortex.test_cues import noisy_text
 
@@ -366,3 +367,15 @@ def test_the_audio_clock_starts_when_the_client_says_it_plays_first_audio(declar
     (_, clock), *_ = harness.commands(CoSpeechClock, 1)
     expected_ms = declared_ms if declared_ms is not None else harness.config.dialogue.playout_delay_ms
     assert clock.audio_start_ns / 1e9 == pytest.approx(first_audio_at + expected_ms / 1000)
+
+
+def test_a_playhead_report_delayed_on_its_way_does_not_move_the_audio_clock() -> None:
+    harness = presenting()
+    response = harness.controller.response
+    assert response is not None and response.audio_start is not None
+    anchors = len(harness.commands(CoSpeechClock, 1))
+    # A report that left the client 100 ms before it arrived implies a start 100 ms later than the real one.
+    played_ms = (harness.now - response.audio_start - 0.1) * 1000
+    harness.at(harness.now, PlaybackProgress(session_id=SESSION, response_id=1, played_ms=played_ms))
+    harness.run(harness.now + 0.05)
+    assert len(harness.commands(CoSpeechClock, 1)) == anchors  # the earlier, on-time reports hold the clock
