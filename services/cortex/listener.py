@@ -75,6 +75,7 @@ class Listener:
         self._since_partial = 0
         self._voiced_until_s = 0.0
         self._was_voiced = False
+        self._last_audio_at = 0.0  # host time of the last audio fed
 
     def next_utterance_id(self) -> int:
         self._utterance_id += 1
@@ -82,6 +83,7 @@ class Listener:
 
     def feed(self, audio: np.ndarray, now: float) -> list[ListenerOutput]:
         """16 kHz float32 microphone samples, the last of them captured at host time `now`."""
+        self._last_audio_at = now
         self._pending = np.concatenate([self._pending, audio.astype(np.float32, copy=False)])
         outputs: list[ListenerOutput] = []
         whole = len(self._pending) // self.chunk * self.chunk
@@ -143,6 +145,14 @@ class Listener:
     def _transcribe(self, final: bool) -> Transcribe:
         assert self._utterance is not None
         return Transcribe(self._utterance_id, np.concatenate(self._utterance), final, self._voiced_until_s)
+
+    def idle(self, now: float) -> list[ListenerOutput]:
+        """No audio has come since the last feed: an utterance left open that long ends (a client stopped
+        sending, e.g. push-to-talk, or a file streamed to its end), as its silence would have ended it."""
+        if self._utterance is None or now - self._last_audio_at < self.segmenter.close_silence_s:
+            return []
+        self.counters["utterance_closed_without_audio"] += 1
+        return self._close(self.segmenter.close())
 
     def judged(self, utterance_id: int, voiced_until_s: float, complete: bool) -> list[ListenerOutput]:
         """The verdict on `JudgeTurn`: a complete turn whose pause is still silent ends now."""

@@ -17,16 +17,14 @@ from __future__ import annotations
 
 import re
 
+from services.cortex.spoken_numbers import WORD_VALUES
+
 END = re.compile(r"[.!?…]+[\"')\]]*(?=\s)")
 CLAUSE = re.compile(r"[,;:—–](?=\s)")
 ABBREVIATIONS = {"mr", "mrs", "ms", "dr", "prof", "st", "vs", "etc", "e.g", "i.e", "approx", "no", "jr", "sr"}
 COMPLETE_WORD = re.compile(r"\S+(?=\s)")
 LAST_WORD_CUT = 5  # words past `first_words` after which any boundary after a content word will do
-NUMBER_WORDS = {
-    "zero", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten", "eleven", "twelve",
-    "thirteen", "fourteen", "fifteen", "sixteen", "seventeen", "eighteen", "nineteen", "twenty", "thirty", "forty",
-    "fifty", "sixty", "seventy", "eighty", "ninety", "hundred", "thousand", "million", "billion", "point", "and",
-}  # fmt: skip
+NUMBER_WORDS = set(WORD_VALUES) | {"hundred", "thousand", "million", "billion", "point", "and"}
 # Words a phrase often starts with, and (with the rest) words a phrase does not end on.
 PHRASE_STARTS = {
     "a", "an", "the", "this", "these", "those", "my", "your", "his", "our", "their", "to", "of", "in", "on",

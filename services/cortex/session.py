@@ -468,7 +468,9 @@ class Session:
         period = self.config.cortex.tick_ms / 1000
         while True:
             await asyncio.sleep(period)
-            self.execute(self.controller.tick(time.monotonic()))
+            now = time.monotonic()
+            self._listened(self.listener.idle(now))
+            self.execute(self.controller.tick(now))
 
     # --- downstream ----------------------------------------------------------------------------------
 

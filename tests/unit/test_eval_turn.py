@@ -70,6 +70,9 @@ def test_a_beat_pause_is_labelled_by_the_word_before_it() -> None:
         ("Thank you so much for", False),
         ("How many?", True),
         ("", False),
+        ("I was thinking, maybe", False),  # punctuated, and not ended as a sentence
+        ("just sent the location to them", True),  # an ASR that does not punctuate: the last word decides
+        ("tell me about", False),
     ],
 )
 def test_the_transcript_rule(text: str, complete: bool) -> None:

@@ -206,3 +206,14 @@ def test_an_incomplete_verdict_waits_for_more_speech() -> None:
     # Nobody answers: 1.2 s of silence ends it anyway.
     rest = listen(listener, silence(1.0), start=4.2)
     assert [type(o) for o in rest[-2:]] == [SpeechEnded, Transcribe] and rest[-1].final
+
+
+def test_an_utterance_left_open_when_the_audio_stops_ends_after_the_longest_silence() -> None:
+    listener = Listener(JUDGED, EnergyVad(), EchoGuard(JUDGED.echo, RATE))
+    outputs = listen(listener, np.concatenate([silence(0.5), voice(1.0)]))  # the client stops mid-speech
+    assert not any(isinstance(o, SpeechEnded) for o in outputs)
+    fed_until = 1.5
+    assert listener.idle(fed_until + JUDGED.turn.max_silence_ms / 1000 - 0.1) == []
+    ended = listener.idle(fed_until + JUDGED.turn.max_silence_ms / 1000 + 0.01)
+    assert [type(o) for o in ended] == [SpeechEnded, Transcribe] and ended[1].final
+    assert listener.idle(fed_until + 10) == []  # nothing open any more
