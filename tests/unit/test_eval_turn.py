@@ -72,6 +72,7 @@ def test_a_beat_pause_is_labelled_by_the_word_before_it() -> None:
         ("", False),
         ("I was thinking, maybe", False),  # punctuated, and not ended as a sentence
         ("just sent the location to them", True),  # an ASR that does not punctuate: the last word decides
+        ("below", False),  # but a word or two left unpunctuated is whisper unsure of a fragment: wait
         ("tell me about", False),
     ],
 )
