@@ -2,11 +2,13 @@
 
 Complete when whisper's transcript ends a sentence (".", "?" or "!", not the "..." it writes for a
 trail-off) on a word a sentence can end with, not an article, preposition, conjunction or auxiliary
-("Can you tell me about?" is not finished, whatever the punctuation); an unpunctuated transcript of
-four words or more is judged by that last word alone. Measured by `mira eval turn` on
-labelled pauses (docs/latency.md): this rule cut off 26 % of mid-sentence pauses and delayed 1 % of
-finished turns to the longest silence; Smart Turn v3.2 (`turn.detector: smart_turn`) cut off 68 % on the
-same synthesized voices, and a fixed 320 ms of silence 85 %.
+("Can you tell me about?" is not finished, whatever the punctuation). Whisper leaves fragments it is
+unsure of unpunctuated ("Hello," heard alone came back as "below"), so an unpunctuated transcript waits;
+with an ASR that never punctuates every turn waits `turn.max_silence_ms` (use `turn.detector: silence`
+then). Judging unpunctuated transcripts of 4+ words by their last word raised false cut-offs 32 → 38 %.
+Measured by `mira eval turn` on 208 labelled pauses (docs/latency.md): this rule cut off 32 % of
+mid-sentence pauses and delayed 1 % of finished turns to the longest silence; Smart Turn v3.2
+(`turn.detector: smart_turn`) cut off 68 %, a fixed 320 ms of silence 85 %.
 """
 
 from __future__ import annotations
@@ -23,19 +25,11 @@ DANGLING_WORDS = frozenset((
     "had", "i", "we", "they", "he", "she", "um", "uh", "er",
 ))  # fmt: skip
 _LAST_WORD = re.compile(r"([a-z']+)\W*$")
-_PUNCTUATION = re.compile(r"[.,;:!?…]")
-# Whisper leaves a word or two of a fragment unpunctuated ("Hello," heard alone came back as "below"): a
-# shorter unpunctuated transcript waits; a longer one is an ASR that does not punctuate.
-UNPUNCTUATED_MIN_WORDS = 4
 
 
 def transcript_is_complete(text: str) -> bool:
-    """Whisper's punctuation and the last word; a transcript with no punctuation at all (an ASR that does not
-    punctuate) is judged by its last word alone, when it has `UNPUNCTUATED_MIN_WORDS`."""
     text = text.rstrip()
     last = _LAST_WORD.search(text.lower())
     if last is None or last.group(1) in DANGLING_WORDS:
         return False
-    if not _PUNCTUATION.search(text):
-        return len(text.split()) >= UNPUNCTUATED_MIN_WORDS
     return text.endswith((".", "?", "!")) and not text.endswith(("...", "…"))

@@ -71,8 +71,7 @@ def test_a_beat_pause_is_labelled_by_the_word_before_it() -> None:
         ("How many?", True),
         ("", False),
         ("I was thinking, maybe", False),  # punctuated, and not ended as a sentence
-        ("just sent the location to them", True),  # an ASR that does not punctuate: the last word decides
-        ("below", False),  # but a word or two left unpunctuated is whisper unsure of a fragment: wait
+        ("below", False),  # whisper leaves a fragment it is unsure of unpunctuated: wait
         ("tell me about", False),
     ],
 )
