@@ -110,6 +110,11 @@ class MiraConfig(BaseSettings):
         """T_motion: the motion one RHPC step commits (paper 3.4), the budget ROSCO's T_gen is measured against."""
         return 1000.0 * self.rhpc.commit_frames / self.motion.source_rate_hz
 
+    @property
+    def first_window_audio_frames(self) -> int:
+        """Motion frames of audio a response's first RHPC step waits for (`rosco.first_window_audio_s`)."""
+        return max(1, round(self.rosco.first_window_audio_s * self.motion.source_rate_hz))
+
     @model_validator(mode="after")
     def _no_dev_key_off_loopback(self) -> Self:
         exposed = [name for name, ep in self.services.endpoints().items() if not ep.is_loopback]

@@ -14,6 +14,12 @@ class RoscoServiceConfig(Section):
     checkpoint: Path = Field(Path("models/checkpoints/rosco-s1"), description="checkpoint folder, relative to the repo")
     sampler: str = Field("ddim", pattern="^(ddim|ddpm)$")
     sample_steps: int = Field(10, ge=1, description="DDIM steps per window (see `mira bench rosco`)")
+    first_window_audio_s: float = Field(
+        0.4,
+        gt=0,
+        description="a response's first window starts once this much of its audio exists, not a whole commit and "
+        "lookahead (0.9 s): a short first phrase no longer waits for the next one's audio",
+    )
     first_window_steps: int = Field(
         4,
         ge=1,

@@ -101,7 +101,9 @@ class RoscoModel:
     def normalize_audio(self, features: np.ndarray) -> np.ndarray:
         return self.audio_stats.normalize(torch.from_numpy(features).double()).float().numpy()
 
-    def horizon(self, rhpc: RhpcConfig, seed: int, settle_frames: int) -> RecedingHorizon:
+    def horizon(
+        self, rhpc: RhpcConfig, seed: int, settle_frames: int, first_audio_frames: int | None = None
+    ) -> RecedingHorizon:
         def sampler(prefix: torch.Tensor, audio: torch.Tensor, generator: torch.Generator) -> torch.Tensor:
             settings = self.settings.for_step(horizon.steps)
             return self.sample([WindowRequest(prefix, audio, generator)], rhpc.window_frames, settings)[0]
@@ -118,5 +120,6 @@ class RoscoModel:
             normalize_audio=self.normalize_audio,
             audio_lookahead=self.config.audio_lookahead_frames,
             silence=self.silence,
+            first_audio_frames=first_audio_frames,
         )
         return horizon

@@ -18,7 +18,7 @@ from models.rosco.inference import RoscoModel
 
 def stream_wav(config: MiraConfig, model: RoscoModel, audio: np.ndarray, seed: int) -> np.ndarray:
     """Committed joint positions [T, nq] for 16 kHz `audio`, fed as the server receives it."""
-    horizon = model.horizon(config.rhpc, seed, config.rosco.settle_frames)
+    horizon = model.horizon(config.rhpc, seed, config.rosco.settle_frames, config.first_window_audio_frames)
     features = StreamingFeatureExtractor()
     piece = config.audio.sample_rate_hz // 50
     commits = []

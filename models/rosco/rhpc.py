@@ -69,12 +69,18 @@ class RecedingHorizon:
         normalize_audio: Callable[[np.ndarray], np.ndarray] | None = None,
         audio_lookahead: int = 0,
         silence: np.ndarray | None = None,
+        first_audio_frames: int | None = None,
     ) -> None:
         if config.prefix_frames > config.commit_frames:
             raise ValueError("the prefix is taken from the committed frames: prefix_frames <= commit_frames")
         if audio_lookahead < 0:
             raise ValueError("audio_lookahead must be >= 0")
         self.audio_lookahead = audio_lookahead  # motion frame t is conditioned on the audio of frame t + this
+        if first_audio_frames is not None and first_audio_frames < 1:
+            raise ValueError("first_audio_frames must be >= 1")
+        # The first step starts once this much audio exists (None: as every step, a whole commit + lookahead);
+        # frames past it hear "no audio yet", the zeros RHPC pads with where TTS has not produced audio.
+        self.first_audio_frames = first_audio_frames
         self.sampler = sampler
         self.decode = decode
         self.config = config
@@ -118,10 +124,12 @@ class RecedingHorizon:
 
     def ready(self) -> bool:
         """Is there audio for every frame the next commit covers, `audio_lookahead` frames ahead (or has
-        the audio ended)?"""
+        the audio ended)? The first step needs only `first_audio_frames`, when set."""
         if self.settled:
             return False
         needed = self.next_frame + self.config.commit_frames + self.audio_lookahead
+        if self.steps == 0 and self.first_audio_frames is not None:
+            needed = min(needed, self.first_audio_frames)
         return self.audio_ended or len(self.audio) >= needed
 
     def step(self) -> Commit:
@@ -159,10 +167,15 @@ class RecedingHorizon:
         start = self.next_frame - config.prefix_frames + self.audio_lookahead
         length = config.prefix_frames + config.window_frames
         window = np.zeros((length, self.audio.shape[1]), dtype=np.float32)
-        if self.audio_ended:
-            heard_silence = max(len(self.audio), self.audio_lookahead) - start  # first row past the audio
+        heard, ended = len(self.audio), self.audio_ended
+        if self.steps == 0 and self.first_audio_frames is not None and heard > self.first_audio_frames:
+            # Exactly the audio the first step waits for, however much has arrived (or ended) by the time it runs:
+            # the first window is the same for the same audio, streamed or offline.
+            heard, ended = self.first_audio_frames, False
+        if ended:
+            heard_silence = max(heard, self.audio_lookahead) - start  # first row past the audio
             window[max(heard_silence, 0) :] = self.silence
-        lo, hi = max(start, self.audio_lookahead), min(start + length, len(self.audio))
+        lo, hi = max(start, self.audio_lookahead), min(start + length, heard)
         if lo < hi:
             window[lo - start : hi - start] = self.audio[lo:hi]
         return torch.from_numpy(window)

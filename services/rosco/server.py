@@ -108,7 +108,7 @@ class RoscoService:
         assert self.model is not None
         rosco = self.config.rosco
         seed = zlib.crc32(f"{rosco.seed}:{session_id}:{response_id}".encode())  # stable across processes
-        return self.model.horizon(self.config.rhpc, seed, rosco.settle_frames)
+        return self.model.horizon(self.config.rhpc, seed, rosco.settle_frames, self.config.first_window_audio_frames)
 
     def health(self) -> dict[str, Any]:
         if self.core is None or self.model is None:

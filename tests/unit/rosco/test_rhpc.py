@@ -153,3 +153,25 @@ def test_a_negative_audio_lookahead_is_refused() -> None:
         recording_horizon(-1)
     with pytest.raises(ValueError):
         RoscoConfig.small(audio_lookahead_frames=-1)
+
+
+def test_the_first_step_can_start_on_the_first_audio_and_hears_no_audio_past_it() -> None:
+    rhpc = RecedingHorizon(
+        sampler, decode, RHPC, CONFIG.motion_dim, CONFIG.audio_dim, np.zeros(NQ), 3, audio_lookahead=4,
+        first_audio_frames=6,
+    )  # fmt: skip
+    rhpc.push_features(features(5))
+    assert not rhpc.ready()
+    rhpc.push_features(features(1))
+    assert rhpc.ready()  # 6 frames, not a commit (15) + lookahead (4)
+    request = rhpc.request()
+    assert request is not None
+    heard = request.audio[RHPC.prefix_frames :]
+    assert torch.count_nonzero(heard[: 6 - 4]).item() > 0  # frames 0–1 hear frames 4–5
+    assert torch.count_nonzero(heard[6 - 4 :]).item() == 0  # later frames: no audio yet
+    rhpc.push_features(features(20))  # more audio arrives before the step runs: the first window ignores it
+    assert torch.equal(rhpc.request().audio, request.audio)
+    rhpc.step()
+    assert not rhpc.ready()  # from the second step on, a whole commit and its lookahead again (26 < 34)
+    with pytest.raises(ValueError, match="first_audio_frames"):
+        RecedingHorizon(sampler, decode, RHPC, CONFIG.motion_dim, CONFIG.audio_dim, np.zeros(NQ), first_audio_frames=0)
