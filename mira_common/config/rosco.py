@@ -21,10 +21,10 @@ class RoscoServiceConfig(Section):
         "lookahead (0.9 s): a short first phrase no longer waits for the next one's audio",
     )
     first_window_steps: int = Field(
-        4,
+        2,
         ge=1,
         description="DDIM steps of a response's first window, sampled plain (one pass a step): its motion plays under "
-        "the bridge's cross-fade from the measured pose, so lateness, not detail, is what shows (45 vs 227 ms here)",
+        "the bridge's cross-fade from the measured pose, so lateness, not detail, is what shows (20 vs 227 ms here)",
     )
     guidance: float = Field(
         3.0, ge=0, description="classifier-free audio guidance scale; 1 = the paper's plain sampler, > 1 costs 2 passes"
