@@ -28,7 +28,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from mira.bench.perceived import answered, voice_to_motion_ms, voice_to_voice_ms
+from mira.bench.perceived import answered, motion_after_sound_ms, voice_to_motion_ms, voice_to_voice_ms
 from mira.client import CortexClient
 from mira.conversation import DEMO_SCRIPT, Conversation, Turn, TurnRecord
 from mira.launcher import SERVICE_ORDER, running_stack
@@ -99,10 +99,12 @@ def runtime_rows(events: list[TraceEvent], clients: Sequence[CortexClient], t_mo
     gaps = [d for client in clients for d in audio_gaps_ms(client)]
     voice: list[float] = []
     motion: list[float] = []
+    after: list[float] = []
     for client in clients:
         turns = answered(client.streamed, client.events)
         voice += voice_to_voice_ms(turns, client.playback)
         motion += voice_to_motion_ms(turns, own[client.session_id])
+        after += motion_after_sound_ms(turns, client.playback, own[client.session_id])
     extra = [
         (HALTED.label, f"{HALTED.start} → motion_halted (sim)", halted, "ms"),
         ("Reply audio stopped", "speech_started → tts_stop at the client", stopped, "ms"),
@@ -110,6 +112,7 @@ def runtime_rows(events: list[TraceEvent], clients: Sequence[CortexClient], t_mo
         ("Gaps in reply audio", "per reply: playhead waiting for audio (client)", gaps, "ms"),
         ("Voice-to-voice", "last voiced sample sent → reply's first sample played (client)", voice, "ms"),
         ("Voice-to-motion", "last voiced sample sent → reply's first frame played (sim)", motion, "ms"),
+        ("Motion after sound", "per reply: first frame played − first audio played", after, "ms"),
     ]
     for label, window, values, unit in extra:
         rows.append(summary_row(label, window, "Beyond the paper", values, unit))

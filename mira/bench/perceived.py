@@ -89,3 +89,16 @@ def voice_to_motion_ms(turns: Sequence[Answered], events: Sequence[TraceEvent]) 
     turns' session's (response ids are per session). A reply that never moved gives no sample."""
     played = {e.response_id: e.t_ns for e in events if e.name == EventName.FIRST_MOTION_PLAYED}
     return [played[t.response_id] / 1e6 - t.voice_end_s * 1e3 for t in turns if t.response_id in played]
+
+
+def motion_after_sound_ms(
+    turns: Sequence[Answered], playback: Mapping[int, Playback], events: Sequence[TraceEvent]
+) -> list[float]:
+    """Per reply that was heard and moved: its first motion frame played − its first audio played (client)."""
+    played = {e.response_id: e.t_ns for e in events if e.name == EventName.FIRST_MOTION_PLAYED}
+    durations = []
+    for turn in turns:
+        state = playback.get(turn.response_id)
+        if turn.response_id in played and state is not None and state.started is not None and state.received_s > 0:
+            durations.append(played[turn.response_id] / 1e6 - state.started * 1e3)
+    return durations

@@ -8,7 +8,14 @@ import numpy as np
 import pytest
 
 from mira.bench.e2e import rows_by_label
-from mira.bench.perceived import Answered, answered, last_voiced_sample, voice_to_motion_ms, voice_to_voice_ms
+from mira.bench.perceived import (
+    Answered,
+    answered,
+    last_voiced_sample,
+    motion_after_sound_ms,
+    voice_to_motion_ms,
+    voice_to_voice_ms,
+)
 from mira.client import Playback, Streamed
 from mira_common.tracing import EventName, TraceEvent, WindowSummary
 
@@ -106,3 +113,14 @@ def test_the_playhead_says_when_an_audio_instant_was_heard_after_a_gap() -> None
     assert playback.played_at(0.25) == pytest.approx(10.25)
     assert playback.played_at(1.25) == pytest.approx(11.75)  # not 11.25: the gap came before it
     assert playback.played_at(2.5) is None
+
+
+def test_motion_after_sound_is_the_first_frame_played_after_the_first_audio_heard() -> None:
+    turns = [Answered(10.0, 1), Answered(20.0, 2)]
+    playback = {1: Playback(received_s=2.0, started=10.85), 2: Playback(received_s=1.0, started=20.9)}
+    events = [
+        TraceEvent(
+            name=EventName.FIRST_MOTION_PLAYED, t_ns=10_950_000_000, service="sim", session_id=SID, response_id=1
+        )
+    ]  # response 2 never moved
+    assert motion_after_sound_ms(turns, playback, events) == [pytest.approx(100.0)]
