@@ -84,7 +84,7 @@ class Components:
             "llm": self.model.name,
             "arbiter": self.arbiter.backend.name,
             "tool_calls": "keyword routing" if self.router is not None else "by the model",
-            "end_of_turn": self.turn_detector.name if self.turn_detector is not None else "silence",
+            "end_of_turn": self.config.turn.detector,
         }
 
     def shutdown(self) -> None:

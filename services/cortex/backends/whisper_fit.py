@@ -18,7 +18,6 @@ from typing import Any
 
 import ctranslate2
 import numpy as np
-from faster_whisper.feature_extractor import FeatureExtractor
 from faster_whisper.tokenizer import Tokenizer
 
 SAMPLE_RATE_HZ = 16_000
@@ -33,7 +32,7 @@ class FittedWindowDecoder:
 
     def __init__(self, model: Any, tail_s: float) -> None:  # a faster_whisper.WhisperModel
         self._whisper: ctranslate2.models.Whisper = model.model
-        self._features = FeatureExtractor(feature_size=model.feature_extractor.mel_filters.shape[0])
+        self._features = model.feature_extractor  # the model's own log-mel (run without its 30 s padding)
         self._tokenizer = Tokenizer(model.hf_tokenizer, self._whisper.is_multilingual, task="transcribe", language="en")
         self.tail_s = tail_s
         self.max_audio_s = FULL_WINDOW_S - tail_s
