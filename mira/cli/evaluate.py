@@ -107,6 +107,26 @@ def cmd_eval_turn(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_eval_speech(args: argparse.Namespace) -> int:
+    from mira.evaluation.speech.command import evaluate_speech
+    from mira_common.config import get_config, load_config
+    from mira_common.voices import SynthesizerError
+    from services.cortex.backends.asr import RecognizerError
+
+    config = get_config() if args.tts is None else load_config(tts={"backend": args.tts})
+
+    def progress(line: str) -> None:  # on stderr: stdout is the table, then the JSON
+        print(line, file=sys.stderr, flush=True)
+
+    try:
+        table, report = evaluate_speech(config, args.time_step_min, progress)
+    except (OSError, SynthesizerError, RecognizerError) as error:
+        print(f"mira eval speech: {error}", file=sys.stderr)
+        return 2
+    emit(table, report, args.json)
+    return 0
+
+
 def register(sub: argparse._SubParsersAction) -> None:
     evaluate = sub.add_parser("eval", help="evaluations that print tables").add_subparsers(dest="eval", required=True)
     motion = evaluate.add_parser("motion", help="BC, BeatAlign, FID-G, collisions (paper Table 2)")
@@ -144,6 +164,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     dialogue.add_argument("--token", help="the hello token, when CORTEX requires one")
     add_json_flag(dialogue)
     dialogue.set_defaults(func=cmd_eval_dialogue)
+
+    speech = evaluate.add_parser("speech", help="tool answers spoken by the TTS and heard back by the ASR")
+    speech.add_argument("--tts", choices=("espeak", "piper"), help="the voice (default: tts.backend)")
+    speech.add_argument("--time-step-min", type=int, default=37, help="minutes between the clock times said")
+    add_json_flag(speech)
+    speech.set_defaults(func=cmd_eval_speech)
 
     turn = evaluate.add_parser("turn", help="end of turn: silence vs the end-of-turn model on labelled pauses")
     turn.add_argument("--sentences", type=int, help="only the first N synthetic sentences (default: all 50)")

@@ -131,6 +131,7 @@ from services.cortex.repetition import RepetitionGuard
 from services.cortex.response import Response, Segment, Status
 from services.cortex.screening import Answers, Recalls, Screen, StatesFacts, passes
 from services.cortex.sentences import SentenceSplitter
+from services.cortex.story import asks_for_story
 from services.cortex.tool_router import Call, Missing, ToolRouter
 from services.cortex.verbalizer import ask, combine, speaks_tool_results, timer_done, verbalize
 
@@ -432,7 +433,7 @@ class InteractionController:
         capabilities = self.config.dialogue.capabilities
         inability = cannot_do(text, capabilities) if routed is None and self.capability_guard else None
         cues = self.cue_prior.allowed(text) if self.cue_prior is not None else ()
-        request = self._request(cues=cues)
+        request = self._request(cues=cues, opening=self.config.dialogue.story_opening if asks_for_story(text) else "")
         generate = routed is None and inability is None
         commands += self._start_response(now, request, utterance_id=utterance.id, generate=generate)
         response = self.response
@@ -483,9 +484,11 @@ class InteractionController:
         return [Prefill(request)]
 
     def _request(
-        self, note: str | None = None, continuation: bool = False, cues: tuple[str, ...] = ()
+        self, note: str | None = None, continuation: bool = False, cues: tuple[str, ...] = (), opening: str = ""
     ) -> GenerationRequest:
-        return self.prompts.build(self.history, self.tools, note=note, continuation=continuation, cues=cues)
+        return self.prompts.build(
+            self.history, self.tools, note=note, continuation=continuation, cues=cues, opening=opening
+        )
 
     def _start_response(
         self,
@@ -876,7 +879,8 @@ class InteractionController:
         """The round after a bare refusal: the same turn, with the refusal instruction as a closing note."""
         note, response.retry_note = response.retry_note, None
         self._new_round(response)
-        return [Generate(response.id, self._request(note=note, cues=response.request.cues))]
+        request = self._request(note=note, cues=response.request.cues, opening=response.request.opening)
+        return [Generate(response.id, request)]
 
     def _on_llm_failed(self, event: LlmFailed, now: float) -> list[Command]:
         response = self._generating(event.response_id, "llm_failed")

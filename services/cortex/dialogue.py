@@ -66,6 +66,7 @@ class GenerationRequest:
     tools: tuple[dict[str, Any], ...] = ()
     continuation: bool = False
     cues: tuple[str, ...] = ()  # the cues the reply may open with (the cue prior); () = the whole vocabulary
+    opening: str = ""  # the words the reply's speech must start with ('' = any): a story's opening
 
 
 @dataclass
@@ -105,12 +106,13 @@ class PromptBuilder:
         note: str | None = None,
         continuation: bool = False,
         cues: tuple[str, ...] = (),
+        opening: str = "",
     ) -> GenerationRequest:
         """The system prompt never changes between turns (vocal affect rides on each user turn instead), so a
         local model's prompt cache keeps it — and every earlier turn — from one turn to the next."""
         tail = (ChatMessage("system", note),) if note else ()
         messages = (ChatMessage("system", self.system), *history.messages, *tail)
-        return GenerationRequest(messages, tools, continuation, cues)
+        return GenerationRequest(messages, tools, continuation, cues, opening)
 
     def continuation_note(self, spoken: str, unspoken: str) -> str:
         return self.config.continuation_instruction.replace("{spoken}", spoken).replace("{unspoken}", unspoken)

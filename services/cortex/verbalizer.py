@@ -1,7 +1,7 @@
 """What the robot says about a tool's result: one short sentence per result, with its key facts.
 
-Deterministic, one function per tool, written for a TTS voice ("a low of minus 1 degree", "12:27 at
-night", "2 oh 1 at night", "three minutes"; checked with espeak-ng and whisper). Each returns a
+Deterministic, one function per tool, written for a TTS voice ("between minus 1 and 4 degrees", "12:27 a.m.",
+"2 oh 1 p.m.", "three minutes"; heard back through espeak-ng and whisper by `mira eval speech`). Each returns a
 `Statement`: the sentence, and the facts a reply must contain to state the same result (`states`): the
 city, the temperatures, the hour and minute, the duration, the title. A failed call gets an honest
 sentence ("I could not get the weather for Madrid: …"), never another city's weather. Also here: the
@@ -95,8 +95,7 @@ def timer_done(label: str, seconds: float) -> str:
 
 def _degrees(celsius: float) -> str:
     value = round(celsius)
-    unit = "degree" if abs(value) == 1 else "degrees"
-    return f"minus {-value} {unit}" if value < 0 else f"{value} {unit}"
+    return f"minus {-value}" if value < 0 else f"{value}"
 
 
 def _listing(items: list[str]) -> str:
@@ -112,22 +111,13 @@ def say_weather(arguments: dict[str, Any], result: dict[str, Any]) -> Statement:
         return Statement(f"I could not get the weather{where}{only}.", (city,) if city else (), failed=True)
     city, high, low = result["city"], round(result["high_c"]), round(result["low_c"])
     day = "Tomorrow" if result.get("day") == "tomorrow" else "Today"
-    # "usually": the offline tool reports climate normals, not a forecast, and says so.
-    sentence = (
-        f"{day} in {city} it is usually {result['condition']}, "
-        f"with a high of {_degrees(high)} and a low of {_degrees(low)}."
-    )
+    # "usually": the offline tool reports climate normals, not a forecast, and says so. "Between 3 and 9
+    # degrees": said as "with a high of 9 degrees", espeak's "of 9" came back from whisper as "of high in the
+    # breeze" (mira eval speech); a range keeps the numbers apart from the words around them.
+    unit = "degree" if high == 1 and low in (0, 1) else "degrees"
+    span = f"around {_degrees(high)} {unit}" if high == low else f"between {_degrees(low)} and {_degrees(high)} {unit}"
+    sentence = f"{day} in {city} it is usually {result['condition']}, {span}."
     return Statement(sentence, (city,), (frozenset({high}), frozenset({low})))
-
-
-def _period(hour: int) -> str:
-    if 5 <= hour < 12:
-        return "in the morning"
-    if 12 <= hour < 18:
-        return "in the afternoon"
-    if 18 <= hour < 22:
-        return "in the evening"
-    return "at night"
 
 
 def say_time(arguments: dict[str, Any], result: dict[str, Any]) -> Statement:
@@ -138,16 +128,18 @@ def say_time(arguments: dict[str, Any], result: dict[str, Any]) -> Statement:
         return Statement(f"I do not know {where}.", (place,) if place else (), failed=True)
     hour, minute = (int(part) for part in result["time"].split(":"))
     twelve = hour % 12 or 12
-    # A 12-hour clock with the part of the day, as people say it and espeak reads it: "0:27" is "zero
-    # twenty-seven" to it and "2:01" "two zero one", so those become "12:27 at night" and "2 oh 1 at night".
+    # A 12-hour clock with a.m. or p.m., as a voice assistant says it: "at night" and "in the afternoon" after
+    # espeak's minutes came back from whisper as "at the height" and "for the 18th afternoon" (mira eval speech);
+    # "2:01" is "two oh one", as people say it, where espeak reads "two zero one".
+    noon = "a.m." if hour < 12 else "p.m."
     if minute == 0:
-        clock = f"{twelve} o'clock"
+        clock = f"{twelve} {noon}"
     elif minute < 10:
-        clock = f"{twelve} oh {minute}"
+        clock = f"{twelve} oh {minute} {noon}"
     else:
-        clock = f"{twelve}:{minute:02d}"
+        clock = f"{twelve}:{minute:02d} {noon}"
     opening = f"In {place} it is" if place else "It is"
-    sentence = f"{opening} {clock} {_period(hour)}, on {result['weekday']}."
+    sentence = f"{opening} {clock}, on {result['weekday']}."
     hours = frozenset({hour, twelve} | ({24} if hour == 0 else set()))
     numbers = (hours,) if minute == 0 else (hours, frozenset({minute}))
     return Statement(sentence, numbers=numbers)

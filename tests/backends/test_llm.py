@@ -8,6 +8,7 @@ import socket
 import time
 from collections.abc import Iterator
 from contextlib import closing, contextmanager
+from dataclasses import replace
 
 import pytest
 
@@ -253,6 +254,11 @@ def test_the_cue_grammar_lists_the_vocabulary() -> None:
     assert 'cue ::= "speak" | "wave"' in grammar
 
 
+def test_an_opening_starts_the_line_as_its_own_words() -> None:
+    grammar = cue_grammar(["speak"], "Once upon a time")
+    assert 'root ::= "<motion:" cue "> " "Once upon a time" ","? " " text' in grammar
+
+
 # --- the embedded llama.cpp model ------------------------------------------------------------
 
 
@@ -297,6 +303,15 @@ def test_the_embedded_model_answers_a_turn_with_a_valid_cue(llama: LlamaCppModel
 def test_the_grammar_holds_every_reply_to_cue_then_one_line(llama: LlamaCppModel, said: str) -> None:
     reply = "".join(timed_stream(llama, turn(said)))
     assert re.fullmatch(rf"<motion:({'|'.join(CUES)})> [^<\n]+\n?", reply), reply
+
+
+@pytest.mark.parametrize("asked", ["Tell me a story about a robot who learns to dance.", "Tell me a bedtime story."])
+def test_a_story_request_held_to_its_opening_gets_a_story(llama: LlamaCppModel, asked: str) -> None:
+    request = replace(turn(asked), opening=CONFIG.dialogue.story_opening)
+    decision, spoken = parse_reply(timed_stream(llama, request), CUES, "speak", "idle")
+    assert decision.fallback is False
+    assert re.match(r"Once upon a time[, ] ?\w", spoken), spoken
+    assert len(spoken.split()) >= 20, spoken
 
 
 def test_a_history_with_a_tool_round_is_answered_as_text(llama: LlamaCppModel) -> None:

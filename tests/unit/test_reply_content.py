@@ -51,7 +51,7 @@ def test_the_verbalizers_weather_sentence_states_every_fact() -> None:
     check = all_played(WEATHER_IN_BERLIN, reply(sentence, tool=BERLIN))
     assert check.ok, check.what
     assert check.what == (
-        "said the weather: Berlin, 4 (high_c), -1 (low_c), cloudy (condition) — in the 20 of 20 words played"
+        "said the weather: Berlin, 4 (high_c), -1 (low_c), cloudy (condition) — in the 13 of 13 words played"
     )
 
 

@@ -169,17 +169,20 @@ def bundled_gguf() -> Path:
     return found[0]
 
 
-def cue_grammar(cues: Sequence[str]) -> str:
+def cue_grammar(cues: Sequence[str], opening: str = "") -> str:
     """GBNF: a reply is `<motion:CUE> ` with CUE from the vocabulary, then one line of speech without markup.
 
     No `[` either: a small model copies bracketed notes it has seen into its reply.
 
     The line ends the reply (end of stream or a newline), so the small model stops instead of rambling on.
+    An `opening` starts the line, as its own words: a comma or a space follows it ("Once upon a timere" is
+    not a story's first words).
     """
     if not cues:
         raise ValueError("the cue grammar needs at least one cue")
     alternatives = " | ".join(json.dumps(cue) for cue in cues)
-    return f'root ::= "<motion:" cue "> " text\ncue ::= {alternatives}\ntext ::= [^<[\\n\\t ] [^<[\\n]* "\\n"?\n'
+    start = f'{json.dumps(opening)} ","? " " ' if opening else ""
+    return f'root ::= "<motion:" cue "> " {start}text\ncue ::= {alternatives}\ntext ::= [^<[\\n\\t ] [^<[\\n]* "\\n"?\n'
 
 
 def plain_messages(request: GenerationRequest) -> list[dict[str, str]]:
@@ -244,7 +247,7 @@ class LlamaCppModel:
             verbose=False,
         )
         self.cues = tuple(cues)
-        self._grammars: dict[tuple[str, ...], llama_cpp.LlamaGrammar] = {}  # by allowed cue set
+        self._grammars: dict[tuple[tuple[str, ...], str], llama_cpp.LlamaGrammar] = {}  # by cue set and opening
         # The chat template create_chat_completion renders with (the GGUF's own, built as Llama builds it), for
         # `prefill`.
         eos, bos = self.llama.token_eos(), self.llama.token_bos()
@@ -266,7 +269,7 @@ class LlamaCppModel:
                 temperature=self.config.temperature,
                 max_tokens=self.config.max_tokens,
                 repeat_penalty=self.config.repeat_penalty,
-                grammar=self._grammar(request.cues or self.cues),
+                grammar=self._grammar(request.cues or self.cues, request.opening),
             )
             with closing(chunks):
                 for chunk in chunks:
@@ -306,14 +309,14 @@ class LlamaCppModel:
         finally:
             self._lock.release()
 
-    def _grammar(self, cues: tuple[str, ...]) -> llama_cpp.LlamaGrammar | None:
+    def _grammar(self, cues: tuple[str, ...], opening: str) -> llama_cpp.LlamaGrammar | None:
         if not self.config.grammar:
             return None
-        if cues not in self._grammars:
+        if (cues, opening) not in self._grammars:
             from llama_cpp import LlamaGrammar
 
-            self._grammars[cues] = LlamaGrammar.from_string(cue_grammar(cues))
-        return self._grammars[cues]
+            self._grammars[cues, opening] = LlamaGrammar.from_string(cue_grammar(cues, opening), verbose=False)
+        return self._grammars[cues, opening]
 
     def complete(self, request: GenerationRequest, max_tokens: int, grammar: str | None = None) -> str:
         """A greedy completion, optionally constrained by a GBNF `grammar` (the arbiter's labels)."""

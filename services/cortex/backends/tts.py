@@ -76,7 +76,8 @@ class EspeakSynthesizer:
         binary = shutil.which("espeak-ng")
         if binary is None:
             raise SynthesizerError("espeak-ng is not installed (Debian: apt-get install espeak-ng)")
-        self._command = [binary, "-v", config.voice, "-s", str(config.rate_wpm), "--stdout", "--"]
+        gap = ["-g", str(config.word_gap_ms // 10)] if config.word_gap_ms else []
+        self._command = [binary, "-v", config.voice, "-s", str(config.rate_wpm), *gap, "--stdout", "--"]
         self._chunk_ms = config.chunk_ms
         # A probe run checks the voice and reads the real sample rate from the header espeak writes.
         probe = subprocess.Popen([*self._command, "a"], stdout=subprocess.PIPE, stderr=subprocess.PIPE)

@@ -37,7 +37,7 @@ def test_keyword_routing_runs_the_tool_and_speaks_its_result_without_the_model()
     assert not harness.commands(Generate, 1) and not model.requests  # the model's "I'm sorry, no." is never said
     spoken = " ".join(s.text for _, s in harness.commands(Synthesize, 1))
     # December in London (climate normals): rainy, 8 / 3 °C.
-    assert spoken == "Tomorrow in London it is usually rainy, with a high of 8 degrees and a low of 3 degrees."
+    assert spoken == "Tomorrow in London it is usually rainy, between 3 and 8 degrees."
     assert harness.first(CueEvent, 1)[1].cue == "speak"
     messages = harness.controller.history.messages
     assert [m.role for m in messages] == ["user", "assistant", "tool", "assistant"]
@@ -67,7 +67,7 @@ def test_a_model_that_ignores_the_tool_result_is_replaced_by_the_verbalizer() ->
     harness.run(10.0)
     assert len(model.requests) == 2  # the model had its round after the result
     spoken = " ".join(s.text for _, s in harness.commands(Synthesize, 1))
-    assert spoken == "It is 1 o'clock in the afternoon, on Monday."  # the harness clock: 12:00 UTC, Berlin's 13:00
+    assert spoken == "It is 1 p.m., on Monday."  # the harness clock: 12:00 UTC, Berlin's 13:00
     shown = "".join(d.text for _, d in harness.commands(TextDelta, 1))
     assert "sorry" not in shown and "2026" not in shown  # the client never sees the replaced words either
     assert harness.controller.counters["tool_result_verbalized"] == 1
@@ -135,7 +135,7 @@ def test_a_follow_up_of_the_time_asks_for_the_time_there() -> None:
     harness.type(6.0, "And in Tokyo?")
     harness.run(12.0)
     assert harness.first(RunTool, 2)[1].arguments == {"timezone": "Tokyo"}
-    assert spoken(harness, 2) == "In Tokyo it is 9 o'clock in the evening, on Monday."  # 12:00 UTC is 21:00 there
+    assert spoken(harness, 2) == "In Tokyo it is 9 p.m., on Monday."  # 12:00 UTC is 21:00 there
 
 
 def test_a_follow_up_leans_only_on_the_turn_right_before_it() -> None:
@@ -300,5 +300,5 @@ def test_result_speech_can_be_chosen(result_speech: str) -> None:
     harness.type(0.0, "What time is it?")
     harness.run(8.0)
     assert bool(model.requests) == (result_speech == "model")
-    expected = "It is 1 o'clock in the afternoon, on Monday." if result_speech == "verbalizer" else "It is 1 o'clock."
+    expected = "It is 1 p.m., on Monday." if result_speech == "verbalizer" else "It is 1 o'clock."
     assert spoken(harness, 1) == expected

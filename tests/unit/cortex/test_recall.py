@@ -105,5 +105,5 @@ def test_the_model_sees_the_request_and_the_spoken_answer() -> None:
     prompt = plain_messages(model.requests[0])
     assert [m["role"] for m in prompt[1:]] == ["user", "assistant", "user"]
     assert prompt[2]["content"].endswith(
-        "Today in Beijing it is usually sunny, with a high of 3 degrees and a low of minus 7 degrees."
+        "Today in Beijing it is usually sunny, between minus 7 and 3 degrees."
     )

@@ -37,7 +37,7 @@ def test_a_loop_is_cut_to_its_first_copy_however_it_is_chunked(text: str, kept: 
     "text",
     [
         "It is very, very cold today.",
-        "Today in Berlin it is usually cloudy, with a high of 4 degrees and a low of minus 1 degree.",
+        "Today in Berlin it is usually cloudy, between minus 1 and 4 degrees.",
         "The date is 2026-12-23, and it is 12:12.",
         "Bye bye! See you soon, see you.",
     ],

@@ -25,11 +25,11 @@ def said(registry: ToolRegistry, name: str, arguments: dict) -> Statement:
 def test_weather_says_the_city_the_condition_and_both_temperatures(registry: ToolRegistry) -> None:
     statement = said(registry, "get_weather", {"city": "Berlin", "day": "today"})
     assert statement.sentence == (
-        "Today in Berlin it is usually cloudy, with a high of 4 degrees and a low of minus 1 degree."
+        "Today in Berlin it is usually cloudy, between minus 1 and 4 degrees."
     )
     assert states(statement.sentence, statement)
     tomorrow = said(registry, "get_weather", {"city": "San Francisco", "day": "tomorrow"})
-    assert tomorrow.sentence.startswith("Tomorrow in San Francisco it is usually rainy, with a high of 14 degrees")
+    assert tomorrow.sentence.startswith("Tomorrow in San Francisco it is usually rainy, between 8 and 14 degrees")
 
 
 def test_weather_for_a_city_without_data_says_so_and_names_no_other_weather(registry: ToolRegistry) -> None:
@@ -43,16 +43,16 @@ def test_weather_for_a_city_without_data_says_so_and_names_no_other_weather(regi
 
 def test_time_says_the_hour_and_minute_on_a_12_hour_clock_with_the_day(registry: ToolRegistry) -> None:
     statement = said(registry, "get_time", {})
-    assert statement.sentence == "It is 12:27 at night, on Wednesday."
+    assert statement.sentence == "It is 12:27 a.m., on Wednesday."
     tokyo = said(registry, "get_time", {"timezone": "Tokyo"})
-    assert tokyo.sentence == "In Tokyo it is 8:27 in the morning, on Wednesday."
+    assert tokyo.sentence == "In Tokyo it is 8:27 a.m., on Wednesday."
     unknown = said(registry, "get_time", {"timezone": "Springfield"})
     assert unknown.sentence == "I do not know the time zone of Springfield."
 
 
 def test_a_full_hour_is_read_as_oclock() -> None:
     result = {"time": "15:00", "weekday": "Friday", "date": "2026-12-18", "timezone": "Europe/Berlin"}
-    assert verbalize("get_time", {}, result).sentence == "It is 3 o'clock in the afternoon, on Friday."
+    assert verbalize("get_time", {}, result).sentence == "It is 3 p.m., on Friday."
 
 
 @pytest.mark.parametrize(
@@ -138,5 +138,5 @@ def test_one_rounds_results_are_stated_together() -> None:
 def test_minutes_below_ten_are_read_as_oh() -> None:
     result = {"time": "02:01", "weekday": "Tuesday", "date": "2026-12-22", "timezone": "Europe/Berlin"}
     statement = verbalize("get_time", {}, result)
-    assert statement.sentence == "It is 2 oh 1 at night, on Tuesday."  # espeak reads "2:01" as "two zero one"
+    assert statement.sentence == "It is 2 oh 1 a.m., on Tuesday."  # espeak reads "2:01" as "two zero one"
     assert states(statement.sentence, statement)
