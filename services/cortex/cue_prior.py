@@ -13,6 +13,7 @@ import re
 
 from mira_common.config import CuesConfig, MiraConfig
 from services.cortex.arbiter import GREETINGS, NEGATIONS, OBJECTION_OPENERS, QUESTION_WORDS, REQUESTS
+from services.cortex.story import asks_for_story
 
 GREETING_PHRASES = ("nice to meet you", "good to see you", "pleased to meet you")
 THANKS = ("thank", "thanks", "great job", "well done", "congratulations", "i passed", "i got the", "i won")
@@ -33,7 +34,9 @@ def dialogue_act(text: str) -> str | None:
         return "objection"
     if any(phrase in said for phrase in THANKS):
         return "thanks"
-    if text.strip().endswith("?") or words[0] in QUESTION_WORDS or words[0] in REQUESTS:
+    # A request for a story is answered in speech, as a question is ("I'd like to hear a story …" opened a
+    # story with the listening cue, which turns the interruption gate off).
+    if text.strip().endswith("?") or words[0] in QUESTION_WORDS or words[0] in REQUESTS or asks_for_story(text):
         return "question"
     if any(said == g or said.startswith(g + " ") for g in GREETINGS) or any(p in said for p in GREETING_PHRASES):
         return "greeting"

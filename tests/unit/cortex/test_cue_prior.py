@@ -19,6 +19,7 @@ from tests.unit.cortex.scripted import Harness, ScriptedModel
         ("Hello, who are you?", "question"),
         ("Can you tell me about the moon", "question"),
         ("Tell me a story.", "question"),
+        ("I'd like to hear a story about a lighthouse keeper.", "question"),
         ("No, wait, that's not what I meant.", "objection"),
         ("Thank you, that was lovely.", "thanks"),
         ("I'm tired today.", None),
