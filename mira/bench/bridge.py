@@ -1,7 +1,9 @@
-"""`mira bench bridge`: safety-projection latency, controller tick timing while streaming, abort → halted.
+"""`mira bench bridge`: safety-projection latency, controller tick timing while streaming, abort → halted, and
+what the controller executes at 250 Hz under the adversarial replay.
 
-Each measurement runs twice: on an idle machine, and with every core kept busy by a spinning process
-(deployment shares the CPU with ASR, the LLM and ROSCO).
+Each timing runs twice: on an idle machine, and with every core kept busy by a spinning process
+(deployment shares the CPU with ASR, the LLM and ROSCO). The replay runs once, in process on a virtual
+clock (deterministic but for its CPU times): the bridge core and the controller core wired as deployed.
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ import numpy as np
 import websockets
 
 from mira.bench.load import cpu_load
+from mira.bench.robot_side import REPLAY_SEED, RobotSide, replay_adversarial, tick_metrics
 from mira.launcher import running_stack
 from mira_common.config import MiraConfig
 from mira_common.control_auth import auth_headers
@@ -51,6 +54,13 @@ def projection_latency(config: MiraConfig) -> dict[str, dict[str, float]]:
                 by_outcome.setdefault("projected", []).append(result.elapsed_s)
         results.update({f"{name}/{key}": percentiles_ms(values) for key, values in by_outcome.items()})
     return results
+
+
+def executed_replay(config: MiraConfig) -> dict[str, float]:
+    """The 60 s adversarial replay through both cores: clearance and speed at every control tick."""
+    side = RobotSide(load_robot(), config.bridge, config.sim, config.motion)
+    replay_adversarial(side, REPLAY_SEED)
+    return tick_metrics(side, config.bridge)
 
 
 async def live_stack(config: MiraConfig, stream_s: float, aborts: int) -> dict[str, object]:
@@ -119,8 +129,10 @@ async def live_stack(config: MiraConfig, stream_s: float, aborts: int) -> dict[s
     }
 
 
-async def run_bench(config: MiraConfig, stream_s: float, aborts: int) -> dict[str, object]:
-    report: dict[str, object] = {}
+async def run_bench(config: MiraConfig, stream_s: float, aborts: int, replay_only: bool = False) -> dict[str, object]:
+    report: dict[str, object] = {"replay": executed_replay(config)}
+    if replay_only:
+        return report
     for label, busy in (("idle", False), ("busy", True)):
         with cpu_load(busy):
             report[f"projection/{label}"] = projection_latency(config)
@@ -129,10 +141,30 @@ async def run_bench(config: MiraConfig, stream_s: float, aborts: int) -> dict[st
     return report
 
 
+REPLAY_ROWS = (
+    ("min clearance at 250 Hz (mm)", "min_clearance_250hz_mm", "clearance_floor_mm", "floor"),
+    ("max joint speed / limit at 250 Hz", "max_speed_fraction_250hz", "speed_budget_fraction", "budget"),
+    ("min clearance of the 30 Hz frames (mm)", "min_clearance_frames_mm", "configured_clearance_mm", "configured"),
+)
+
+
+def format_replay(replay: dict[str, float]) -> list[str]:
+    lines = [f"replay: {replay['ticks']} ticks of the 60 s adversarial replay through bridge and controller"]
+    for label, key, reference, name in REPLAY_ROWS:
+        lines.append(f"  {label:46} {replay[key]:9.3f}   ({name} {replay[reference]:g})")
+    cpu = " / ".join(f"{replay[f'bridge_cpu_{k}_ms']:.2f}" for k in ("p50", "p99", "max"))
+    lines.append(f"  {'bridge CPU per frame p50 / p99 / max (ms)':46} {cpu}")
+    lines.append(f"  {'guard stops, step-limited ticks':46} {replay['guard_stops']}, {replay['step_limited_ticks']}")
+    return lines
+
+
 def format_report(report: dict[str, object]) -> str:
-    lines = [f"{'measurement':48} {'n':>6} {'p50':>9} {'p99':>9} {'max':>9}"]
+    lines = []
     for section, rows in report.items():
+        if section == "replay":
+            continue
         for name, stats in rows.items():  # type: ignore[union-attr]
             cells = [f"{stats[k]:8.2f}ms" if k in stats else f"{'':>9}" for k in ("p50_ms", "p99_ms", "max_ms")]
             lines.append(f"{section + ' ' + name:48} {stats.get('n', stats.get('observed', '')):>6} {' '.join(cells)}")
-    return "\n".join(lines)
+    header = [f"{'measurement':48} {'n':>6} {'p50':>9} {'p99':>9} {'max':>9}"] if lines else []
+    return "\n".join([*header, *lines, *format_replay(report["replay"])])  # type: ignore[arg-type]

@@ -17,13 +17,18 @@ Policy, from the last safe frame ``q_safe``:
    (``mira_common.safety.vetted_step``; the floor: see ``_solve``);
 5. of mink's iterates, made exact on limits and budget, the furthest with no self-contact (MuJoCo
    contacts at distance <= 0) and a contact-free straight path from ``q_safe`` is sent; with none, the
-   frame is held.
+   frame is held;
+6. given an ``executable`` test (the bridge's: the path the controller will execute to the frame, at its
+   own rate, ``mira_common.safety.executed_path``), a frame passes or an iterate is sent only if it passes it
+   too (a frame that fails it is projected, reason "executed_path"); if even the nearest reachable iterate
+   fails it, its step is halved until it passes, and held if not even 1/8 of it does.
 """
 
 from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from enum import StrEnum
 
@@ -34,7 +39,7 @@ from mira_common.collision import SelfCollisionChecker
 from mira_common.config.bridge import SafetyConfig
 from mira_common.robot import RobotDescription
 from mira_common.safety.limits import LimitStack
-from mira_common.safety.vetted_step import has_converged, vetted_step
+from mira_common.safety.vetted_step import MAX_STEP_HALVINGS, has_converged, vetted_step
 
 # Path samples per radian of summed joint motion: <= 5 cm between samples at a 1 m lever, under the
 # 7-18 cm thickness of the arm capsules and the head (measured: 4 samples already find 50 of 56 such paths).
@@ -53,8 +58,9 @@ class ProjectionResult:
     q: np.ndarray  # float64 (nq,): within the joint limits, collision-free, within budget of the last safe frame
     outcome: Outcome
     # "" when passed; clamped: "joint_limits"; projected: "self_collision" (closer than the clearance; wins
-    # over the others), "velocity", "swept_collision" (straight path through a contact); held: "non_finite",
-    # "solver_failed", "blocked" (no step keeps the clearance), "still_colliding" (no iterate is reachable).
+    # over the others), "velocity", "swept_collision" (straight path through a contact), "executed_path" (the
+    # executable test failed); held: "non_finite", "solver_failed", "blocked" (no step keeps the clearance),
+    # "still_colliding" (no iterate is reachable), "executed_path" (not even 1/8 of a step passes the test).
     reason: str
     elapsed_s: float
 
@@ -131,8 +137,8 @@ class SafetyProjector:
             raise ValueError(f"reset pose is in self-collision: {contacts[0].geom1} / {contacts[0].geom2}")
         self._q_safe[:] = q
 
-    def project(self, q_target: np.ndarray) -> ProjectionResult:
-        """The frame to send for ``q_target``; it becomes the last safe frame."""
+    def project(self, q_target: np.ndarray, executable: Callable[[np.ndarray], bool] | None = None) -> ProjectionResult:
+        """The frame to send for ``q_target`` (one that ``executable`` passes, if given): the new last safe frame."""
         start = time.perf_counter()
         target = np.asarray(q_target, dtype=np.float64)
         if target.shape != self._q_safe.shape:
@@ -143,10 +149,13 @@ class SafetyProjector:
         within_budget = bool(np.all(np.abs(q - self._q_safe) <= self._budget))
         too_close = self._clearance(q) < self._min_clearance
         if within_budget and not too_close and self._path_is_free(self._q_safe, q):
-            if np.array_equal(q, target):
-                return self._accept(q, Outcome.PASSED, "", start)
-            return self._accept(q, Outcome.CLAMPED, "joint_limits", start)
-        reason = "self_collision" if too_close else "velocity" if not within_budget else "swept_collision"
+            if executable is None or executable(q):
+                if np.array_equal(q, target):
+                    return self._accept(q, Outcome.PASSED, "", start)
+                return self._accept(q, Outcome.CLAMPED, "joint_limits", start)
+            reason = "executed_path"  # the controller's path to it would not keep what the frame does
+        else:
+            reason = "self_collision" if too_close else "velocity" if not within_budget else "swept_collision"
         try:
             iterates = self._solve(q, self._stack.limits)
         except Exception:
@@ -159,13 +168,19 @@ class SafetyProjector:
         # QP tolerances may overshoot a bound by ~1e-9: make limits and budget exact, then check that frame.
         lo = np.maximum(self._lower, self._q_safe - self._budget)
         hi = np.minimum(self._upper, self._q_safe + self._budget)
-        # The furthest iterate the controller can reach on a straight path: mink's iterates may bend around
-        # an obstacle that the chord to the last one cuts through.
+        # The furthest iterate the controller can reach on a straight path (and, given the test, on the path
+        # it will execute): mink's iterates may bend around an obstacle that the chord to the last one cuts.
+        nearest = None
         for candidate in reversed(iterates):
             np.clip(candidate, lo, hi, out=candidate)
-            if not self._checker.check(candidate) and self._path_is_free(self._q_safe, candidate):
+            if self._checker.check(candidate) or not self._path_is_free(self._q_safe, candidate):
+                continue
+            if executable is None or executable(candidate):
                 return self._accept(candidate, Outcome.PROJECTED, reason, start)
-        return self._hold("still_colliding", start)
+            nearest = candidate
+        if executable is None or nearest is None:
+            return self._hold("still_colliding", start)
+        return self._shortened(nearest, executable, start)
 
     def _solve(self, goal: np.ndarray, limits: list[mink.Limit]) -> list[np.ndarray]:
         """mink's iterates from the last safe frame towards ``goal``, each step vetted on the real geometry.
@@ -216,6 +231,19 @@ class SafetyProjector:
         """Smallest pair distance at ``q``, saturated at ``min_clearance_m``."""
         # Exact distances: contact margins miss box-box near-contacts (fingers 4 mm apart passed a 10 mm margin).
         return self._checker.min_clearance(q, distmax=self._min_clearance)[0]
+
+    def _shortened(self, q: np.ndarray, executable: Callable[[np.ndarray], bool], start: float) -> ProjectionResult:
+        """``q``'s step halved until ``executable`` passes it, or held if not even 1/8 of it does.
+
+        Points of a checked step (within the limits, the budget and on a contact-free chord): how far along it
+        the controller may go is left to the path it will execute, checked by ``executable``.
+        """
+        step = q - self._q_safe
+        for _ in range(MAX_STEP_HALVINGS):
+            step *= 0.5
+            if executable(self._q_safe + step):
+                return self._accept(self._q_safe + step, Outcome.PROJECTED, "executed_path", start)
+        return self._hold("executed_path", start)
 
     def _accept(self, q: np.ndarray, outcome: Outcome, reason: str, start: float) -> ProjectionResult:
         self._q_safe[:] = q

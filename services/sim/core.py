@@ -4,11 +4,15 @@ Pure and synchronous; the caller passes the time (seconds on the host monotonic 
 clock in tests). Policy:
 
 - Stream frames are knots with intended play times. Each tick follows a quintic segment planned from
-  the controller's actual state to the next knot, ending with a Catmull-Rom velocity when the knot
-  after it is known and at rest otherwise: it never extrapolates past the last known frame, and
-  replanning from the actual state keeps velocity continuous at frame boundaries.
+  the controller's actual state to the next knot by the streaming law the bridge checks before it sends
+  a frame (`mira_common.motion.knots`): a finite-difference velocity at the knot when the one after it is
+  known; at rest otherwise (a source period after its play time, slowing down gently) or when a frame
+  repeats its neighbour. It never extrapolates past the last known frame, and replanning from the actual
+  state keeps velocity continuous at frame boundaries.
 - `move_to(q, at)` is a minimum-jerk segment to rest at `q`; `hold`/`abort` decelerate to rest within
-  `hold_decel_s` and drop every queued frame.
+  `hold_decel_s` and drop every queued frame, slowing down along the planned path (the one the bridge
+  checked) rather than coasting off it, and come to rest before following new frames; only a controller
+  off its plan (step-limited) stops from its state.
 - Every tick's step is scaled down (direction kept) to the joint velocity limits (times
   `step_limit_scale`) and the result clamped to the joint limits. An optional guard checks each
   command for self-collision; a command that fails it stops the robot dead where it is. The bridge
@@ -23,19 +27,21 @@ clock in tests). Policy:
 
 from __future__ import annotations
 
-import bisect
 from collections import Counter
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from enum import StrEnum
 
 import numpy as np
 
 from mira_common.config import SimConfig
+from mira_common.motion.knots import Knot, KnotQueue
+from mira_common.motion.path_stop import PathStop
+from mira_common.motion.quintic import JointState, Quintic
 from mira_common.robot import RobotDescription
 from mira_common.tracing import EventName, Trace
 from mira_common.udp import NO_PLAY_TIME, Packet, PacketKind
-from services.sim.trajectory import JointState, Quintic, stopping_segment
+from services.sim.trajectory import stopping_segment
 
 REST_SPEED = 1e-6  # rad/s: below this the controller is at rest and needs no stopping segment
 
@@ -44,12 +50,6 @@ class Mode(StrEnum):
     HOLD = "hold"
     STREAM = "stream"
     MOVE_TO = "move_to"
-
-
-@dataclass(frozen=True, order=True)
-class Knot:
-    t: float
-    q: np.ndarray = field(compare=False)
 
 
 @dataclass
@@ -81,9 +81,8 @@ class ControllerCore:
         self.state = JointState.at_rest(start)
         self._hold_q = self.state.q  # the pose held while no segment is active
         self.mode = Mode.HOLD
-        self.segment: Quintic | None = None
-        self.knots: list[Knot] = []
-        self.last_knot: Knot | None = None
+        self.segment: Quintic | PathStop | None = None
+        self.queue = KnotQueue(self.dt, self.source_dt)
         self.active: tuple[bytes, int] | None = None
         self._first_frame_t: float | None = None  # play time of the active response's first queued frame, unplayed
         self._motion_played = False  # a frame of the active response has played
@@ -132,8 +131,7 @@ class ControllerCore:
 
     def _take_over(self, key: tuple[bytes, int]) -> None:
         if self.active != key:
-            self.knots.clear()
-            self.last_knot = None
+            self.queue.clear()
             self.active = key
             self._first_frame_t = None
             self._motion_played = False
@@ -143,10 +141,10 @@ class ControllerCore:
         t = packet.play_ns / 1e9 if packet.play_ns != NO_PLAY_TIME else now + self.source_dt
         if t <= now:
             self.counters["late_frames"] += 1
-        if len(self.knots) >= self.config.max_queued_frames:
+        if len(self.queue.knots) >= self.config.max_queued_frames:
             self.counters["queue_full_dropped"] += 1
             return
-        bisect.insort(self.knots, Knot(t, self.robot.clip(packet.joints.astype(np.float64))))
+        self.queue.add(Knot(t, self.robot.clip(packet.joints.astype(np.float64))))
         if not self._motion_played and (self._first_frame_t is None or t < self._first_frame_t):
             self._first_frame_t = t
         if self.mode is not Mode.MOVE_TO:
@@ -165,11 +163,16 @@ class ControllerCore:
         self._replan = False
 
     def hold(self, now: float) -> None:
-        self.knots.clear()
-        self.last_knot = None
+        if self.segment is None or self.segment.done(now) or self._replan:
+            self._plan(now)  # what the next tick would do: the plan to stop along includes every frame so far
+        if isinstance(self.segment, Quintic) and not self._diverged:
+            path = self.queue.follow(self.segment, now + self.config.hold_decel_s / 2)
+            self.segment = PathStop(path, now, self.config.hold_decel_s)
+        elif not isinstance(self.segment, PathStop):  # off any plan (or at rest): stop from the actual state
+            self.segment = self._stop(*self._plan_origin(now))
+        self.queue.clear()
         self._first_frame_t = None  # dropped unplayed: the response's next accepted frame is its first to play
         self.mode = Mode.HOLD
-        self.segment = self._stop(*self._plan_origin(now))
         self._replan = False
 
     # --- the tick ------------------------------------------------------------------------------
@@ -213,8 +216,7 @@ class ControllerCore:
         """The command would self-collide: stop dead at the last commanded pose (an emergency stop)."""
         if self.mode is not Mode.HOLD or self.segment is not None:
             self.counters["guard_stops"] += 1  # episodes, not the ticks spent stopped
-        self.knots.clear()
-        self.last_knot = None
+        self.queue.clear()
         self._first_frame_t = None
         self.segment = None
         self.mode = Mode.HOLD
@@ -226,16 +228,16 @@ class ControllerCore:
         self._replan = False
         if self.mode is Mode.MOVE_TO and self.segment is not None and not self.segment.done(now):
             return
+        if isinstance(self.segment, PathStop) and not self.segment.done(now):
+            return  # a stop runs to rest before new frames are followed: its path is the one the bridge checked
         t0, start = self._plan_origin(now)
-        self._drop_passed_knots(t0, start)
-        if not self.knots:
+        segment = self.queue.next_segment(t0, start)
+        if segment is None:
             self.mode = Mode.HOLD
             self.segment = self._stop(t0, start)
             return
         self.mode = Mode.STREAM
-        target = self.knots[0]
-        arrive = target.t if target.t > t0 + self.dt / 2 else t0 + self.source_dt
-        self.segment = Quintic.between(start, self._knot_state(t0, start), t0, arrive)
+        self.segment = segment
 
     def _plan_origin(self, now: float) -> tuple[float, JointState]:
         """Where a new segment starts: on the current plan, so that position and velocity stay continuous.
@@ -248,29 +250,6 @@ class ControllerCore:
             return now, self.state
         t0 = min(now, self.segment.t1)
         return t0, self.segment.state(t0)
-
-    def _drop_passed_knots(self, t0: float, start: JointState) -> None:
-        while self.knots and self.knots[0].t <= t0 + self.dt / 2:
-            if len(self.knots) == 1 and bool(np.max(np.abs(self.knots[0].q - start.q)) > 1e-9):
-                return  # a late frame with nothing after it: still go there (over one source period)
-            self.last_knot = self.knots.pop(0)
-
-    def _knot_state(self, t0: float, start: JointState) -> JointState:
-        """End state at the next knot: finite-difference velocity and acceleration through its neighbours
-        when its successor is known (so consecutive segments join in position, velocity and
-        acceleration), at rest otherwise (never extrapolate)."""
-        target = self.knots[0]
-        if len(self.knots) < 2:
-            return JointState.at_rest(target.q)
-        before = self.last_knot if self.last_knot is not None else Knot(t0, start.q)
-        after = self.knots[1]
-        h0, h1 = target.t - before.t, after.t - target.t
-        if h0 <= 0 or h1 <= 0:
-            return JointState.at_rest(target.q)
-        slope0, slope1 = (target.q - before.q) / h0, (after.q - target.q) / h1
-        velocity = (after.q - before.q) / (h0 + h1)
-        acceleration = 2 * (slope1 - slope0) / (h0 + h1)
-        return JointState(target.q, velocity, acceleration)
 
     def _stop(self, t0: float, start: JointState) -> Quintic | None:
         """A segment to rest, or None (and rest exactly where the plan ends) when already still."""

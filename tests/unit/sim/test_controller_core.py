@@ -131,7 +131,7 @@ def test_hold_decelerates_to_rest_in_bounded_time_and_drops_queued_frames(robot:
     stop = round(0.1 * RATE)
     tail = q[-round(0.3 * RATE) :]
     assert np.all(np.abs(np.diff(tail[stop:])) < 1e-12), "still moving after hold_decel_s"
-    assert not h.core.knots
+    assert not h.core.queue.knots
 
 
 def test_frames_of_an_aborted_response_are_dropped(robot: RobotDescription) -> None:
@@ -150,7 +150,7 @@ def test_non_increasing_sequence_numbers_are_dropped(robot: RobotDescription) ->
     h.seq -= 1  # a duplicate
     h.send(PacketKind.FRAME, pose(robot, robot.home[ELBOW] + 0.2), h.t + 0.2)
     assert h.core.counters["out_of_order_dropped"] == 1
-    assert len(h.core.knots) == 1
+    assert len(h.core.queue.knots) == 1
 
 
 def test_a_sequence_jump_or_an_implausible_play_time_is_dropped_not_adopted(robot: RobotDescription) -> None:
@@ -165,7 +165,7 @@ def test_a_sequence_jump_or_an_implausible_play_time_is_dropped_not_adopted(robo
     h.send(PacketKind.FRAME, pose(robot, robot.home[ELBOW] + 0.1), h.t + 3600.0)
     h.send(PacketKind.FRAME, pose(robot, robot.home[ELBOW] + 0.1), 2**63 / 1e9)
     assert h.core.counters["implausible_play_time_dropped"] == 2
-    assert len(h.core.knots) == 2
+    assert len(h.core.queue.knots) == 2
 
 
 def played_first(h: Harness, seconds: float) -> list[tuple[float, object]]:
@@ -203,3 +203,49 @@ def test_a_first_frame_dropped_by_a_hold_before_it_plays_is_not_reported(robot: 
     h.send(PacketKind.FRAME, pose(robot, 0.2), resumed)  # after a resume: its first frame to play
     [(t, _)] = played_first(h, 0.3)
     assert resumed <= t < resumed + DT
+
+
+def distance_to_polyline(q: np.ndarray, line: np.ndarray) -> float:
+    a, b = line[:-1], line[1:]
+    along = np.clip(np.sum((q - a) * (b - a), axis=1) / np.maximum(np.sum((b - a) ** 2, axis=1), 1e-300), 0.0, 1.0)
+    return float(np.min(np.linalg.norm(a + along[:, None] * (b - a) - q, axis=1)))
+
+
+def test_a_repeated_frame_is_stopped_on_not_carried_through(robot: RobotDescription) -> None:
+    """A held frame (the bridge resends the last safe one) is reached at rest: the spline through the ramp
+    into it used to carry the elbow past it (by the finite-difference velocity at the knot), then back."""
+    h = Harness(robot)
+    base = robot.home[ELBOW]
+    ramp = [base + 0.05 * k for k in range(8)]
+    for k, value in enumerate([*ramp, ramp[-1], ramp[-1]]):
+        h.send(PacketKind.FRAME, pose(robot, value), h.t + 0.1 + k / SOURCE)
+    q = h.run(1.0)[:, ELBOW]
+    assert q.max() <= ramp[-1] + 1e-6  # frames travel as float32
+    assert q[-1] == pytest.approx(ramp[-1], abs=1e-6)
+
+
+def test_hold_decelerates_along_the_planned_path(robot: RobotDescription) -> None:
+    """An abort mid-curve slows down along the spline already planned (the path the bridge checked) instead of
+    coasting off it in a straight line, and never faster than the plan."""
+    shoulder = robot.joint_names.index("astribot_arm_left_joint_2")
+
+    def circle(k: int) -> np.ndarray:
+        q = robot.home.copy()
+        q[ELBOW] += 0.3 * np.sin(2 * np.pi * k / SOURCE)
+        q[shoulder] -= 0.3 * (1 - np.cos(2 * np.pi * k / SOURCE))
+        return q
+
+    planned, held = Harness(robot), Harness(robot)
+    for k in range(40):
+        for h in (planned, held):
+            h.send(PacketKind.FRAME, circle(k), h.t + 0.1 + k / SOURCE)
+    planned.run(1.2)
+    held.run(0.6)
+    held.send(PacketKind.ABORT)
+    stop = held.run(0.3)[-round(0.3 * RATE) - 1 :][:, [ELBOW, shoulder]]
+    path = np.array(planned.trace)[:, [ELBOW, shoulder]]
+    # Every command of the stop lies on the planned path (its 4 ms polyline: within 0.1 mrad of the curve).
+    assert max(distance_to_polyline(q, path) for q in stop) < 2e-4  # coasting straight on: 14 mrad off
+    speed = lambda trace: np.max(np.linalg.norm(np.diff(trace, axis=0), axis=1))  # noqa: E731
+    assert speed(stop) <= speed(path) + 1e-9
+    assert np.all(np.abs(np.diff(stop[round(0.1 * RATE) + 1 :], axis=0)) < 1e-12)  # at rest after hold_decel_s
