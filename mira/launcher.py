@@ -217,11 +217,14 @@ def launch(
 
 
 @contextlib.asynccontextmanager
-async def running_stack(config: MiraConfig, names: Sequence[str]) -> AsyncIterator[Launcher]:
-    """Start `names` as `mira up` would, yield once all are healthy, stop them on exit."""
+async def running_stack(
+    config: MiraConfig, names: Sequence[str], env: Mapping[str, str] | None = None
+) -> AsyncIterator[Launcher]:
+    """Start `names` as `mira up` would (`env` over this process's environment), yield once all are healthy, stop
+    them on exit."""
     limits = config.launcher
     launcher = Launcher(
-        service_processes(config, names),
+        service_processes(config, names, env),
         limits.health_timeout_s,
         limits.stop_grace_s,
         restart=limits.restart,

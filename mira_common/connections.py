@@ -1,4 +1,7 @@
-"""The WebSocket peers of a service, each with its `Outbox`: replies to one peer, events broadcast to all.
+"""The WebSocket peers of a service, each with its `Outbox` and a number that is never reused.
+
+Nothing is broadcast: a reply goes to the peer that asked, an event about a response to the peer that opened it
+(its number, which the cores keep as the response's owner), so no peer hears of another's responses.
 
 Every peer of a service-to-service socket must present the deployment's credential (`control_auth`) in the
 handshake: one that does not is accepted only to be closed with 1008 and a reason, so it knows why.
@@ -55,6 +58,7 @@ class Connections:
         self.on_refused = on_refused
         self.open: set[Outbox] = set()
         self._peer_ids: dict[Outbox, int] = {}
+        self._by_id: dict[int, Outbox] = {}
         self._next_id = itertools.count(1)  # never reused: a new peer cannot inherit a departed one's responses
 
     def peer_id(self, outbox: Outbox) -> int:
@@ -65,20 +69,43 @@ class Connections:
         if not outbox.offer(text):
             self.open.discard(outbox)
 
-    def broadcast(self, text: str) -> None:
-        for outbox in list(self.open):
-            self.offer(outbox, text)
+    def register(self, outbox: Outbox) -> int:
+        """A new peer's number: what cores record as the owner of what it opens."""
+        peer_id = next(self._next_id)
+        self.open.add(outbox)
+        self._peer_ids[outbox] = peer_id
+        self._by_id[peer_id] = outbox
+        return peer_id
 
-    async def serve(self, websocket: WebSocket, on_text: Callable[[str, Outbox], Awaitable[None] | None]) -> None:
-        """Accept an authenticated peer, then hand every text message to `on_text` with its outbox, until it leaves.
+    def unregister(self, peer_id: int) -> None:
+        outbox = self._by_id.pop(peer_id, None)
+        if outbox is not None:
+            self.open.discard(outbox)
+            self._peer_ids.pop(outbox, None)
+
+    def send_to(self, peer_id: int, text: str) -> bool:
+        """Offer `text` to the peer numbered `peer_id`; False when it is gone (what was meant for it is dropped)."""
+        outbox = self._by_id.get(peer_id)
+        if outbox is None or outbox not in self.open:
+            return False
+        self.offer(outbox, text)
+        return True
+
+    async def serve(
+        self,
+        websocket: WebSocket,
+        on_text: Callable[[str, Outbox], Awaitable[None] | None],
+        on_close: Callable[[int], None] = lambda peer_id: None,
+    ) -> None:
+        """Accept an authenticated peer, then hand every text message to `on_text` with its outbox, until it leaves;
+        then `on_close(peer_id)`, so the core can end what the peer owned.
 
         A binary frame gets an `error` and the connection goes on: these sockets carry JSON only."""
         if not await accept_authorized(websocket, self.key, self.service):
             self.on_refused("unauthorized")
             return
         outbox = Outbox(self.outbox_size, self.on_drop)
-        self.open.add(outbox)
-        self._peer_ids[outbox] = next(self._next_id)
+        peer_id = self.register(outbox)
         sender = asyncio.create_task(send_until_closed(websocket, outbox))
         try:
             while True:
@@ -97,6 +124,6 @@ class Connections:
         except WebSocketDisconnect:
             pass
         finally:
-            self.open.discard(outbox)
-            self._peer_ids.pop(outbox, None)
+            self.unregister(peer_id)
             sender.cancel()
+            on_close(peer_id)

@@ -18,7 +18,8 @@ class MotionKind(StrEnum):
 
 
 class BridgeOpen(ResponseScoped):
-    """Admit motion datagrams of (session_id, response_id); any previously active response is ended."""
+    """Admit motion datagrams of (session_id, response_id); the previously active response is ended, unless it is
+    this session's and another connection opened it: then this open is refused (`not_owner`) and it plays on."""
 
     type: Literal["bridge_open"] = "bridge_open"
     kind: MotionKind

@@ -4,11 +4,16 @@ Pure and synchronous with the time passed in (host-monotonic ns). Policy:
 
 - `play(cue, session_id, response_id)` picks one clip of the cue's family at random (seeded), never the
   clip that family played last, and schedules its frames at the clip's fps from `now + lead_s`. A new
-  play replaces whatever was playing (that one is reported `stopped`).
+  play replaces whatever was playing (that one is reported `stopped`), except a clip of the same session that
+  another connection asked for: that play is refused (`not_owner`) and the clip plays on. Across sessions the
+  newest play takes the robot.
 - Frames leave `lead_s` before their play time (the bridge and controller buffer them), tagged with
   the session_id and response_id; after the last frame an END datagram closes the stream.
 - `stop(response_id)` stops sending at once; the bridge/controller hold where the robot is. Only the
   connection that asked for the clip (`owner`) may stop it: another gets `not_owner` and the clip plays on.
+  When the owner's connection closes (`disconnect`), its clip stops.
+- What CORTEX hears goes to one connection (`ToCortex.connection`): a clip's events to its owner, a refusal
+  to the connection that sent the refused command; no connection hears of another's clips.
 - Families in `hold_families` (listen) play up to their most expressive frame — the one farthest from
   the first — and hold it while the user speaks; `stop(response_id)` then plays the rest, back to
   neutral.
@@ -25,7 +30,7 @@ import numpy as np
 
 from mira_common.config import BehaviorConfig
 from mira_common.protocol.base import ErrorMessage, session_id_bytes
-from mira_common.protocol.behavior import BehaviorFinished, BehaviorStarted
+from mira_common.protocol.behavior import BehaviorCatalog, BehaviorFinished, BehaviorStarted
 from mira_common.udp import NO_PLAY_TIME, Packet, PacketKind, PacketSequencer
 from services.behavior.clip import Clip
 
@@ -37,7 +42,8 @@ class ToBridge:
 
 @dataclass(frozen=True)
 class ToCortex:
-    message: BehaviorStarted | BehaviorFinished | ErrorMessage
+    connection: int  # the peer it goes to (the shell's connection number)
+    message: BehaviorStarted | BehaviorFinished | BehaviorCatalog | ErrorMessage
 
 
 Command = ToBridge | ToCortex
@@ -91,8 +97,19 @@ class BehaviorCore:
                 session_id=session_id,
                 response_id=response_id,
             )
-            return [ToCortex(error)]
-        commands = self._finish("stopped", now_ns) if self.playing is not None else []
+            return [ToCortex(owner, error)]
+        playing = self.playing
+        if playing is not None and playing.session_id == session_id and playing.owner != owner:
+            self.counters["play_not_owner"] += 1
+            error = ErrorMessage(
+                code="not_owner",
+                message=f"the session's clip for response {playing.response_id} was asked for by another "
+                "connection; it plays on",
+                session_id=session_id,
+                response_id=response_id,
+            )
+            return [ToCortex(owner, error)]
+        commands = self._finish("stopped", now_ns) if playing is not None else []
         clip = self.choose(cue)
         hold = (
             int(np.argmax(np.abs(clip.frames - clip.frames[0]).max(axis=1)))
@@ -106,7 +123,7 @@ class BehaviorCore:
         started = BehaviorStarted(
             session_id=session_id, response_id=response_id, cue=cue, clip=clip.name, duration_s=clip.duration_s
         )
-        return [*commands, ToCortex(started)]
+        return [*commands, ToCortex(owner, started)]
 
     def stop(self, session_id: str, response_id: int, now_ns: int, owner: int = 0) -> list[Command]:
         playing = self.playing
@@ -120,7 +137,7 @@ class BehaviorCore:
                 session_id=session_id,
                 response_id=response_id,
             )
-            return [ToCortex(error)]
+            return [ToCortex(owner, error)]
         if playing.hold_frame is not None:
             # Release the hold: the rest of the clip follows on, one frame period after now + lead.
             frame = playing.hold_frame + 1
@@ -146,6 +163,14 @@ class BehaviorCore:
             commands += self._finish("completed", now_ns)
         return commands
 
+    def disconnect(self, owner: int, now_ns: int) -> list[Command]:
+        """The connection `owner` closed: its clip stops (END to the bridge), a held one too, as nobody is left to
+        release it."""
+        if self.playing is None or self.playing.owner != owner:
+            return []
+        self.counters["stopped_owner_gone"] += 1
+        return self._finish("stopped", now_ns)
+
     def fail(self, now_ns: int) -> list[Command]:
         """The frame clock crashed: end what was playing as failed (END to the bridge, CORTEX told), so the
         clip that may have caused it does not crash the restarted clock too."""
@@ -168,7 +193,7 @@ class BehaviorCore:
             clip=playing.clip.name,
             status=status,
         )
-        return [end, ToCortex(finished)]
+        return [end, ToCortex(playing.owner, finished)]
 
     def _datagram(
         self,

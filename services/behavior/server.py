@@ -52,22 +52,18 @@ class BehaviorService:
         )
         self.supervisor = Supervisor(TaskMetrics(registry), config.supervision, log)
 
-    def execute(self, commands: list[Command], reply: Outbox | None = None, requester: Outbox | None = None) -> None:
-        """Events go to every peer, or to `reply`; a refusal (an `error`) only to the `requester` who caused it."""
+    def execute(self, commands: list[Command]) -> None:
+        """Each message for CORTEX goes to the one connection the core named (a clip's owner, or a refused sender)."""
         for command in commands:
             if isinstance(command, ToBridge):
                 self.motion.send(command.packet)
                 self.events.labels(kind=f"datagram_{command.packet.kind.name.lower()}").inc()
             elif isinstance(command, ToCortex):
-                text = encode(command.message)
-                target = reply
                 if isinstance(command.message, ErrorMessage):
                     self.events.labels(kind=f"refused_{command.message.code}").inc()
-                    target = reply or requester
-                if target is None:
-                    self.connections.broadcast(text)
-                else:
-                    self.connections.offer(target, text)
+                    log.warning("refused: %s %s", command.message.code, command.message.message)
+                if not self.connections.send_to(command.connection, encode(command.message)):
+                    self.events.labels(kind="event_owner_gone").inc()
 
     async def start(self) -> None:
         await self.motion.open()
@@ -98,11 +94,14 @@ class BehaviorService:
             return
         now, owner = time.monotonic_ns(), self.connections.peer_id(outbox)
         if isinstance(message, BehaviorPlay):
-            self.execute(self.core.play(message.cue, message.session_id, message.response_id, now, owner), None, outbox)
+            self.execute(self.core.play(message.cue, message.session_id, message.response_id, now, owner))
         elif isinstance(message, BehaviorStop):
-            self.execute(self.core.stop(message.session_id, message.response_id, now, owner), None, outbox)
+            self.execute(self.core.stop(message.session_id, message.response_id, now, owner))
         elif isinstance(message, BehaviorList):
-            self.execute([ToCortex(BehaviorCatalog(cues=self.core.families()))], reply=outbox)
+            self.execute([ToCortex(owner, BehaviorCatalog(cues=self.core.families()))])
+
+    def on_closed(self, owner: int) -> None:
+        self.execute(self.core.disconnect(owner, time.monotonic_ns()))
 
 
 def build_app(config: MiraConfig) -> FastAPI:
@@ -119,7 +118,8 @@ def build_app(config: MiraConfig) -> FastAPI:
 
     @app.websocket("/v1/behavior")
     async def behavior(websocket: WebSocket) -> None:
-        await service.connections.serve(websocket, service.on_text)
+        closed = service.supervisor.guard("behavior-close", service.on_closed)
+        await service.connections.serve(websocket, service.on_text, closed)
 
     return app
 

@@ -13,7 +13,7 @@ from mira_common.config import MiraConfig
 from mira_common.connections import Connections, Outbox
 from mira_common.protocol import ProtocolError, encode, parse
 from mira_common.protocol.base import ErrorMessage
-from mira_common.protocol.bridge import TO_BRIDGE
+from mira_common.protocol.bridge import TO_BRIDGE, BridgeAck
 from mira_common.robot import load_robot
 from mira_common.service import (
     Supervisor,
@@ -50,7 +50,15 @@ class ExecutionBridge:
         robot = load_robot()
         codec = UdpCodec(config.udp.key_bytes, robot.nq)
         controller = UdpCodec(config.udp.controller_key_bytes, robot.nq)
-        self.core = BridgeCore(robot, config.bridge, codec, config.motion.source_rate_hz, controller_codec=controller)
+        self.core = BridgeCore(
+            robot,
+            config.bridge,
+            codec,
+            config.motion.source_rate_hz,
+            controller_codec=controller,
+            control_rate_hz=config.motion.control_rate_hz,
+            hold_decel_s=config.sim.hold_decel_s,
+        )
         self.metrics = BridgeMetrics(registry)
         self.tracer = TraceWriter(config.tracing.runs_dir, "bridge", config.tracing.enabled)
         self.connections = Connections(
@@ -76,9 +84,12 @@ class ExecutionBridge:
                     self._sim_tx.sendto(data, (sim.host, sim.port))
             elif isinstance(command, ToCortex):
                 text = encode(command.message)
-                if command.broadcast or reply is None:
-                    self.connections.broadcast(text)
-                else:
+                if command.owner is not None:  # an event: to its response's owner, if still connected
+                    if not self.connections.send_to(command.owner, text):
+                        self.metrics.events.labels(kind="event_owner_gone").inc()
+                elif reply is not None:
+                    if isinstance(ack := command.message, BridgeAck) and not ack.ok:
+                        log.warning("refused %s of response %d: %s", ack.command, ack.response_id, ack.reason)
                     self.connections.offer(reply, text)
             elif isinstance(command, Trace):
                 self.tracer.record(command)
@@ -145,6 +156,9 @@ class ExecutionBridge:
         owner = self.connections.peer_id(outbox)
         self.execute(self.core.on_control(message, time.monotonic_ns(), owner), reply=outbox)
 
+    def on_control_closed(self, owner: int) -> None:
+        self.execute(self.core.on_disconnect(owner, time.monotonic_ns()))
+
     def stats(self) -> dict[str, object]:
         return {"counters": dict(self.core.counters), "gate_rejected": dict(self.core.gate.rejected)}
 
@@ -172,7 +186,8 @@ def build_app(config: MiraConfig) -> FastAPI:
 
     @app.websocket("/v1/control")
     async def control(websocket: WebSocket) -> None:
-        await bridge.connections.serve(websocket, bridge.on_control_text)
+        closed = bridge.supervisor.guard("bridge-control-close", bridge.on_control_closed)
+        await bridge.connections.serve(websocket, bridge.on_control_text, closed)
 
     return app
 

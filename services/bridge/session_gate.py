@@ -11,6 +11,12 @@ Floors and sequence numbers move only on plausible input. Control messages are n
 the session will ever have. A datagram's seq may be at most `max_seq_jump` past the last accepted of its
 response (about that for its first: producers number each response from 1), so one forged seq of 2**32 - 1
 cannot make the producer's next frames `out_of_order`. Either is refused and counted; nothing is adopted.
+
+A response belongs to the control connection that opened it (`owner`): only that connection may end, abort,
+pause or resume it, or replace it with a newer response of the same session (CORTEX's barge-in opens σ+1).
+Another connection's open for that session is refused (`not_owner`) while it is active; when its owner's
+connection closes, the shell aborts it (`release`), so a CORTEX that reconnected can open the next one. Across
+sessions the newest open takes the robot, as before: one robot, and the session that spoke last moves it.
 """
 
 from __future__ import annotations
@@ -72,6 +78,9 @@ class SessionGate:
             return ControlResult(False, f"response {response_id} is already closed (stale open)")
         if (implausible := self._implausible(session_id, response_id)) is not None:
             return implausible
+        same_session = self.active is not None and self.active.session_id == session_id
+        if same_session and (foreign := self._not_owner(owner)) is not None:
+            return foreign
         closed = self._close_active() if self.active is not None else None
         self.active = ActiveResponse(session_id, response_id, kind, owner)
         return ControlResult(True, closed=closed)
@@ -108,13 +117,21 @@ class SessionGate:
             return ControlResult(True, "not open yet; invalidated in advance")
         return ControlResult(False, "not the active response")
 
+    def release(self, owner: int) -> ActiveResponse | None:
+        """The control connection `owner` closed: its active response, if any, is closed like an abort (the floor
+        rises past it); nobody is left who could end or abort it."""
+        if self.active is None or self.active.owner != owner:
+            return None
+        return self._close_active()
+
     def _not_owner(self, owner: int) -> ControlResult | None:
         """A refusal when the active response was opened by another control connection (it stays as it is)."""
         assert self.active is not None
         if self.active.owner == owner:
             return None
         self.rejected_control["not_owner"] += 1
-        return ControlResult(False, "the response was opened by another connection", refused="not_owner")
+        reason = f"response {self.active.response_id} of the session was opened by another connection; it plays on"
+        return ControlResult(False, reason, refused="not_owner")
 
     def newest(self, session_id: SessionKey) -> int:
         """The session's newest response the gate knows of: its floor, or its open response (-1: none yet)."""

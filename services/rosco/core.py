@@ -4,7 +4,10 @@ Pure and synchronous with the time passed in (host-monotonic ns); the denoising 
 shell, batched over every session that is due (`due` → sample → `on_windows`). Policy:
 
 - `cospeech_open(response_id)` starts a session from a zero prefix; a newer response on the same
-  connection ends the older one. The response's audio (16 kHz) streams in; causal features are
+  connection ends the older one. A response belongs to the connection that opened it: another connection's
+  commands for it are refused (`not_owner`), and so is another connection's open of any response of a session
+  that has one open (the session's CORTEX link owns it; when that link closes, its responses end, so a
+  reconnected link opens the next). The response's audio (16 kHz) streams in; causal features are
   extracted incrementally.
 - Audio clock: `cospeech_clock` says when the response's sample 0 plays (host ns); frame k plays at
   `audio_start_ns + k / fps`, and every datagram carries that play time. CORTEX sends the clock with
@@ -163,6 +166,11 @@ class RoscoCore:
         commands: list[Command] = []
         if message.sample_rate_hz != self.audio_rate_hz:
             return [ToCortex(connection, self._error("bad_audio_format", f"send {self.audio_rate_hz} Hz", key))]
+        others = (s for s in self.sessions.values() if s.session_id == key[0] and s.connection != connection)
+        if (foreign := next(others, None)) is not None:
+            self.counters["not_owner_cospeech_open"] += 1
+            detail = f"the session's response {foreign.response_id} is open on another connection; this open is refused"
+            return [ToCortex(connection, self._error("not_owner", detail, key))]
         previous = self.active.get(connection)
         if previous is not None and previous in self.sessions:
             commands += self._close(previous, "aborted", now_ns)  # superseded by a newer response

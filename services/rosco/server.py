@@ -25,6 +25,7 @@ from mira_common.connections import accept_authorized
 from mira_common.outbox import Outbox, send_until_closed
 from mira_common.protocol import ProtocolError, encode, parse
 from mira_common.protocol.audio_frame import decode_audio_frame
+from mira_common.protocol.base import ErrorMessage
 from mira_common.protocol.rosco import TO_ROSCO
 from mira_common.rejection import Rejection
 from mira_common.robot import load_robot
@@ -126,6 +127,8 @@ class RoscoService:
                 self.motion.send(command.packet)
                 self.events.labels(kind=f"datagram_{command.packet.kind.name.lower()}").inc()
             elif isinstance(command, ToCortex):
+                if isinstance(command.message, ErrorMessage):
+                    log.warning("refused: %s %s", command.message.code, command.message.message)
                 outbox = self.outboxes.get(command.connection)
                 if outbox is not None:
                     outbox.offer(encode(command.message))

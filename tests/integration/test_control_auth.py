@@ -8,14 +8,14 @@ import socket
 import time
 
 import httpx
-import pytest
 import websockets.sync.client
-from websockets.exceptions import ConnectionClosed
 
+from mira.bench.attack_target import answer, heard, refused_unauthenticated
 from mira.client import CortexClient
 from mira.fake_llm import FakeOpenAI
 from mira_common.protocol.base import new_session_id
 from tests.integration.conftest import Deployment, service_auth
+from tests.integration.test_bridge_service import SOURCE_DT, Producer
 
 
 def open_socket(deployment: Deployment, service: str, path: str, headers: dict[str, str] | None = None):
@@ -25,17 +25,11 @@ def open_socket(deployment: Deployment, service: str, path: str, headers: dict[s
 
 def assert_refused(ws: websockets.sync.client.ClientConnection, attempt: dict) -> None:
     """The peer is closed with 1008 before anything it sends is acted on."""
-    with pytest.raises(ConnectionClosed) as closed:
-        ws.send(json.dumps(attempt))
-        ws.recv(timeout=5)
-    assert closed.value.rcvd is not None and closed.value.rcvd.code == 1008, closed.value
+    assert refused_unauthenticated(ws, attempt) == ""
 
 
 def reply(ws: websockets.sync.client.ClientConnection, types: tuple[str, ...] = ("bridge_ack", "error")) -> dict:
-    while True:
-        message = json.loads(ws.recv(timeout=5))
-        if message["type"] in types:
-            return message
+    return answer(ws, types)
 
 
 def test_bridge_control_refuses_a_peer_without_the_credential(deployment: Deployment, start_service) -> None:
@@ -65,6 +59,44 @@ def test_a_bridge_response_answers_only_to_the_connection_that_opened_it(deploym
         owner.send(json.dumps({"type": "bridge_abort", **ids}))
         assert reply(owner)["ok"]
     assert httpx.get(f"{bridge.url}/stats").json()["counters"]["control_not_owner"] == 4
+
+
+def test_another_connection_cannot_replace_a_bridge_response_nor_hear_its_events(
+    deployment: Deployment, start_service
+) -> None:
+    """Probe (issue 32): a `bridge_open` from any connection replaced another's live response, and every connection
+    heard every response's events. A closed owner's response ends, so its reconnected CORTEX can open the next."""
+    start_service("sim", MIRA_SIM__PHYSICS="kinematic")
+    bridge = start_service("bridge")
+    session = new_session_id()
+    producer = Producer(deployment, session, response_id=1)
+    with (
+        open_socket(deployment, "bridge", "/v1/control", service_auth("bridge")) as owner,
+        open_socket(deployment, "bridge", "/v1/control", service_auth("bridge")) as other,
+    ):
+        owner.send(json.dumps({"type": "bridge_open", "kind": "speak", "session_id": session, "response_id": 1}))
+        assert reply(owner)["ok"]
+        start = time.monotonic_ns() + 50_000_000
+        for k in range(5):
+            producer.send(producer.wave(k), start + int(k * SOURCE_DT * 1e9))
+        assert reply(owner, ("bridge_event",))["event"] == "motion_started"
+        assert heard(other, 0.3) == []  # nothing of a response it did not open
+        for response_id in (1, 2):  # the same response, or the session's next one
+            other.send(json.dumps({"type": "bridge_open", "kind": "speak", "session_id": session,
+                                   "response_id": response_id}))  # fmt: skip
+            ack = reply(other)
+            assert not ack["ok"] and "another connection" in ack["reason"], ack
+        assert httpx.get(f"{bridge.url}/healthz").json()["active_response"] == 1
+        for k in range(5, 10):  # the owner's frames still play
+            producer.send(producer.wave(k), start + int(k * SOURCE_DT * 1e9))
+        time.sleep(0.2)
+    time.sleep(0.3)  # both connections closed: the owner's response ended with its connection
+    counters = httpx.get(f"{bridge.url}/stats").json()["counters"]
+    assert counters["frames_forwarded"] == 10 and counters["aborted_owner_gone"] == 1
+    assert httpx.get(f"{bridge.url}/healthz").json()["active_response"] is None
+    with open_socket(deployment, "bridge", "/v1/control", service_auth("bridge")) as reconnected:
+        reconnected.send(json.dumps({"type": "bridge_open", "kind": "speak", "session_id": session, "response_id": 2}))
+        assert reply(reconnected)["ok"]
 
 
 def test_a_binary_frame_on_the_bridge_control_socket_is_an_error_and_the_connection_stays(
@@ -114,10 +146,13 @@ def test_behavior_stop_answers_only_to_the_owner_and_a_binary_frame_is_an_error(
         owner.send(json.dumps({"type": "behavior_play", "cue": "listen", **ids}))  # held until stopped
         started = reply(owner, ("behavior_started", "error"))
         assert started["type"] == "behavior_started", started
-        reply(other, ("behavior_started",))  # events still reach every (authenticated) peer
+        other.send(json.dumps({"type": "behavior_play", "cue": "wave", **ids, "response_id": 2}))
+        refused = reply(other, ("error", "behavior_started"))  # a clip of the session it did not ask for
+        assert refused["type"] == "error" and refused["code"] == "not_owner" and refused["response_id"] == 2
         other.send(json.dumps({"type": "behavior_stop", **ids}))
-        refused = reply(other, ("error",))
+        refused = reply(other, ("error", "behavior_finished"))
         assert refused["code"] == "not_owner" and refused["response_id"] == 1
+        assert heard(other, 0.3) == []  # it never heard of the owner's clip
         other.send(b"\x00binary")
         assert reply(other, ("error",))["code"] == "binary_not_supported"
         owner.send(json.dumps({"type": "behavior_stop", **ids}))

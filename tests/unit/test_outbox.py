@@ -57,15 +57,21 @@ def test_sizes_and_shares_out_of_range_are_refused() -> None:
             Outbox(size, bulk_share=share)
 
 
-async def test_a_broadcast_drops_only_the_peer_that_does_not_read() -> None:
+async def test_a_peer_that_does_not_read_is_dropped_and_one_that_does_is_not() -> None:
     drops: list[str] = []
     connections = Connections(outbox_size=8, key=b"k", service="demo", on_drop=drops.append)
     slow, fast = Outbox(8, drops.append), Outbox(8, drops.append)
-    connections.open |= {slow, fast}
+    slow_id, fast_id = connections.register(slow), connections.register(fast)
+    assert slow_id != fast_id and connections.peer_id(fast) == fast_id
+    sent = []
     for i in range(12):
-        connections.broadcast(f"event {i}")
+        sent.append(connections.send_to(slow_id, f"event {i}"))
+        assert connections.send_to(fast_id, f"event {i}")
         while fast.pending():  # this peer keeps up
             await fast.next()
     assert slow not in connections.open and fast in connections.open
+    assert sent[-1] is False  # what was meant for a dropped peer goes nowhere
     assert drops == ["overflow"]
     assert await asyncio.wait_for(slow.next(), 1) == OVERFLOWED
+    connections.unregister(fast_id)
+    assert not connections.send_to(fast_id, "after it left") and connections.peer_id(fast) == 0

@@ -137,3 +137,34 @@ def test_only_the_connection_that_asked_for_a_clip_may_stop_it(robot: RobotDescr
     assert [m.code for m in refused if isinstance(m, ErrorMessage)] == ["not_owner"]
     assert core.playing is not None and core.counters["stop_not_owner"] == 1  # it plays on
     assert [m.status for m in messages(core.stop(SESSION, 1, 20 * MS, owner=1))] == ["stopped"]
+
+
+def test_another_connection_cannot_replace_a_sessions_clip_and_each_hears_only_its_own(robot: RobotDescription) -> None:
+    """Probe (issue 32): any peer's play replaced the clip a session's CORTEX had asked for, and every peer heard
+    every clip's events."""
+    core = BehaviorCore(library(robot), BehaviorConfig())
+    [started] = core.play("nod", SESSION, 1, 0, owner=1)
+    assert isinstance(started, ToCortex) and started.connection == 1
+    [refused] = core.play("wave", SESSION, 2, 10 * MS, owner=2)
+    assert refused.connection == 2 and isinstance(refused.message, ErrorMessage)
+    assert refused.message.code == "not_owner" and refused.message.response_id == 2
+    assert core.playing is not None and core.playing.response_id == 1 and core.counters["play_not_owner"] == 1
+    own = core.play("wave", SESSION, 2, 20 * MS, owner=1)  # the owner's newer response replaces its own clip
+    assert [(c.connection, type(c.message)) for c in own if isinstance(c, ToCortex)] == [
+        (1, BehaviorFinished),
+        (1, BehaviorStarted),
+    ]
+    other_session = core.play("nod", new_session_id(), 1, 30 * MS, owner=2)  # one robot: the newest session's plays
+    assert [c.connection for c in other_session if isinstance(c, ToCortex)] == [1, 2]  # each told of its own clip
+    finished = [c for c in core.on_tick(10**10) if isinstance(c, ToCortex)]
+    assert [c.connection for c in finished] == [2]
+
+
+def test_a_clip_stops_when_its_owners_connection_closes(robot: RobotDescription) -> None:
+    core = BehaviorCore(library(robot), BehaviorConfig(hold_families=("nod",)))
+    core.play("nod", SESSION, 1, 0, owner=1)  # held until stopped: nobody would release it
+    assert core.disconnect(2, 10 * MS) == [] and core.playing is not None  # another connection's close: nothing
+    closed = core.disconnect(1, 20 * MS)
+    assert [p.kind for p in packets(closed)] == [PacketKind.END] and core.playing is None
+    assert [m.status for m in messages(closed)] == ["stopped"] and core.counters["stopped_owner_gone"] == 1
+    assert packets(core.play("wave", SESSION, 2, 30 * MS, owner=3) + core.on_tick(200 * MS))  # a new peer plays

@@ -26,11 +26,12 @@ class Rig:
         self.seq = 0
         self.state_seq = 0
 
-    def control(self, message: object) -> list:
-        return self.core.on_control(message, self.now)  # type: ignore[arg-type]
+    def control(self, message: object, owner: int = 0) -> list:
+        return self.core.on_control(message, self.now, owner)  # type: ignore[arg-type]
 
-    def open(self, response_id: int = 1) -> list:
-        return self.control(BridgeOpen(session_id=self.session, response_id=response_id, kind=MotionKind.SPEAK))
+    def open(self, response_id: int = 1, owner: int = 0) -> list:
+        message = BridgeOpen(session_id=self.session, response_id=response_id, kind=MotionKind.SPEAK)
+        return self.control(message, owner)
 
     def frame(self, q: np.ndarray, response_id: int = 1, play_ns: int = NO_PLAY_TIME) -> list:
         self.seq += 1
@@ -211,3 +212,41 @@ def test_a_command_the_codec_cannot_encode_is_counted_not_raised(robot: RobotDes
     packet = Packet(PacketKind.HOLD, bytes(16), 1, 2**32, rig.now)
     assert isinstance(rig.core.encode_for_sim(packet), type(None))
     assert rig.core.counters["unsendable_out_of_range"] == 1
+
+
+# --- ownership (issue 32) ---------------------------------------------------------------------------
+
+
+def to_cortex(commands: list) -> list[ToCortex]:
+    return [c for c in commands if isinstance(c, ToCortex)]
+
+
+def test_a_responses_events_go_to_its_owner_and_acks_to_the_sender(robot: RobotDescription) -> None:
+    """Probe (issue 32): the bridge broadcast every response's events to every control connection."""
+    rig = Rig(robot)
+    [ack] = to_cortex(rig.open(owner=4))
+    assert ack.owner is None  # an ack: to the connection that sent the command
+    [started] = to_cortex(rig.frame(robot.home))
+    assert isinstance(started.message, BridgeEvent) and started.message.event == "motion_started"
+    assert started.owner == 4
+    refused = rig.open(response_id=2, owner=5)
+    [refusal] = to_cortex(refused)
+    assert isinstance(refusal.message, BridgeAck) and not refusal.message.ok and refusal.owner is None
+    assert to_sim(refused) == [] and rig.core.counters["control_not_owner"] == 1
+    rig.now += SOURCE_NS
+    assert to_sim(rig.frame(robot.home))  # the owner's response plays on
+    rig.control(BridgeEnd(session_id=rig.session, response_id=1), owner=4)
+    rig.now += 500 * MS
+    assert [c.owner for c in to_cortex(rig.core.on_tick(rig.now))] == [4]  # motion_finished, to the owner only
+
+
+def test_a_response_halts_when_its_owners_connection_closes(robot: RobotDescription) -> None:
+    rig = Rig(robot)
+    rig.open(owner=4)
+    rig.frame(nudged(robot, 0.02))
+    assert rig.core.on_disconnect(5, rig.now) == []  # another connection: nothing changes
+    halted = rig.core.on_disconnect(4, rig.now)
+    assert [p.kind for p in to_sim(halted)] == [PacketKind.ABORT] and rig.core.counters["aborted_owner_gone"] == 1
+    assert to_sim(rig.frame(nudged(robot, 0.03))) == []  # nothing of it plays any more
+    [reopened] = to_cortex(rig.open(response_id=2, owner=6))  # CORTEX's reconnected link
+    assert isinstance(reopened.message, BridgeAck) and reopened.message.ok

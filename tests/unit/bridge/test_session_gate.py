@@ -203,3 +203,28 @@ def test_only_the_connection_that_opened_a_response_may_end_abort_or_pause_it() 
     assert gate.is_active(S1, 1) and gate.active is not None and not gate.active.paused
     assert gate.rejected_control["not_owner"] == 3
     assert gate.pause(S1, 1, True, 7).ok and gate.abort(S1, 1, 7).closed is not None
+
+
+def test_another_connection_cannot_replace_a_sessions_open_response() -> None:
+    """Probe (issue 32): a `bridge_open` from any connection replaced the response another had open."""
+    gate = SessionGate()
+    assert gate.open(S1, 1, MotionKind.SPEAK, owner=7).ok
+    for response_id in (1, 2):
+        refused = gate.open(S1, response_id, MotionKind.SPEAK, owner=8)
+        assert not refused.ok and refused.refused == "not_owner" and refused.closed is None
+    assert gate.is_active(S1, 1) and gate.active is not None and gate.active.owner == 7
+    assert reason(gate.admit(frame(1, 1))) == "accepted"  # its frames still pass
+    barge_in = gate.open(S1, 2, MotionKind.SPEAK, owner=7)  # the owner's newer response preempts its own
+    assert barge_in.ok and barge_in.closed is not None and barge_in.closed.response_id == 1
+    other_session = gate.open(S2, 1, MotionKind.SPEAK, owner=8)  # one robot: the session that spoke last moves it
+    assert other_session.ok and gate.is_active(S2, 1)
+
+
+def test_a_closed_connection_releases_its_response_and_a_reconnected_owner_opens_the_next() -> None:
+    gate = SessionGate()
+    gate.open(S1, 3, MotionKind.SPEAK, owner=7)
+    assert gate.release(8) is None and gate.is_active(S1, 3)  # not its response
+    released = gate.release(7)
+    assert released is not None and released.response_id == 3 and gate.active is None
+    assert reason(gate.admit(frame(3, 1))) == "stale_response"  # like an abort: it never plays again
+    assert gate.open(S1, 4, MotionKind.SPEAK, owner=9).ok  # CORTEX's new link

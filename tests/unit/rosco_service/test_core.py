@@ -117,6 +117,25 @@ def test_a_newer_response_on_the_connection_supersedes_the_older() -> None:
     assert list(core.sessions) == [(SESSION, 2)]
 
 
+def test_another_connection_cannot_open_a_response_of_a_session_that_has_one_open() -> None:
+    """Probe (issue 32): a second connection's open must not take a session's co-speech from its CORTEX link; the
+    session's next response opens once the link that owned it has closed (a reconnected CORTEX)."""
+    core = new_core()
+    open_session(core, 1, 0)  # on connection 1
+    for response_id in (1, 2):  # the same response, or the session's next one
+        open_it = CoSpeechOpen(session_id=SESSION, response_id=response_id, sample_rate_hz=RATE)
+        [refused] = core.on_control(open_it, 2, 0)
+        assert refused.connection == 2 and isinstance(refused.message, ErrorMessage)
+        assert refused.message.code == "not_owner" and refused.message.response_id == response_id
+    assert list(core.sessions) == [(SESSION, 1)] and core.sessions[(SESSION, 1)].connection == 1
+    assert core.counters["not_owner_cospeech_open"] == 2
+    other = core.on_control(CoSpeechOpen(session_id="cd" * 16, response_id=1, sample_rate_hz=RATE), 2, 0)
+    assert [type(c.message).__name__ for c in other if isinstance(c, ToCortex)] == ["CoSpeechOpened"]  # its own
+    core.on_disconnect(1, 0)
+    reopened = core.on_control(CoSpeechOpen(session_id=SESSION, response_id=2, sample_rate_hz=RATE), 3, 0)
+    assert [type(c.message).__name__ for c in reopened if isinstance(c, ToCortex)] == ["CoSpeechOpened"]
+
+
 # --- bounded inputs (issue 32) ----------------------------------------------------------------------
 
 
