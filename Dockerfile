@@ -9,7 +9,7 @@ RUN npm ci --no-audit --no-fund
 FROM python:3.11-slim-bookworm
 
 RUN apt-get update \
- && apt-get install -y --no-install-recommends espeak-ng sox libosmesa6 build-essential cmake \
+ && apt-get install -y --no-install-recommends espeak-ng sox libosmesa6 ffmpeg build-essential cmake \
  && rm -rf /var/lib/apt/lists/*
 
 WORKDIR /app

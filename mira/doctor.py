@@ -17,7 +17,7 @@ from pydantic import SecretStr
 
 from mira_common.config import DEV_UDP_KEY, MiraConfig, load_config
 
-APT_PACKAGES = "espeak-ng sox libosmesa6 pocketsphinx-testdata assimp-testmodels"
+APT_PACKAGES = "espeak-ng sox libosmesa6 ffmpeg pocketsphinx-testdata assimp-testmodels"
 
 
 class Status(StrEnum):
@@ -91,6 +91,15 @@ def check_debian_tools(_: MiraConfig) -> list[CheckResult]:
             Status.OK if osmesa else Status.WARN,
             osmesa or "missing (offscreen MuJoCo rendering: contact sheets, previews)",
             "" if osmesa else fix,
+        )
+    )
+    ffmpeg = shutil.which("ffmpeg")
+    results.append(
+        CheckResult(
+            "tool ffmpeg",
+            Status.OK if ffmpeg else Status.WARN,
+            ffmpeg or "missing (videos: mira render, the demo's session video)",
+            "" if ffmpeg else fix,
         )
     )
     compose = shutil.which("docker-compose") or shutil.which("docker")

@@ -1,8 +1,9 @@
-"""The demo's HTML report: the turns, a timeline of the conversation, joint trajectories. Plain SVG, no scripts."""
+"""The demo's HTML report: the session video, the turns, a timeline, joint trajectories. Plain SVG, no scripts."""
 
 from __future__ import annotations
 
 import html
+import os
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -162,6 +163,16 @@ def turns_table(records: Sequence[TurnRecord]) -> str:
     return f"<table><tr>{head}</tr>{''.join(rows)}</table>"
 
 
+def video_section(report: Path, video: Path | None) -> str:
+    if video is None:
+        return ""
+    source = html.escape(Path(os.path.relpath(video, report.parent)).as_posix())
+    return (
+        f'<h2>Session video</h2><video controls preload="metadata" width="640" src="{source}">'
+        f'<a href="{source}">{source}</a></video>'
+    )
+
+
 def write_report(
     path: Path,
     records: Sequence[TurnRecord],
@@ -171,7 +182,9 @@ def write_report(
     state: tuple[np.ndarray, np.ndarray, Sequence[str]],
     groups: dict[str, Sequence[int]],
     runtime_table: str,
+    video: Path | None = None,
 ) -> None:
+    """`video`, an MP4 beside the report, is embedded as an HTML5 player (a relative link: the folder moves whole)."""
     t, q, names = state
     t0 = records[0].started_s - 0.5 if records else 0.0
     plots = "".join(
@@ -184,7 +197,7 @@ def write_report(
 <style>body{{font-family:sans-serif;margin:20px}} table{{border-collapse:collapse;font-size:13px}}
 td,th{{border:1px solid #ccc;padding:4px;vertical-align:top}} pre{{background:#f6f6f6;padding:8px}}</style></head><body>
 <h1>MIRA demo</h1><p>{verdict} of {len(records)} scripted turns behaved as described.</p>
-<h2>Turns</h2>{turns_table(records)}
+{video_section(path, video)}<h2>Turns</h2>{turns_table(records)}
 <h2>Timeline</h2>{timeline_svg(records, events, client_events, playback_starts, t, q)}
 <h2>Joint trajectories (simulator state stream)</h2>{plots}
 <h2>Runtime</h2><pre>{html.escape(runtime_table)}</pre></body></html>"""

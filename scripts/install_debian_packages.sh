@@ -2,7 +2,7 @@
 # Install the Debian packages MIRA needs (idempotent: does nothing when all are present).
 # As root it installs them; otherwise it prints the exact command to run.
 set -euo pipefail
-PACKAGES=(espeak-ng sox libosmesa6 docker-compose pocketsphinx-testdata assimp-testmodels chromium)
+PACKAGES=(espeak-ng sox libosmesa6 ffmpeg docker-compose pocketsphinx-testdata assimp-testmodels chromium)
 # npm installs three.js for the web client; a Node.js that brings its own npm (e.g. nodesource) is fine.
 command -v npm >/dev/null || PACKAGES+=(nodejs npm)
 

@@ -30,6 +30,12 @@ def test_demo_holds_the_scripted_conversation_and_writes_its_report(deployment: 
         assert int(re.split(r"\s{2,}", row)[2]) > 0, row
     report = (folder / "report.html").read_text()
     assert report.count("<svg") >= 3 and "scripted turns behaved as described" in report
+    assert '<video controls preload="metadata" width="640" src="session.mp4">' in report
     state = np.load(folder / "sim_state.npz")
     assert len(state["t"]) > 100 and np.isfinite(state["q"]).all()
+    # The replies as heard, on the state stream's clock: speech fills some of the session, not all of it.
+    speaking = np.abs(state["audio"]) > 1e-3
+    assert len(state["audio"]) == round((state["t"][-1] - state["t"][0]) * state["audio_rate"])
+    assert 0.1 < speaking.mean() < 0.9
+    assert (folder / "session.mp4").stat().st_size > 10_000
     assert any((folder / "traces").glob("*.jsonl"))

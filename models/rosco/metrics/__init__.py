@@ -6,7 +6,7 @@ detail open, the choice is stated at the function that makes it and used everywh
 (import from the module itself; this package re-exports nothing):
 
 * `replay`: FK replay of `q` to the tracked bodies' positions in the chassis frame;
-* `onsets`: the audio onsets (spectral flux) the beat metrics score against;
+* `onsets`: the audio onsets (librosa's `onset_detect`, as the reference code) the beat metrics score against;
 * `beats`: motion beats, BC and BeatAlign, and the beat-timing diagnostics (onset dip, seam beats,
   beat rate, holds);
 * `fid`: FID-G, its clip features and the Fréchet distance;

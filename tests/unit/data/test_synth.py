@@ -198,9 +198,9 @@ def test_corpus_motion_scores_higher_on_its_own_speech(generator: ProceduralGest
 
     own = scores(audios)
     other = scores([shuffled_audio(audios, i) for i in range(len(audios))])
-    # BC ~0.24 against ~0.16, BeatAlign ~0.59 against ~0.48 here
+    # BC ~0.23 against ~0.16, BeatAlign ~0.28 against ~0.23 here (its reference smoothing keeps only broad dips)
     assert own[0] > 1.15 * other[0], (own, other)
-    assert own[1] > other[1] + 0.05, (own, other)
+    assert own[1] > other[1] + 0.03, (own, other)
 
 
 def test_onset_clock_slows_after_each_onset_and_catches_up() -> None:
