@@ -6,6 +6,8 @@ acknowledges what it plays: `playback_progress` every 100 ms of playback and
 With `instant_playback` it reports each response's audio as played as soon as all of it has arrived, and
 sends no progress: for evaluations that judge the words (`mira eval dialogue`), a response then ends when
 CORTEX has synthesized it rather than seconds of real-time listening later.
+With `speaker_rate_hz` the client is a sound card's: no thread of its own plays, the card's audio loop
+(`mira/duplex_audio.py`) calls `advance` once a frame and gets the samples the speaker plays in it, at its rate.
 A reader thread records every event and audio frame with its arrival time; each streamed utterance is
 kept with the time each of its frames was sent. Times are `time.monotonic()`, the clock of the services'
 traces (in seconds where they have nanoseconds), so client and service times compare.
@@ -20,6 +22,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+import soxr
 import websockets.sync.client
 
 from mira_common.config import get_config
@@ -36,6 +39,8 @@ class Playback:
     done: bool = False
     stalled_s: float = 0.0  # time the playhead waited for audio not yet arrived, inside the reply (a gap heard)
     playhead: list[tuple[float, float]] = field(default_factory=list)  # (time.monotonic(), played_s) per tick
+    pcm: bytearray = field(default_factory=bytearray)  # float32 at the speaker's rate: what a sound card plays
+    resampler: soxr.ResampleStream | None = None  # one per response: frame edges must not click
 
     def played_at(self, audio_s: float) -> float | None:
         """When the audio `audio_s` into the response was heard (after any gap before it), or None if never."""
@@ -71,6 +76,7 @@ class CortexClient:
     token: str | None = None
     instant_playback: bool = False
     frame_s: float = field(default_factory=lambda: get_config().audio.client_frame_ms / 1000)
+    speaker_rate_hz: int | None = None  # a sound card plays the replies: `advance` is its clock (see above)
     events: list[tuple[float, dict[str, Any]]] = field(default_factory=list)
     audio: list[tuple[float, AudioFrame]] = field(default_factory=list)
     streamed: list[Streamed] = field(default_factory=list)
@@ -83,6 +89,7 @@ class CortexClient:
         self._closed = threading.Event()
         self._reader = threading.Thread(target=self._read, daemon=True)
         self._player = threading.Thread(target=self._play, daemon=True)
+        self._last_report = time.monotonic()
 
     def hello(self, **fields: Any) -> dict[str, Any]:
         # Playback starts at the player's next tick after the audio arrives: half a tick later on average.
@@ -94,7 +101,8 @@ class CortexClient:
         }
         self.send({**hello, "token": self.token, **fields})
         self._reader.start()
-        self._player.start()
+        if self.speaker_rate_hz is None:
+            self._player.start()
         session = self.wait_for("session")
         self.session_id = session["session_id"]
         return session
@@ -159,48 +167,74 @@ class CortexClient:
                 assert isinstance(frame, AudioFrame), frame
                 with self._lock:
                     self.audio.append((now, frame))
-                    self.playback.setdefault(frame.response_id, Playback()).received_s += frame.duration_s
+                    state = self.playback.setdefault(frame.response_id, Playback())
+                    state.received_s += frame.duration_s
+                    if self.speaker_rate_hz is not None:
+                        self._keep_samples(state, frame)
                 continue
             event = json.loads(data)
             with self._lock:
                 self.events.append((now, event))
                 response_id = event.get("response_id")
                 if event["type"] == "tts_end":
-                    self.playback.setdefault(response_id, Playback()).ended = True
+                    state = self.playback.setdefault(response_id, Playback())
+                    state.ended = True
+                    if state.resampler is not None:
+                        state.pcm += state.resampler.resample_chunk(np.zeros(0, np.float32), last=True).tobytes()
                 elif event["type"] == "tts_stop":
                     self.playback.setdefault(response_id, Playback()).stopped = True
 
+    def _keep_samples(self, state: Playback, frame: AudioFrame) -> None:
+        assert self.speaker_rate_hz is not None
+        if state.resampler is None:
+            state.resampler = soxr.ResampleStream(frame.sample_rate, self.speaker_rate_hz, 1, dtype="float32")
+        state.pcm += state.resampler.resample_chunk(frame.samples().astype(np.float32)).tobytes()
+
     def _play(self) -> None:
-        """Real-time playback: each response's playhead advances while it has audio; reports go back to CORTEX."""
-        last_report = last_tick = time.monotonic()
+        """Real-time playback on this process's clock (no sound card)."""
+        last_tick = time.monotonic()
         while not self._closed.is_set():
             time.sleep(self.frame_s)
             now = time.monotonic()
             elapsed, last_tick = now - last_tick, now  # a late wake-up still plays in real time
-            report = now - last_report >= 0.1
-            with self._lock:
-                states = list(self.playback.items())
-            for response_id, state in states:
-                if state.done:
-                    continue
-                if state.started is None:
-                    state.started, elapsed_here = now, 0.0
-                else:
-                    elapsed_here = elapsed
-                played = state.received_s if self.instant_playback else state.played_s + elapsed_here
-                if played > state.received_s and not state.ended and not state.stopped:
-                    state.stalled_s += played - state.received_s
-                state.played_s = min(state.received_s, played)
-                state.playhead.append((now, state.played_s))
-                finished = state.ended and state.played_s >= state.received_s
-                ids = {"session_id": self.session_id, "response_id": response_id, "played_ms": state.played_s * 1000}
-                try:
-                    if state.stopped or finished:
-                        state.done = True
-                        self.send({"type": "playback_done", "interrupted": state.stopped, **ids})
-                    elif report and not self.instant_playback:
-                        self.send({"type": "playback_progress", **ids})
-                except websockets.exceptions.ConnectionClosed:
-                    return
-            if report:
-                last_report = now
+            try:
+                self.advance(now, elapsed)
+            except websockets.exceptions.ConnectionClosed:
+                return
+
+    def advance(self, now: float, elapsed: float) -> np.ndarray:
+        """Plays `elapsed` seconds: each response's playhead advances while it has audio; reports go back to CORTEX.
+        Returns the speaker's samples over that time, every response playing mixed (empty without a sound card)."""
+        rate = self.speaker_rate_hz or 0
+        out = np.zeros(round(elapsed * rate), np.float32)
+        report = now - self._last_report >= 0.1
+        with self._lock:
+            states = list(self.playback.items())
+        for response_id, state in states:
+            if state.done:
+                continue
+            if state.started is None:
+                state.started, elapsed_here = now, 0.0
+            else:
+                elapsed_here = elapsed
+            before = state.played_s
+            played = state.received_s if self.instant_playback else state.played_s + elapsed_here
+            if played > state.received_s and not state.ended and not state.stopped:
+                state.stalled_s += played - state.received_s
+            state.played_s = min(state.received_s, played)
+            state.playhead.append((now, state.played_s))
+            if rate and not state.stopped:
+                with self._lock:
+                    heard = np.frombuffer(state.pcm, np.float32)[round(before * rate) : round(state.played_s * rate)]
+                    out[: len(heard)] += heard[: len(out)]
+                    del heard  # the buffer grows while frames arrive: no view may outlive the lock
+            finished = state.ended and state.played_s >= state.received_s
+            ids = {"session_id": self.session_id, "response_id": response_id, "played_ms": state.played_s * 1000}
+            if state.stopped or finished:
+                state.done = True
+                self.send({"type": "playback_done", "interrupted": state.stopped, **ids})
+            elif report and not self.instant_playback:
+                self.send({"type": "playback_progress", **ids})
+        if report:
+            self._last_report = now
+        return out

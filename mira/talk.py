@@ -1,18 +1,19 @@
 """`mira talk`: a command-line CORTEX client — speak a WAV file (or type) to the robot, hear (save) its replies.
 
 The WAV is streamed as live microphone audio (20 ms frames, real time) followed by silence, so VAD,
-the gate and ASR behave as with a person. With `--mic` the sound card's microphone is streamed
-instead (ALSA's `arecord`, 16 kHz mono) until Ctrl-C; without a sound device it says so and stops.
+the gate and ASR behave as with a person; playback is then simulated in real time (no sound device
+needed), with the playhead reports a real client sends. With `--mic` the sound card is used instead
+(ALSA's `aplay` and `arecord`, 16 kHz mono) until Ctrl-C: the replies play on its speaker and its
+microphone is streamed through the echo canceller (`aec.*`, `mira/duplex_audio.py`), so the robot does
+not hear itself; without a sound device it says so and stops.
 The conversation is printed as it happens (`mira/talk_view.py`: readable lines, or JSON lines with
-`--json`); each reply's audio is written to `--save DIR/reply_<response_id>.wav`. Playback is simulated
-in real time (no sound device needed), with the playhead reports a real client sends.
+`--json`); each reply's audio is written to `--save DIR/reply_<response_id>.wav`.
 """
 
 from __future__ import annotations
 
 import argparse
 import shutil
-import subprocess
 import sys
 import time
 import wave
@@ -21,11 +22,13 @@ from typing import Any
 
 import numpy as np
 
+from mira.alsa_card import AlsaSoundCard
 from mira.client import CortexClient
+from mira.duplex_audio import DuplexAudio
 from mira.talk_view import JsonLinesView, ReadableView, TalkView
 from mira_common.audio import read_wav, resample
+from mira_common.audio_processing import EchoCanceller
 from mira_common.config import get_config
-from mira_common.protocol.audio_frame import AudioFrame
 
 
 def save_replies(client: CortexClient, folder: Path) -> list[tuple[int, Path]]:
@@ -43,29 +46,24 @@ def save_replies(client: CortexClient, folder: Path) -> list[tuple[int, Path]]:
     return paths
 
 
-def stream_microphone(client: CortexClient, rate: int, show_new: Any) -> None:
-    """Live microphone audio in the client's frames until Ctrl-C (the replies print as they come)."""
-    frame_bytes = 2 * round(client.frame_s * rate)
-    command = ["arecord", "-q", "-t", "raw", "-f", "S16_LE", "-c", "1", "-r", str(rate)]
-    with subprocess.Popen(command, stdout=subprocess.PIPE) as recorder:
-        assert recorder.stdout is not None
-        print("listening  (Ctrl-C ends)", file=sys.stderr, flush=True)  # stdout is the conversation (--json)
-        try:
-            for seq in iter(int, 1):
-                pcm = recorder.stdout.read(frame_bytes)
-                if len(pcm) < frame_bytes:
-                    break
-                client.send_bytes(AudioFrame(0, seq, rate, pcm).encode())
-                show_new()
-        except KeyboardInterrupt:
-            pass
-        finally:
-            recorder.terminate()
+def talk_through_sound_card(client: CortexClient, rate: int, show_new: Any) -> None:
+    """Speaker and microphone, the echo cancelled, until Ctrl-C (the replies print as they come)."""
+    card = AlsaSoundCard(rate)
+    audio = DuplexAudio(client, card, EchoCanceller(get_config().aec, rate), rate)
+    print("listening  (Ctrl-C ends)", file=sys.stderr, flush=True)  # stdout is the conversation (--json)
+    try:
+        while True:
+            audio.step()
+            show_new()
+    except (KeyboardInterrupt, EOFError):
+        pass
+    finally:
+        card.close()
 
 
 def microphone_problem() -> str | None:
-    if shutil.which("arecord") is None:
-        return "no `arecord` (Debian: alsa-utils); stream a file with --wav instead"
+    if shutil.which("arecord") is None or shutil.which("aplay") is None:
+        return "no `arecord`/`aplay` (Debian: alsa-utils); stream a file with --wav instead"
     if not Path("/dev/snd").exists():
         return "no sound device on this machine; stream a file with --wav instead"
     return None
@@ -77,7 +75,9 @@ def command(args: argparse.Namespace) -> int:
         print(f"mira talk --mic: {problem}")
         return 2
     endpoint = config.services.cortex
-    client = CortexClient(args.url or f"ws://{endpoint.host}:{endpoint.port}/v1/session", token=args.token)
+    rate = config.audio.sample_rate_hz
+    url = args.url or f"ws://{endpoint.host}:{endpoint.port}/v1/session"
+    client = CortexClient(url, token=args.token, speaker_rate_hz=rate if args.mic else None)
     view: TalkView = JsonLinesView() if args.json else ReadableView()
     client.hello()
     printed = 0
@@ -90,7 +90,7 @@ def command(args: argparse.Namespace) -> int:
         printed = len(events)
 
     if args.mic:
-        stream_microphone(client, config.audio.sample_rate_hz, show_new)
+        talk_through_sound_card(client, rate, show_new)
     if args.wav:
         samples, rate = read_wav(Path(args.wav))
         audio = resample(samples, rate, config.audio.sample_rate_hz)

@@ -51,6 +51,7 @@ def cmd_arbitrate(args: argparse.Namespace) -> int:
             transcript=case["transcript"],
             playback_active=case["playback_active"],
             robot_utterance=case.get("robot_utterance", ""),
+            robot_played=case.get("robot_played", ""),
             history=tuple(Turn(t["role"], t["text"]) for t in case.get("history", [])),
             affect=case.get("affect"),
         )

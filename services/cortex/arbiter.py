@@ -18,16 +18,9 @@ from typing import Protocol
 
 from mira_common.config import ArbiterConfig
 from mira_common.protocol.client import Decision
-
-WORD = re.compile(r"[a-z0-9']+")
-
-
-def words(text: str) -> list[str]:
-    return WORD.findall(text.lower().replace("-", " "))
-
-
-def phrase(text: str) -> str:
-    return " ".join(words(text))
+from services.cortex.hold import HoldPhrases
+from services.cortex.self_echo import echo_share
+from services.cortex.tokens import phrase, words
 
 
 @dataclass(frozen=True)
@@ -41,6 +34,9 @@ class TurnContext:
     transcript: str
     playback_active: bool
     robot_utterance: str = ""  # what the robot is saying now, or said last
+    # What its audio played in the last `arbiter.echo_window_s` (by the playhead); empty where no playhead is
+    # known (an eval file, typed input): the echo rule then compares with `robot_utterance`.
+    robot_played: str = ""
     history: tuple[Turn, ...] = ()
     affect: str | None = None
 
@@ -72,7 +68,7 @@ class TurnArbiter:
         self._fillers = {phrase(p) for p in config.fillers}
         self._laughter = {phrase(p) for p in config.laughter}
         self._backchannels = {phrase(p) for p in config.backchannels}
-        self._stops = {phrase(p) for p in config.stop_phrases}
+        self._stops = HoldPhrases(config)
         self._wake = sorted({phrase(p) for p in config.wake_words}, key=len, reverse=True)
 
     def decide(self, context: TurnContext) -> ArbiterDecision:
@@ -107,16 +103,16 @@ class TurnArbiter:
             return "laughter", Decision.IGNORE, "laughter only"
         if context.playback_active and said in self._backchannels:
             return "backchannel", Decision.IGNORE, "listener feedback while the robot speaks"
-        if said in self._stops or (said.startswith("please ") and said[7:] in self._stops):
+        # Before the stop and wake-word rules: the robot's own "…, stop" or "I'm MIRA" heard back is no command.
+        if context.playback_active and len(tokens) >= self.config.echo_min_words:
+            played = words(context.robot_played or context.robot_utterance)
+            if echo_share(tokens, played, self.config.echo_word_similarity) >= self.config.echo_overlap:
+                return "self_echo", Decision.IGNORE, "the robot's own words picked up"
+        if self._stops.is_stop(said):
             return "stop_command", interrupt, "explicit stop"
         for wake in self._wake:
             if said == wake or said.startswith(wake + " ") or said.endswith(" " + wake):
                 return "wake_word", interrupt, f"addressed by name ({self.config.robot_name})"
-        robot = set(words(context.robot_utterance))
-        if context.playback_active and len(tokens) >= self.config.echo_min_words and robot:
-            shared = sum(token in robot for token in tokens) / len(tokens)
-            if shared >= self.config.echo_overlap and said in phrase(context.robot_utterance):
-                return "self_echo", Decision.IGNORE, "the robot's own words picked up"
         return None
 
 

@@ -23,7 +23,7 @@ from services.cortex.arbiter import ArbiterDecision
 class SpeechStarted:
     utterance_id: int
     audio_ms: float  # the speech onset's position in the session's input audio
-    voiced_until_ms: float  # the end of the chunk that opened the segment (VAD stabilization)
+    voiced_ms: float  # the voiced audio that opened the segment (VAD stabilization)
 
 
 @dataclass(frozen=True)
@@ -31,7 +31,7 @@ class SpeechContinues:
     """Sent once per voiced VAD chunk while speech goes on."""
 
     utterance_id: int
-    voiced_until_ms: float  # the chunk's end in the session's input audio
+    voiced_ms: float  # the segment's voiced audio so far: its voiced chunks summed, pauses and echo left out
 
 
 @dataclass(frozen=True)

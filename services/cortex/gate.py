@@ -4,10 +4,12 @@ Pure and synchronous. Two clocks: the session's clock (`now`, seconds) for playb
 audio's own clock (the `…_audio_s` arguments, seconds into the microphone audio) for the speech. Policy:
 
 - The gate is armed only while playback is active and listening mode is off.
-- Speech is measured on the audio clock, from the segment's VAD onset to the end of its latest voiced
-  chunk, so a stall in processing (chunks handled late, then in a burst) never stretches a filler into
-  an interruption. Speech that began before playback counts only from playback start (speech before
-  the robot talks is not an interruption of it): the count is the smaller of the two.
+- Speech is the segment's voiced time on the audio clock: its voiced chunks summed, not onset to latest
+  voiced chunk. The gaps a segment bridges (under `vad.min_silence_ms`) and chunks the echo guard
+  attributes to the robot's playback are not voice, so a few stray echo chunks spread over a segment
+  never add up to an interruption; and a stall in processing (chunks handled late, then in a burst)
+  never stretches a filler into one. Speech that began before playback counts only from playback start
+  (speech before the robot talks is not an interruption of it): the count is the smaller of the two.
 - When that reaches `threshold_s` (450 ms), it fires once for the segment; shorter speech (a filler,
   a cough) never fires. Speech end re-arms it for the next segment.
 """
@@ -25,13 +27,8 @@ class EarlyAbort:
 
 @dataclass
 class _Segment:
-    onset_audio_s: float
-    voiced_until_audio_s: float
+    voiced_s: float
     fired: bool = False
-
-    @property
-    def speech_s(self) -> float:
-        return self.voiced_until_audio_s - self.onset_audio_s
 
 
 class InterruptionGate:
@@ -55,16 +52,16 @@ class InterruptionGate:
     def set_listening(self, listening: bool) -> None:
         self.listening = listening
 
-    def on_speech_start(self, onset_audio_s: float, voiced_until_audio_s: float, now: float) -> EarlyAbort | None:
-        """VAD opened a segment that began at `onset_audio_s` and is voiced through `voiced_until_audio_s`."""
+    def on_speech_start(self, voiced_s: float, now: float) -> EarlyAbort | None:
+        """VAD opened a segment on `voiced_s` of voiced audio."""
         if self._segment is None:
-            self._segment = _Segment(onset_audio_s, voiced_until_audio_s)
+            self._segment = _Segment(voiced_s)
         return self._check(now)
 
-    def on_speech(self, voiced_until_audio_s: float, now: float) -> EarlyAbort | None:
-        """VAD reports a voiced chunk ending at `voiced_until_audio_s` (once per chunk)."""
+    def on_speech(self, voiced_s: float, now: float) -> EarlyAbort | None:
+        """VAD reports a voiced chunk; the segment has `voiced_s` of voiced audio so far (once per chunk)."""
         if self._segment is not None:
-            self._segment.voiced_until_audio_s = max(self._segment.voiced_until_audio_s, voiced_until_audio_s)
+            self._segment.voiced_s = max(self._segment.voiced_s, voiced_s)
         return self._check(now)
 
     def on_speech_end(self) -> None:
@@ -81,7 +78,7 @@ class InterruptionGate:
         if segment is None or segment.fired or not self.armed:
             return None
         assert self.playback_started_at is not None
-        counted = min(segment.speech_s, now - self.playback_started_at)
+        counted = min(segment.voiced_s, now - self.playback_started_at)
         if counted + 1e-9 < self.threshold_s:
             return None
         segment.fired = True

@@ -1,33 +1,82 @@
-"""Words that stop the robot's speech the moment a partial transcript holds them ("stop", "wait", "quiet").
+"""Stop and hold phrases with fillers, discourse words and politeness around them ("um, stop", "could you
+stop, please", "alright, that's enough, stop", "hey, hold on a second").
 
 A short command is over before the interruption gate's 450 ms of speech and would otherwise wait for
-the end of the turn. Heard while the robot speaks, at the start of the utterance after any fillers,
-politeness or the robot's name ("um, please stop", "okay MIRA, wait"), a stop or hold phrase stops the
-speech on the first partial that has it. Nothing is decided for good here: the final transcript is
-arbitrated as any other, and if it turns out not to be for the robot ("stop it, Tommy" said to a child)
-the stopped response continues where it was cut, as after any false interruption.
+the end of the turn. Heard while the robot speaks, at the start of the utterance (`heard`, on partial
+transcripts), a stop or hold phrase stops the speech on the first partial that has it. Nothing is decided
+for good there: the final transcript is arbitrated as any other (the arbiter's stop rule is `is_stop`),
+and if it turns out not to be for the robot the stopped response continues where it was cut.
+
+The words around a phrase are a closed set (`POLITE`, the configured fillers, the robot's name); anything
+else around a stop phrase makes it part of another sentence ("don't stop", "the bus stop", "stop it,
+honey", "stop by the store"), which is left to the arbiter's backend:
+
+- `heard`: a hold phrase at the start holds whatever follows ("wait, what about Mars?"); a stop phrase only
+  while nothing but politeness and other commands follows it, since most of its other uses continue with
+  content ("stop sign", "quiet places").
+- `is_stop`: the whole transcript is stop phrases (at least one), hold phrases and politeness only.
 """
 
 from __future__ import annotations
 
-from mira_common.config import ArbiterConfig
-from services.cortex.arbiter import phrase
+from collections.abc import Iterable
 
-LEAD_INS = {"please", "okay", "ok", "oh", "hey", "so", "well", "no", "sorry", "excuse", "me"}
+from mira_common.config import ArbiterConfig
+from services.cortex.tokens import phrase, words
+
+# Discourse words, politeness and request frames ("could you …", "… for a second, thanks"), in any position.
+POLITE = {
+    "please", "okay", "ok", "oh", "hey", "so", "well", "no", "sorry", "excuse", "me", "alright", "all", "right",
+    "just", "now", "look", "listen", "yeah", "thanks", "thank", "you", "could", "can", "would", "will", "for",
+    "a", "second", "sec", "moment", "minute", "there", "already", "then",
+}  # fmt: skip
+
+
+def _longest_first(phrases: Iterable[str]) -> list[tuple[str, ...]]:
+    return sorted({tuple(phrase(p).split()) for p in phrases} - {()}, key=len, reverse=True)
 
 
 class HoldPhrases:
     def __init__(self, config: ArbiterConfig) -> None:
-        phrases = {phrase(p) for p in (*config.stop_phrases, *config.hold_phrases)}
-        self._phrases = sorted((p.split() for p in phrases if p), key=len, reverse=True)
-        self._lead_ins = LEAD_INS | {phrase(p) for p in config.fillers} | set(phrase(config.robot_name).split())
+        self._stops = _longest_first(config.stop_phrases)
+        self._holds = _longest_first(config.hold_phrases)
+        self._polite = POLITE | {phrase(p) for p in config.fillers} | set(words(config.robot_name))
 
     def heard(self, transcript: str) -> str | None:
-        """The stop or hold phrase `transcript` opens with (after lead-ins), or None."""
-        tokens = phrase(transcript).split()
-        while tokens and tokens[0] in self._lead_ins:
-            tokens = tokens[1:]
-        for words in self._phrases:
-            if tokens[: len(words)] == words:
-                return " ".join(words)
+        """The stop or hold phrase a partial transcript opens with (after politeness), or None."""
+        tokens = words(transcript)
+        at = 0
+        while at < len(tokens):
+            if (hold := self._match(self._holds, tokens, at)) is not None:
+                return " ".join(hold)
+            if (stop := self._match(self._stops, tokens, at)) is not None:
+                return " ".join(stop) if self._commands_only(tokens, at + len(stop)) is not None else None
+            if tokens[at] not in self._polite:
+                return None
+            at += 1
+        return None
+
+    def is_stop(self, transcript: str) -> bool:
+        """Is the transcript one or more stop phrases with politeness (and hold phrases) around them?"""
+        return bool(self._commands_only(words(transcript), 0))
+
+    def _commands_only(self, tokens: list[str], at: int) -> int | None:
+        """How many stop phrases `tokens[at:]` holds, or None if it has words other than commands and politeness."""
+        stops = 0
+        while at < len(tokens):
+            if (stop := self._match(self._stops, tokens, at)) is not None:
+                stops, at = stops + 1, at + len(stop)
+            elif (hold := self._match(self._holds, tokens, at)) is not None:
+                at += len(hold)
+            elif tokens[at] in self._polite:
+                at += 1
+            else:
+                return None
+        return stops
+
+    @staticmethod
+    def _match(phrases: list[tuple[str, ...]], tokens: list[str], at: int) -> tuple[str, ...] | None:
+        for words_ in phrases:
+            if tuple(tokens[at : at + len(words_)]) == words_:
+                return words_
         return None

@@ -2,7 +2,8 @@
 
 Sans-I/O with the VAD model injected (silero runs in well under a millisecond per chunk, so it is
 called inline). Input PCM is cut into `vad.chunk_samples` chunks; a chunk the echo guard attributes
-to the robot's own playback counts as silence; the segmenter turns probabilities into utterances.
+to the robot's own playback counts as silence, so it neither opens, extends nor bridges an utterance, nor
+adds to the voiced time the gate counts; the segmenter turns probabilities into utterances.
 An open utterance's audio (from `pre_roll_ms` before its speech) is re-transcribed every
 `partial_interval_ms` of audio, and at once when the voice pauses: if the pause turns out to end the
 utterance, that transcript already covers every voiced chunk and serves as the final one (the shell
@@ -107,7 +108,7 @@ class Listener:
             if isinstance(event, Opened):
                 outputs += self._open(event)
             elif isinstance(event, Continues):
-                outputs += self._continue(chunk, event.voiced)
+                outputs += self._continue(chunk, event)
             elif isinstance(event, Paused):
                 outputs.append(JudgeTurn(self._utterance_id, self._transcribe(final=False).audio, self._voiced_until_s))
             else:
@@ -125,18 +126,18 @@ class Listener:
         self._utterance = [lead_in, history[-min(len(history), wanted) :]]
         self._since_partial = 0
         self._voiced_until_s, self._was_voiced = self.samples_in / self.rate, True
-        return [SpeechStarted(self._utterance_id, event.speech_from_s * 1e3, self._voiced_until_s * 1e3)]
+        return [SpeechStarted(self._utterance_id, event.speech_from_s * 1e3, event.voiced_s * 1e3)]
 
-    def _continue(self, chunk: np.ndarray, voiced: bool) -> list[ListenerOutput]:
+    def _continue(self, chunk: np.ndarray, event: Continues) -> list[ListenerOutput]:
         assert self._utterance is not None
         self._utterance.append(chunk)
         self._since_partial += len(chunk)
         outputs: list[ListenerOutput] = []
-        if voiced:
+        if event.voiced:
             self._voiced_until_s = self.samples_in / self.rate
-            outputs.append(SpeechContinues(self._utterance_id, self._voiced_until_s * 1e3))
-        pause_began = self._was_voiced and not voiced
-        self._was_voiced = voiced
+            outputs.append(SpeechContinues(self._utterance_id, event.voiced_s * 1e3))
+        pause_began = self._was_voiced and not event.voiced
+        self._was_voiced = event.voiced
         if self._since_partial >= self.partial_every or pause_began:
             self._since_partial = 0
             outputs.append(self._transcribe(final=False))

@@ -175,10 +175,10 @@ class Harness:
 
         `partial`: (seconds into the speech, text) of a partial transcript ASR delivers on the way."""
         utterance = next(self._utterances)
-        self.at(start, SpeechStarted(utterance, start * 1e3, start * 1e3))
+        self.at(start, SpeechStarted(utterance, start * 1e3, 0.0))
         t = start + VAD_CHUNK_S
         while t < start + duration:
-            self.at(t, SpeechContinues(utterance, t * 1e3))
+            self.at(t, SpeechContinues(utterance, (t - start) * 1e3))
             t += VAD_CHUNK_S
         if partial is not None:
             self.at(start + partial[0], TranscriptPartial(utterance, partial[1]))

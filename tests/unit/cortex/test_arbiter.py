@@ -3,15 +3,17 @@
 from __future__ import annotations
 
 import json
+import time
 from pathlib import Path
 
 import pytest
 
 from mira.cli import main
 from mira_common.config import load_config
-from mira_common.protocol.client import Decision
-from services.cortex.arbiter import ArbiterBackend, TurnArbiter, TurnContext
+from mira_common.protocol.client import Decision, ResponseStart
+from services.cortex.arbiter import ArbiterBackend, LexicalClassifier, TurnArbiter, TurnContext
 from services.cortex.backends import build_arbiter
+from tests.unit.cortex.test_controller import decision, presenting
 
 DEV_SET = Path(__file__).resolve().parents[3].parent / "shared" / "eval" / "arbitration_dev.jsonl"
 RULE_CATEGORIES = {
@@ -26,7 +28,8 @@ RULE_CATEGORIES = {
 }
 STORY = "Once upon a time a little fox lived at the edge of a quiet forest"
 
-ARBITER = build_arbiter(load_config())
+CONFIG = load_config()
+ARBITER = build_arbiter(CONFIG)
 
 
 def decide(transcript: str, playing: bool = True, robot: str = STORY) -> tuple[Decision, str | None]:
@@ -123,3 +126,87 @@ def test_dev_set_accuracy_and_every_rule_case_by_rule(capsys: pytest.CaptureFixt
             assert case["decision"] == case["expected"], case
             assert case["basis"] not in ("model", "fallback"), case  # decided by a rule
             assert case["latency_ms"] < 10
+
+
+# --- the robot's own speech heard back (services/cortex/self_echo.py) ---------------------------------
+
+LONG_STORY = (
+    f"{STORY}, and every morning she ran down to the river to drink. One day she met an old turtle who told "
+    "her about a hidden garden beyond the hills, where the flowers sang when the wind blew through them."
+)
+
+
+@pytest.mark.parametrize(
+    "heard",
+    [
+        "at the edge of a quiet forest",
+        "and the edge of the quiet forrest",  # ASR errors: two words replaced, one misspelt
+        "little fox lived at the edge",
+        "she ran down the river to drink",  # a word dropped
+    ],
+)
+def test_an_echo_with_asr_errors_is_the_robots_own_words(heard: str) -> None:
+    assert decide(heard, robot=LONG_STORY) == (Decision.IGNORE, "self_echo")
+
+
+@pytest.mark.parametrize(
+    "said",
+    [
+        "tell me more about the little fox",
+        "what did the fox do in the forest",
+        "no, I wanted the story about the turtle",
+        "was the garden beyond the hills real",
+        "can the flowers really sing",
+    ],
+)
+def test_a_user_turn_that_shares_some_of_the_robots_words_is_not_echo(said: str) -> None:
+    assert decide(said, robot=LONG_STORY)[1] != "self_echo"
+
+
+def test_the_robot_saying_its_own_name_heard_back_is_no_wake_word() -> None:
+    robot = "Hi, I'm MIRA, your robot assistant, and I can tell you the weather."
+    assert decide("MIRA, your robot assistant", robot=robot) == (Decision.IGNORE, "self_echo")
+    assert decide("MIRA, what's the weather?", robot=robot)[1] == "wake_word"
+
+
+def test_echo_is_matched_against_what_played_lately_when_the_playhead_is_known() -> None:
+    played_lately = "where the flowers sang when the wind blew through them"
+    said_long_ago = "at the edge of a quiet forest"
+    verdict = ARBITER.decide(TurnContext(said_long_ago, True, LONG_STORY, robot_played=played_lately))
+    assert verdict.rule != "self_echo"  # those words played too long ago to be heard back now
+    verdict = ARBITER.decide(TurnContext("the flowers sang when the win blew", True, LONG_STORY, played_lately))
+    assert verdict.rule == "self_echo"
+    for question in ("when did the wind blow", "why did the flowers sing"):  # the person's own words around ours
+        assert ARBITER.decide(TurnContext(question, True, LONG_STORY, played_lately)).rule != "self_echo"
+
+
+def test_a_decision_takes_under_10_ms_at_the_99th_percentile() -> None:
+    said = [
+        "",
+        "um",
+        "Stop!",
+        "okay, could you stop talking please",
+        "Mira, what's next",
+        "No, I meant the other one.",
+        "Maria, could you pass me the salt?",
+        "what did the fox do in the forest after she met the old turtle",
+    ]
+    contexts = [TurnContext(text, playing, LONG_STORY * 3) for text in said for playing in (True, False)]
+    # This thread's CPU time: the cost on one core, not the other processes sharing the machine.
+    arbiter = TurnArbiter(CONFIG.arbiter, LexicalClassifier(CONFIG.arbiter.robot_name), clock=time.thread_time)
+    latencies = sorted(arbiter.decide(context).latency_ms for _ in range(25) for context in contexts)
+    p99 = latencies[int(0.99 * (len(latencies) - 1))]
+    print(f"arbiter decision: P50 {latencies[len(latencies) // 2]:.3f} ms, P99 {p99:.3f} ms over {len(latencies)}")
+    assert p99 < 10.0
+
+
+def test_the_robot_never_answers_its_own_echo_but_answers_the_person() -> None:
+    harness = presenting("<motion:speak> Friday works too.")
+    echo = harness.say(3.0, 0.4, "Our proposal is to move the tea meeting.")  # what it just played, misheard
+    harness.run(8.0)
+    assert decision(harness, echo).rule == "self_echo"
+    assert not harness.commands(ResponseStart, 2)  # no reply to itself
+    person = harness.say(8.0, 1.2, "Why not move the team meeting to Friday?")  # some of its words, and new ones
+    harness.run(14.0)
+    assert decision(harness, person).rule != "self_echo"
+    assert harness.commands(ResponseStart, 2)

@@ -1,11 +1,19 @@
-"""The Fast Interruption Gate on a virtual clock, with VAD reporting every voiced 32 ms chunk."""
+"""The Fast Interruption Gate on a virtual clock, with VAD reporting every voiced 32 ms chunk and the segment's
+voiced time so far."""
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 from mira_common.config import load_config
+from mira_common.tracing import EventName
+from services.cortex.echo import EchoGuard
+from services.cortex.events import SpeechContinues, SpeechEnded, SpeechStarted
 from services.cortex.gate import EarlyAbort, InterruptionGate
+from services.cortex.listener import Listener
+from tests.unit.cortex.test_controller import presenting
+from tests.unit.cortex.test_listener import CONFIG, RATE, EnergyVad, silence, voice
 
 CHUNK = 0.032  # silero-vad chunk at 16 kHz
 THRESHOLD = load_config().interruption.threshold_ms / 1000
@@ -14,11 +22,11 @@ THRESHOLD = load_config().interruption.threshold_ms / 1000
 def speak(gate: InterruptionGate, start: float, duration: float, handled_every: float = CHUNK) -> list[EarlyAbort]:
     """The user speaks for `duration` seconds of audio from `start`, each chunk handled `handled_every`
     seconds after the previous one (the chunk length in real time); returns every time the gate fired."""
-    fired = [gate.on_speech_start(start, start, now=start)]
-    audio, now = start, start
-    while audio + CHUNK <= start + duration + 1e-9:
-        audio, now = audio + CHUNK, now + handled_every
-        fired.append(gate.on_speech(audio, now))
+    fired = [gate.on_speech_start(0.0, now=start)]
+    voiced, now = 0.0, start
+    while voiced + CHUNK <= duration + 1e-9:
+        voiced, now = voiced + CHUNK, now + handled_every
+        fired.append(gate.on_speech(voiced, now))
     gate.on_speech_end()
     return [f for f in fired if f is not None]
 
@@ -71,7 +79,7 @@ def test_no_playback_or_listening_mode_disarms_it() -> None:
 
 def test_speech_that_began_before_playback_counts_from_playback_start() -> None:
     gate = InterruptionGate(THRESHOLD)
-    assert gate.on_speech_start(0.0, 0.0, now=0.0) is None
+    assert gate.on_speech_start(0.0, now=0.0) is None
     t = 0.0
     for _ in range(20):  # 0.64 s of speech before the robot talks
         t += CHUNK
@@ -87,7 +95,41 @@ def test_speech_that_began_before_playback_counts_from_playback_start() -> None:
 
 def test_playback_ending_mid_speech_disarms_it() -> None:
     gate = playing_gate()
-    gate.on_speech_start(1.0, 1.0, now=1.0)
-    assert gate.on_speech(1.2, 1.2) is None
+    gate.on_speech_start(0.0, now=1.0)
+    assert gate.on_speech(0.2, 1.2) is None
     gate.on_playback(False, 1.25)
-    assert gate.on_speech(1.6, 1.6) is None
+    assert gate.on_speech(0.6, 1.6) is None
+
+
+def test_it_counts_voiced_time_not_onset_to_latest_chunk() -> None:
+    # Stray chunks (leaked echo) 0.25 s apart keep one segment open for 2 s: 0.35 s of voice in it, no abort.
+    gate = playing_gate()
+    voiced = 2 * CHUNK  # the stabilization run that opened it
+    assert gate.on_speech_start(voiced, now=1.0) is None
+    for k in range(1, 9):
+        voiced += CHUNK
+        assert gate.on_speech(voiced, now=1.0 + 0.25 * k) is None
+    # Then the user talks in the same segment: it fires when the voice in it, echo gaps left out, reaches 450 ms.
+    now, fired = 3.0, None
+    while fired is None:
+        voiced, now = voiced + CHUNK, now + CHUNK
+        fired = gate.on_speech(voiced, now)
+    assert fired.sustained_s == pytest.approx(voiced) and THRESHOLD <= voiced < THRESHOLD + CHUNK
+
+
+def test_stray_echo_chunks_through_the_listener_never_stop_the_robot() -> None:
+    # Echo the guard missed: single voiced 32 ms chunks 224 ms apart (gaps the segmenter bridges) keep one
+    # segment open for 1.8 s while the robot speaks. Onset to latest chunk passed 450 ms; the voice is 320 ms.
+    chunk = np.zeros(512, dtype=np.float32)
+    stray = np.concatenate([voice(0.064), *([chunk] * 6 + [voice(0.032)]) * 8, silence(0.6)])
+    listener = Listener(CONFIG, EnergyVad(), EchoGuard(CONFIG.echo, RATE))
+    harness = presenting()
+    heard = []
+    for i in range(0, len(stray), 512):
+        for output in listener.feed(stray[i : i + 512], 3.0 + (i + 512) / RATE):
+            if isinstance(output, SpeechStarted | SpeechContinues | SpeechEnded):
+                harness.at(3.0 + (i + 512) / RATE, output)
+                heard.append(type(output))
+    assert heard == [SpeechStarted, *[SpeechContinues] * 8, SpeechEnded]  # one segment, all of it
+    harness.run(6.0)
+    assert harness.traces(EventName.EARLY_BARGE_IN_ABORT) == []

@@ -16,11 +16,12 @@ from tests.unit.cortex.test_controller import decision, end_status, presenting
     ("said", "held"),
     [
         ("Stop.", "stop"),
-        ("Um, please stop talking", "stop talking"),
+        ("Um, please stop talking", "please stop talking"),  # the longest configured phrase
         ("Okay MIRA, wait", "wait"),
         ("No, no, hold on a second", "hold on"),
         ("Quiet, please.", "quiet"),
         ("Stopping by the shop later?", None),  # a word that starts like one is not one
+        ("Stop by the shop later?", None),  # a stop phrase with content after it is another sentence
         ("Tell me more about Mars", None),
         ("I said stop", None),  # not at the start: the turn's arbitration decides
     ],

@@ -112,6 +112,20 @@ def test_the_robots_own_voice_is_not_speech_but_a_person_over_it_is() -> None:
     assert any(isinstance(o, SpeechStarted) for o in listen(barge_in, mixed, start=10.0))
 
 
+def test_echo_between_a_persons_words_is_not_voice_the_gate_counts() -> None:
+    guard = EchoGuard(CONFIG.echo, RATE)
+    robot = voice(3.0, level=0.3)
+    guard.played(robot, starts_at=10.0)
+    mic = 0.4 * np.concatenate([silence(0.12), robot])[: len(robot)]  # the robot's echo throughout
+    for start in (1.0, 1.5):  # the person: two 0.3 s words, the robot's echo alone in the 0.2 s between them
+        mic[round(start * RATE) : round((start + 0.3) * RATE)] += voice(0.3, level=0.15, f0_hz=230.0)
+    listener = Listener(CONFIG, EnergyVad(), guard)
+    outputs = listen(listener, mic, start=10.0)
+    voiced = [o.voiced_ms for o in outputs if isinstance(o, SpeechStarted | SpeechContinues)]
+    assert sum(isinstance(o, SpeechStarted) for o in outputs) == 1  # one utterance: the echo gap is a pause
+    assert voiced[-1] == pytest.approx(600, abs=3 * 32)  # the two words, not the 800 ms from onset to the end
+
+
 def test_after_a_stop_the_reference_no_longer_explains_the_microphone() -> None:
     guard = EchoGuard(CONFIG.echo, RATE)
     robot = voice(2.0, 0.3)
@@ -134,10 +148,10 @@ def test_the_silence_that_ends_a_filler_does_not_count_as_speech() -> None:
     starts = [i for i, o in enumerate(outputs) if isinstance(o, SpeechStarted)]
     continues = [o for o in outputs[starts[0] :] if isinstance(o, SpeechContinues)]
     assert len(continues) <= round(0.3 / 0.032)  # voiced chunks only, not the 320 ms that close it
-    # The gate measures on the audio clock: the voiced span the listener reports is the filler's own.
+    # The gate measures on the audio clock: the voiced time the listener reports is the filler's own.
     start = outputs[starts[0]]
-    assert isinstance(start, SpeechStarted) and start.voiced_until_ms >= start.audio_ms
-    assert continues[-1].voiced_until_ms - start.audio_ms == pytest.approx(300, abs=2 * 32)
+    assert isinstance(start, SpeechStarted) and start.voiced_ms > 0
+    assert continues[-1].voiced_ms == pytest.approx(300, abs=2 * 32)
 
 
 def test_speech_positions_are_the_audio_clocks_however_late_the_audio_is_fed() -> None:
@@ -147,11 +161,9 @@ def test_speech_positions_are_the_audio_clocks_however_late_the_audio_is_fed() -
     stalled = []
     for i in range(0, len(audio), 320):  # each 20 ms frame handled 100 ms after the last: a stalled loop
         stalled += late.feed(audio[i : i + 320], 10.0 + i / 320 * 0.1)
-    positions = [
-        (type(o).__name__, getattr(o, "voiced_until_ms", None)) for o in on_time if not isinstance(o, Transcribe)
-    ]
+    positions = [(type(o).__name__, getattr(o, "voiced_ms", None)) for o in on_time if not isinstance(o, Transcribe)]
     assert positions == [
-        (type(o).__name__, getattr(o, "voiced_until_ms", None)) for o in stalled if not isinstance(o, Transcribe)
+        (type(o).__name__, getattr(o, "voiced_ms", None)) for o in stalled if not isinstance(o, Transcribe)
     ]
 
 
