@@ -20,6 +20,7 @@ categories:
   story: a story on request, long enough to be one
   small_talk: chat with no tool — how it is, likes, thanks, a fun fact
   cannot_do: a request the robot cannot carry out, declined with something said
+  continuation: a remark to someone else while the robot answers — ignored, and the reply goes on with every word
 
 cases:
   # --- greeting ------------------------------------------------------------------------------------
@@ -351,3 +352,31 @@ cases:
     category: cannot_do
     turns:
       - {say: "Can you see what I'm holding?", tool: none, says: [*cannot], no_bare_refusal: true}
+
+  # --- continuation --------------------------------------------------------------------------------
+  # The aside is microphone speech, spoken once the reply has played `bench.mid_answer_s`; long replies
+  # (stories, an open question) leave it time to land while the robot is still talking.
+  - id: continue-feed-the-cat
+    category: continuation
+    turns:
+      - say: "Can you tell me a story about a dragon?"
+        aside: "Hey Tom, did you remember to feed the cat?"
+        continues: true
+  - id: continue-taxi
+    category: continuation
+    turns:
+      - say: "What do you know about the planets of our solar system?"
+        aside: "Sarah, the taxi is here."
+        continues: true
+  - id: continue-dinner
+    category: continuation
+    turns:
+      - say: "Tell me a story about the sea."
+        aside: "Hey Anna, are you coming to dinner?"
+        continues: true
+  - id: continue-phone
+    category: continuation
+    turns:
+      - say: "Tell me a bedtime story about a little owl."
+        aside: "Yes, I'll call you back later, bye."
+        continues: true

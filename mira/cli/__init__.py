@@ -1,4 +1,4 @@
-"""The `mira` command: `mira up`, `mira <service>`, `mira demo`, `mira talk`, `mira bench`, `mira eval`, …
+"""The `mira` command: `mira up`, `mira <service>`, `mira demo`, `mira talk`, `mira bench`, `mira eval`, `mira render`…
 
 Each command group lives in its own module and registers its own sub-parsers; handlers import what they
 run lazily, so `mira --help` and a single service start without loading every model.
@@ -9,9 +9,9 @@ from __future__ import annotations
 import argparse
 from collections.abc import Sequence
 
-from mira.cli import bench, config, conversation, data, dialogue, evaluate, stack, tools
+from mira.cli import bench, config, conversation, data, dialogue, evaluate, render, stack, tools
 
-GROUPS = (stack, conversation, bench, data, evaluate, dialogue, tools, config)
+GROUPS = (stack, conversation, bench, data, evaluate, render, dialogue, tools, config)
 
 
 def build_parser() -> argparse.ArgumentParser:

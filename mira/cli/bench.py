@@ -1,4 +1,5 @@
-"""`mira bench …`: latency and throughput of the bridge, CORTEX, ROSCO, training and the whole stack."""
+"""`mira bench …`: latency and throughput of the bridge, CORTEX, ROSCO, training, the whole stack; a conversation
+through simulated rooms; attack probes."""
 
 from __future__ import annotations
 
@@ -13,7 +14,7 @@ def cmd_bench_bridge(args: argparse.Namespace) -> int:
     from mira.bench.bridge import format_report, run_bench
     from mira_common.config import get_config
 
-    report = asyncio.run(run_bench(get_config(), args.seconds, args.aborts))
+    report = asyncio.run(run_bench(get_config(), args.seconds, args.aborts, args.replay_only))
     emit(format_report(report), report, args.json)
     return 0
 
@@ -23,6 +24,15 @@ def cmd_bench_cortex(args: argparse.Namespace) -> int:
     from mira_common.config import get_config
 
     report = asyncio.run(run_bench(get_config(), args.turns, args.timeout))
+    emit(format_report(report), report, args.json)
+    return 0
+
+
+def cmd_bench_sessions(args: argparse.Namespace) -> int:
+    from mira.bench.sessions import format_report, run_bench
+    from mira_common.config import get_config
+
+    report = asyncio.run(run_bench(get_config(), args.loaders, args.probes, args.churn, args.rss_every, args.timeout))
     emit(format_report(report), report, args.json)
     return 0
 
@@ -54,12 +64,33 @@ def cmd_bench_e2e(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_bench_room(args: argparse.Namespace) -> int:
+    from mira.bench.room import format_report, run_bench
+    from mira_common.config import get_config
+
+    report = asyncio.run(run_bench(get_config(), args.rooms, args.minutes, args.seed, args.aec))
+    emit(format_report(report), report, args.json)
+    return 0
+
+
+def cmd_bench_attack(args: argparse.Namespace) -> int:
+    from mira.bench.attack import format_report, run_bench
+    from mira_common.config import get_config
+
+    report = asyncio.run(run_bench(get_config(), args.running))
+    emit(format_report(report), report, args.json)
+    return 1 if report["failed"] else 0
+
+
 def register(sub: argparse._SubParsersAction) -> None:
     bench = sub.add_parser("bench", help="benchmarks that print tables").add_subparsers(dest="bench", required=True)
 
-    bridge = bench.add_parser("bridge", help="projection latency, tick timing, abort → halted")
+    bridge = bench.add_parser("bridge", help="projection latency, tick timing, abort → halted, 250 Hz replay")
     bridge.add_argument("--seconds", type=float, default=20.0, help="streaming time per load level")
     bridge.add_argument("--aborts", type=int, default=10, help="abort cycles per load level")
+    bridge.add_argument(
+        "--replay-only", action="store_true", help="only the in-process adversarial replay at 250 Hz (no stack)"
+    )
     add_json_flag(bridge)
     bridge.set_defaults(func=cmd_bench_bridge)
 
@@ -76,6 +107,42 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     add_json_flag(e2e)
     e2e.set_defaults(func=cmd_bench_e2e)
+
+    room = bench.add_parser(
+        "room", help="a scripted conversation through simulated rooms: self-interruptions, echo replies, barge-ins"
+    )
+    room.add_argument("--rooms", type=int, default=4, help="simulated rooms (mira/bench/rooms.py), besides the control")
+    room.add_argument("--minutes", type=float, default=1.5, help="robot speech per room, minutes")
+    room.add_argument("--seed", type=int, default=0, help="places the people and draws the lines' timing and noise")
+    room.add_argument(
+        "--aec",
+        choices=("client", "cortex", "off"),
+        default="client",
+        help="who cancels the echo: the robot's audio client, CORTEX's fallback for raw microphones, nobody",
+    )
+    add_json_flag(room)
+    room.set_defaults(func=cmd_bench_room)
+
+    sessions = bench.add_parser(
+        "sessions", help="a probe session's first audio idle vs beside story-telling sessions; RSS over many sessions"
+    )
+    sessions.add_argument("--loaders", type=int, default=6, help="sessions telling stories while the probe asks")
+    sessions.add_argument("--probes", type=int, default=8, help="questions the probe asks, idle and loaded")
+    sessions.add_argument("--churn", type=int, default=50, help="short sessions opened and closed for the RSS rows")
+    sessions.add_argument("--rss-every", type=int, default=10, help="read CORTEX's RSS after this many churn sessions")
+    sessions.add_argument("--timeout", type=float, default=60.0, help="seconds to wait for each reply")
+    add_json_flag(sessions)
+    sessions.set_defaults(func=cmd_bench_sessions)
+
+    attack = bench.add_parser("attack", help="replay the trust-boundary probes (issue 32): pass/fail per probe")
+    attack.add_argument(
+        "--running",
+        action="store_true",
+        help="attack the stack already running at the configured endpoints (this configuration must carry its "
+        "udp.key and cortex.auth_token) instead of starting one",
+    )
+    add_json_flag(attack)
+    attack.set_defaults(func=cmd_bench_attack)
 
     rosco = bench.add_parser("rosco", help="T_gen and RTF per RHPC step for 1-8 concurrent streams")
     rosco.add_argument("--repeats", type=int, default=10)

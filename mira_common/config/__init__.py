@@ -17,6 +17,7 @@ import yaml
 from pydantic import model_validator
 from pydantic_settings import BaseSettings, PydanticBaseSettingsSource, SettingsConfigDict
 
+from mira_common.config.audio_processing import AudioProcessingConfig
 from mira_common.config.behavior import BehaviorConfig, ClipValidationConfig
 from mira_common.config.bench import BenchConfig
 from mira_common.config.bridge import BridgeConfig, SafetyConfig
@@ -34,6 +35,7 @@ from mira_common.config.cortex import (
     TurnConfig,
     VadConfig,
 )
+from mira_common.config.room import RoomBenchConfig
 from mira_common.config.rosco import RoscoServiceConfig
 from mira_common.config.sections import (
     DEV_UDP_KEY,
@@ -79,6 +81,7 @@ class MiraConfig(BaseSettings):
     model_config = SettingsConfigDict(env_prefix="MIRA_", env_nested_delimiter="__", extra="forbid", frozen=True)
 
     audio: AudioConfig = AudioConfig()
+    aec: AudioProcessingConfig = AudioProcessingConfig()
     motion: MotionConfig = MotionConfig()
     rhpc: RhpcConfig = RhpcConfig()
     interruption: InterruptionConfig = InterruptionConfig()
@@ -104,6 +107,7 @@ class MiraConfig(BaseSettings):
     affect: AffectConfig = AffectConfig()
     rosco: RoscoServiceConfig = RoscoServiceConfig()
     bench: BenchConfig = BenchConfig()
+    room: RoomBenchConfig = RoomBenchConfig()
 
     @property
     def t_motion_ms(self) -> float:
@@ -187,6 +191,7 @@ __all__ = [
     "ArbiterConfig",
     "AsrConfig",
     "AudioConfig",
+    "AudioProcessingConfig",
     "BehaviorConfig",
     "BenchConfig",
     "BridgeConfig",
@@ -206,6 +211,7 @@ __all__ = [
     "MotionConfig",
     "RestartConfig",
     "RhpcConfig",
+    "RoomBenchConfig",
     "RoscoServiceConfig",
     "SafetyConfig",
     "ServicesConfig",

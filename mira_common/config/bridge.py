@@ -35,7 +35,8 @@ class BridgeConfig(Section):
         ge=0,
         lt=0.5,
         description="behind its audio clock (after the first transition or late frames), motion plays this much "
-        "faster until it is back on time (0.2: 1.25x speed, so velocities stay within 1.25x the projected budget)",
+        "faster until it is back on time (0.2: 1.25x speed; frames are shortened where that would leave the speed "
+        "budget at the controller)",
     )
     min_lead_s: float = Field(0.02, ge=0, description="a frame due sooner than this is late and is moved later")
     halted_speed_rad_s: float = Field(0.05, gt=0, description="abort: motion_halted once every joint is slower")

@@ -62,8 +62,20 @@ class ArbiterConfig(Section):
     # Heard at the start of a partial transcript while the robot speaks, these stop its speech at once, before
     # the turn ends (the stop phrases too); the final transcript's decision then says what follows.
     hold_phrases: tuple[str, ...] = ("wait", "hold on", "hang on", "one moment", "one second", "just a second")
-    echo_overlap: float = Field(0.8, gt=0, le=1, description="share of words also in the robot's utterance")
+    echo_overlap: float = Field(
+        0.65,
+        gt=0,
+        le=1,
+        description="a transcript during playback whose words are explained this well by one stretch of what the "
+        "robot played, aligned in order (services/cortex/self_echo.py), is its own echo",
+    )
     echo_min_words: int = Field(2, ge=1)
+    echo_word_similarity: float = Field(
+        0.8, gt=0, le=1, description="words at least this alike by their letters count as the same (ASR errors)"
+    )
+    echo_window_s: float = Field(
+        8.0, gt=0, description="what the robot played this long before the final transcript is what an echo repeats"
+    )
     backend_timeout_ms: float = Field(3000.0, gt=0, description="model/classifier query budget")
     backend: Literal["lexical", "llm"] = Field(
         "lexical", description="lexical: the embedded classifier; llm: ask the configured dialogue model"
@@ -149,6 +161,13 @@ class DialogueConfig(Section):
         "As I was saying,",
         max_length=80,
         description="said before the remainder of a reply that continues after an ignored interruption; may be empty",
+    )
+    continuation_generation: Literal["auto", "prefix", "instruction"] = Field(
+        "auto",
+        description="how the model writes what comes after an interrupted reply's remainder: prefix — it writes "
+        "the reply so far again, held to it by llama_cpp's grammar, and only what follows is new; instruction — "
+        "`continuation_instruction` asks for the rest (any backend); auto: prefix for llama_cpp with its grammar "
+        "(told to go on, the 135M model started its story over)",
     )
     continuation_resume: Literal["word", "clause"] = Field(
         "word",
@@ -419,6 +438,15 @@ class LlmConfig(Section):
     max_tokens: int = Field(160, ge=1)
     grammar: bool = Field(True, description="llama_cpp: a GBNF grammar makes every reply start with a valid cue")
     timeout_s: float = Field(30.0, gt=0)
+    kept_kv_mb: float = Field(
+        128.0,
+        ge=0,
+        le=4096,
+        description="llama_cpp: KV caches of conversations kept for their next turn, so that a session's turn after "
+        "another session's evaluates only its own new words (services/cortex/backends/kv_switch.py); the least "
+        "recently used go first. SmolLM2-135M takes ~23 kB a token: 128 MB keep 8 sessions of ~700 tokens "
+        "(0: none kept; each turn then evaluates its whole conversation again when another ran in between)",
+    )
 
 
 class AffectConfig(Section):
@@ -426,6 +454,47 @@ class AffectConfig(Section):
 
     enabled: bool = True
     min_voiced_ms: float = Field(200.0, ge=0, description="less voiced audio than this: no estimate")
+
+
+class SchedulingConfig(Section):
+    """How the sessions share CORTEX's one-at-a-time models (services/cortex/fair_queue.py): the dialogue model,
+    TTS and ASR each run one job at a time for every session, and a job of a session whose listener is waiting
+    goes first."""
+
+    quantum_ms: float = Field(
+        100.0,
+        ge=0,
+        le=10_000,
+        description="a job (a generation, piece by piece) keeps its model at least this long before a session "
+        "ranked ahead of it takes over; each hand-over may cost the dialogue model a KV-cache swap (5–15 ms)",
+    )
+    refill_s: float = Field(
+        2.0,
+        ge=0,
+        le=60,
+        description="a playing response's next work (its generation, its next sentence's synthesis) is due this long "
+        "before its queued audio runs out; until then it runs only while no due work waits",
+    )
+    park_s: float = Field(
+        8.0,
+        gt=0,
+        le=600,
+        description="a response's generation this far ahead of its playback waits until the listener has heard "
+        "more (a story is generated ~15× faster than it is spoken); more than refill_s",
+    )
+    half_life_s: float = Field(
+        10.0,
+        gt=0,
+        le=3600,
+        description="among due work, the session that used the model least recently goes first; a session's use "
+        "halves in this long",
+    )
+
+    @model_validator(mode="after")
+    def _park_beyond_refill(self) -> Self:
+        if self.park_s <= self.refill_s:
+            raise ValueError("cortex.scheduling.park_s must exceed refill_s: parked work would already be due")
+        return self
 
 
 class CortexConfig(Section):
@@ -478,3 +547,4 @@ class CortexConfig(Section):
         description="a client's playhead may run ahead of the audio CORTEX sent for the response by at most this "
         "(rounding, the client's resampling); a report beyond it is refused with `implausible_playback`",
     )
+    scheduling: SchedulingConfig = Field(default_factory=SchedulingConfig)

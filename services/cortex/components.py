@@ -2,7 +2,10 @@
 
 Models are loaded once, at start. Each blocking component gets its own single worker thread: the
 models are not safe to call concurrently, and on a 2-core machine parallel inference only slows
-every call down. An LLM turn arbiter shares the dialogue model's thread (one llama.cpp instance).
+every call down. The dialogue model, TTS and ASR, where sessions wait on each other, are served by a
+`FairWorker` (the session whose listener waits goes first, services/cortex/fair_queue.py); tools, the
+turn detector and the lexical arbiter are short calls on plain single-thread pools. An LLM turn arbiter
+shares the dialogue model's worker.
 """
 
 from __future__ import annotations
@@ -28,12 +31,26 @@ from services.cortex.backends.llm import build_dialogue_model
 from services.cortex.backends.tts import build_synthesizer
 from services.cortex.backends.turn import build_turn_detector
 from services.cortex.backends.vad import SileroVad
+from services.cortex.fair_queue import FairPolicy
+from services.cortex.fair_worker import FairWorker
 from services.cortex.tool_router import ToolRouter, uses_keyword_routing
 from services.cortex.tools import ToolRegistry
 
 
 def _pool(name: str) -> ThreadPoolExecutor:
     return ThreadPoolExecutor(max_workers=1, thread_name_prefix=f"cortex-{name}")
+
+
+def _worker(name: str, config: MiraConfig, parks: bool) -> FairWorker:
+    """`parks`: work far ahead of its playback waits (the dialogue model's: a synthesis is too short to matter)."""
+    scheduling = config.cortex.scheduling
+    policy = FairPolicy(
+        quantum_s=scheduling.quantum_ms / 1000,
+        refill_s=scheduling.refill_s,
+        park_s=scheduling.park_s if parks else None,
+        half_life_s=scheduling.half_life_s,
+    )
+    return FairWorker(name, policy)
 
 
 @dataclass
@@ -44,13 +61,13 @@ class Components:
     model: DialogueModel
     arbiter: TurnArbiter
     tools: ToolRegistry
+    asr: FairWorker
+    llm: FairWorker
+    tts: FairWorker
     router: ToolRouter | None = None  # keyword tool routing (tools.routing)
     turn_detector: TurnDetector | None = None  # the end-of-turn model (turn.detector); None: silence alone
-    asr_pool: ThreadPoolExecutor = field(default_factory=lambda: _pool("asr"))
-    llm_pool: ThreadPoolExecutor = field(default_factory=lambda: _pool("llm"))
-    tts_pool: ThreadPoolExecutor = field(default_factory=lambda: _pool("tts"))
     tool_pool: ThreadPoolExecutor = field(default_factory=lambda: _pool("tools"))
-    arbiter_pool: ThreadPoolExecutor = field(default_factory=lambda: _pool("arbiter"))
+    arbiter_pool: ThreadPoolExecutor | None = field(default_factory=lambda: _pool("arbiter"))  # None: on `llm`
     turn_pool: ThreadPoolExecutor = field(default_factory=lambda: _pool("turn"))
 
     @classmethod
@@ -63,12 +80,15 @@ class Components:
             arbiter=build_arbiter(config),
             tools=ToolRegistry(config.tools, lambda: datetime.now(UTC)),
             turn_detector=build_turn_detector(config),
+            asr=_worker("asr", config, parks=False),
+            llm=_worker("llm", config, parks=True),
+            tts=_worker("tts", config, parks=False),
         )
         if uses_keyword_routing(config):
             components.router = ToolRouter(config.tools, set(components.tools.tools))
-        if config.arbiter.backend == "llm":
+        if config.arbiter.backend == "llm" and components.arbiter_pool is not None:
             components.arbiter_pool.shutdown()
-            components.arbiter_pool = components.llm_pool
+            components.arbiter_pool = None
         return components
 
     def new_vad(self) -> VoiceActivityDetector:
@@ -87,6 +107,17 @@ class Components:
             "end_of_turn": self.config.turn.detector,
         }
 
+    def workers(self) -> dict[str, dict[str, int]]:
+        """Each fair worker's queued jobs and how often it handed a job's model over to another (for /stats)."""
+        return {w.name: {"waiting": w.waiting, "switches": w.switches} for w in (self.asr, self.llm, self.tts)}
+
+    def forget(self, session_id: str) -> None:
+        """A session has ended: the fair workers drop its queued work and its share."""
+        for worker in (self.asr, self.llm, self.tts):
+            worker.forget(session_id)
+
     def shutdown(self) -> None:
-        for pool in {self.asr_pool, self.llm_pool, self.tts_pool, self.tool_pool, self.arbiter_pool, self.turn_pool}:
+        for worker in (self.asr, self.llm, self.tts):
+            worker.shutdown()
+        for pool in {self.tool_pool, self.arbiter_pool, self.turn_pool} - {None}:
             pool.shutdown(wait=False, cancel_futures=True)

@@ -18,6 +18,8 @@ import re
 from dataclasses import dataclass
 from typing import Literal
 
+from mira_common.config import MiraConfig
+
 ResumeAt = Literal["word", "clause"]
 
 WORD = re.compile(r"\S+")
@@ -65,6 +67,19 @@ def without_bridge(heard: str, remainder: str, bridge: str) -> str:
         if remainder.startswith(unheard):
             return remainder[len(unheard) :].lstrip()
     return remainder
+
+
+def own_words(heard: str, bridge: str) -> str:
+    """What was heard of a continuation's own words: its heard text less the bridge phrase it opened with."""
+    bridge = bridge.strip()
+    if heard.startswith(bridge):
+        return heard[len(bridge) :].lstrip()
+    return "" if bridge.startswith(heard) else heard
+
+
+def uses_prefix_continuation(config: MiraConfig) -> bool:
+    mode = config.dialogue.continuation_generation
+    return mode == "prefix" or (mode == "auto" and config.llm.backend == "llama_cpp" and config.llm.grammar)
 
 
 def continuation_text(bridge: str, remainder: str) -> str:

@@ -101,7 +101,7 @@ from services.cortex.commands import (
     ToRosco,
     Trace,
 )
-from services.cortex.continuation import continuation_text, without_bridge
+from services.cortex.continuation import continuation_text, own_words, uses_prefix_continuation, without_bridge
 from services.cortex.cue_prior import CuePrior, uses_cue_prior
 from services.cortex.cues import CueDecision, CueParser, ParseEvent, TextChunk
 from services.cortex.dialogue import ChatMessage, DialogueHistory, GenerationRequest, PromptBuilder, ToolCallRequest
@@ -174,6 +174,7 @@ class InteractionController:
         self.router = router  # keyword tool routing, for a model that cannot call tools
         self.speaks_tool_results = speaks_tool_results(config.tools, router is not None)  # not the model
         self.refusal_guard = uses_refusal_guard(config)
+        self.prefix_continuation = uses_prefix_continuation(config)
         self.capability_guard = uses_capability_guard(config)
         self.cue_prior = CuePrior(config.cues) if uses_cue_prior(config) else None
         self.client_reports_playback = client_reports_playback
@@ -255,7 +256,7 @@ class InteractionController:
             case SpeechStarted():
                 return self._on_speech_started(event, now)
             case SpeechContinues():
-                return self._on_gate(self.gate.on_speech(event.voiced_until_ms / 1e3, now), now)
+                return self._on_gate(self.gate.on_speech(event.voiced_ms / 1e3, now), now)
             case SpeechEnded():
                 return self._on_speech_ended(event, now)
             case TranscriptPartial():
@@ -300,9 +301,7 @@ class InteractionController:
         ]
         if not self._busy():
             commands += self._prefill(self._request())  # while the person speaks: the conversation so far
-        return commands + self._on_gate(
-            self.gate.on_speech_start(event.audio_ms / 1e3, event.voiced_until_ms / 1e3, now), now
-        )
+        return commands + self._on_gate(self.gate.on_speech_start(event.voiced_ms / 1e3, now), now)
 
     def _on_speech_ended(self, event: SpeechEnded, now: float) -> list[Command]:
         self.gate.on_speech_end()
@@ -364,6 +363,7 @@ class InteractionController:
             transcript=text,
             playback_active=utterance.during_playback or self.playback_active,
             robot_utterance=utterance.robot_utterance,
+            robot_played=self._played_recently(now),
             history=self.history.recent_turns(self.config.dialogue.arbiter_history_turns),
             affect=affect,
         )
@@ -484,10 +484,15 @@ class InteractionController:
         return [Prefill(request)]
 
     def _request(
-        self, note: str | None = None, continuation: bool = False, cues: tuple[str, ...] = (), opening: str = ""
+        self,
+        note: str | None = None,
+        continuation: bool = False,
+        cues: tuple[str, ...] = (),
+        opening: str = "",
+        prefix: str = "",
     ) -> GenerationRequest:
         return self.prompts.build(
-            self.history, self.tools, note=note, continuation=continuation, cues=cues, opening=opening
+            self.history, self.tools, note=note, continuation=continuation, cues=cues, opening=opening, prefix=prefix
         )
 
     def _start_response(
@@ -553,19 +558,26 @@ class InteractionController:
         saved, cue, bridge = aborted.saved_context, aborted.cue, self.config.dialogue.continuation_bridge
         if saved is None or cue is None:
             return []  # nothing was said
-        remainder = (
-            saved.remainder if aborted.continuation_of is None else without_bridge(saved.heard, saved.remainder, bridge)
-        )
+        nested = aborted.continuation_of is not None
+        remainder = without_bridge(saved.heard, saved.remainder, bridge) if nested else saved.remainder
         if not remainder and saved.generation_done:
             return []  # it had said everything: nothing to continue
         self.counters["continuations"] += 1
-        note = self.prompts.continuation_note(saved.heard, remainder)
-        request = self._request(note=note, continuation=True, cues=(cue.cue,))
+        # The reply as the model wrote it, up to where it was cut off: the words before this response's own,
+        # what was heard of its own, and the remainder.
+        earlier = " ".join(t for t in (aborted.resumes, own_words(saved.heard, bridge) if nested else saved.heard) if t)
+        if self.prefix_continuation:
+            prefix = " ".join(t for t in (earlier, remainder) if t)
+            request = self._request(continuation=True, cues=(cue.cue,), prefix=prefix)
+        else:
+            note = self.prompts.continuation_note(saved.heard, remainder)
+            request = self._request(note=note, continuation=True, cues=(cue.cue,))
         generate = not saved.generation_done
         commands = self._start_response(now, request, continuation_of=aborted.id, generate=generate)
         response = self.response
         assert response is not None
-        response.parser.resume(cue)
+        response.resumes = earlier
+        response.parser.resume(cue, lead="" if self.prefix_continuation else " ")
         commands += self._route(response, cue, now)  # motion re-opens for the new response_id
         text = continuation_text(bridge, remainder)
         commands += self._parsed(response, [TextChunk(text)], now)
@@ -1053,6 +1065,14 @@ class InteractionController:
     @staticmethod
     def _cue(response: Response) -> str | None:
         return response.cue.cue if response.cue is not None else None
+
+    def _played_recently(self, now: float) -> str:
+        """What the robot's audio played in the last `arbiter.echo_window_s`, by the playhead: what an echo repeats."""
+        response = self.response
+        if response is None or not response.has_audio:
+            return ""
+        head = response.playhead_s(now)
+        return response.played_text(head - self.config.arbiter.echo_window_s, head)
 
     def _robot_utterance(self) -> str:
         """What the robot is saying now, or said last."""

@@ -53,10 +53,12 @@ class CueParser:
         self._fallback_reason: str | None = None  # no valid tag (missing/malformed/unknown): decide on real text
         self._lead = ""  # a continuation's first words begin with this instead of their own leading whitespace
 
-    def resume(self, decision: CueDecision) -> None:
-        """Parse the model's continuation of a reply already spoken in part under `decision`."""
+    def resume(self, decision: CueDecision, lead: str = " ") -> None:
+        """Parse the model's continuation of a reply already spoken in part under `decision`; its first words
+        begin with `lead` ("": with their own leading whitespace, for a model that goes on from inside the
+        reply's last sentence: ", and Pluto.")."""
         self.decision = decision
-        self._lead = " "
+        self._lead = lead
 
     def feed(self, chunk: str) -> list[ParseEvent]:
         if self.decision is not None:

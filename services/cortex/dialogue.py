@@ -67,6 +67,7 @@ class GenerationRequest:
     continuation: bool = False
     cues: tuple[str, ...] = ()  # the cues the reply may open with (the cue prior); () = the whole vocabulary
     opening: str = ""  # the words the reply's speech must start with ('' = any): a story's opening
+    prefix: str = ""  # a continuation's reply so far: written out again first, and only what follows is new
 
 
 @dataclass
@@ -107,12 +108,13 @@ class PromptBuilder:
         continuation: bool = False,
         cues: tuple[str, ...] = (),
         opening: str = "",
+        prefix: str = "",
     ) -> GenerationRequest:
         """The system prompt never changes between turns (vocal affect rides on each user turn instead), so a
         local model's prompt cache keeps it — and every earlier turn — from one turn to the next."""
         tail = (ChatMessage("system", note),) if note else ()
         messages = (ChatMessage("system", self.system), *history.messages, *tail)
-        return GenerationRequest(messages, tools, continuation, cues, opening)
+        return GenerationRequest(messages, tools, continuation, cues, opening, prefix)
 
     def continuation_note(self, spoken: str, unspoken: str) -> str:
         return self.config.continuation_instruction.replace("{spoken}", spoken).replace("{unspoken}", unspoken)

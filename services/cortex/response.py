@@ -7,6 +7,7 @@ with the text generated past the last sentence — is its remainder.
 
 from __future__ import annotations
 
+import re
 from collections import deque
 from dataclasses import dataclass, field
 from enum import StrEnum
@@ -47,6 +48,7 @@ class Response:
     request: GenerationRequest  # the first round's prompt
     utterance_id: int | None = None
     continuation_of: int | None = None
+    resumes: str = ""  # a continuation: the words of the reply it goes on with that come before its own
     status: Status = Status.GENERATING
     failure: str = ""
     cue: CueDecision | None = None
@@ -104,6 +106,19 @@ class Response:
             return 0.0
         until = self.paused_at if self.paused_at is not None else now
         return min(self.audio_sent_s, max(0.0, until - self.audio_start))
+
+    def played_text(self, since_s: float, until_s: float) -> str:
+        """The words whose audio plays from `since_s` to `until_s` into the response, each placed in its segment's
+        audio by its share of the segment's characters."""
+        kept: list[str] = []
+        offset = 0.0
+        for segment in self.segments:
+            duration = segment.audio_s if segment.done else max(segment.audio_s, self._estimated_s(segment.text))
+            for word in re.finditer(r"\S+", segment.text):
+                if since_s <= offset + duration * word.start() / len(segment.text) <= until_s:
+                    kept.append(word.group())
+            offset += segment.audio_s
+        return " ".join(kept)
 
     def resumption(self, played_s: float, resume_at: ResumeAt, generation_done: bool) -> Resumption:
         """The response split where its listener stopped hearing it, `played_s` into its audio."""

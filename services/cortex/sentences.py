@@ -99,7 +99,9 @@ class SentenceSplitter:
     def _sentence_cut(self) -> int | None:
         for match in END.finditer(self._buffer):
             if not self._is_abbreviation(match.start()):
-                return match.end()
+                if len(self._buffer[: match.end()].strip()) <= self.max_chars:
+                    return match.end()
+                break  # a sentence too long even where it ends: cut as if its end had not arrived yet
         if len(self._buffer) <= self.max_chars:
             return None
         clauses = [m.end() for m in CLAUSE.finditer(self._buffer, 0, self.max_chars + 1) if m.end() <= self.max_chars]

@@ -32,6 +32,7 @@ from mira_common.rejection import Rejection
 from mira_common.robot import load_robot
 from mira_common.service import TaskMetrics, configure_logging, create_app, serve
 from mira_common.tracing import TraceWriter
+from services.cortex import heap
 from services.cortex.components import Components
 from services.cortex.robot_model import robot_model
 from services.cortex.session import Session, SessionEnded
@@ -76,8 +77,11 @@ class CortexService:
     def health(self) -> dict[str, Any]:
         if self.components is None:
             return {"healthy": False, "error": self.load_error or "loading models"}
+        # Keyed by the session's place, not its id: /healthz is open to any local process (see `stats`).
         failed = {
-            f"{sid}/{task}": reason for sid, s in self.sessions.items() for task, reason in s.supervisor.failed.items()
+            f"session {index}/{task}": reason
+            for index, s in enumerate(self.sessions.values())
+            for task, reason in s.supervisor.failed.items()
         }
         health = {"sessions": len(self.sessions), **self.components.describe()}
         return {**health, "healthy": False, "failed_tasks": failed} if failed else health
@@ -87,6 +91,7 @@ class CortexService:
         (and a forged control message) name, so the sessions are listed without theirs."""
         return {
             "service": dict(self.counters),
+            "workers": self.components.workers() if self.components is not None else {},
             "sessions": [
                 {
                     "controller": dict(s.controller.counters),
@@ -151,6 +156,7 @@ class CortexService:
                 await session.close()
                 self.sessions.pop(session.session_id, None)
                 self.active.set(len(self.sessions))
+                await asyncio.to_thread(heap.trim)  # what the session freed goes back to the OS (heap.py)
             channel.finish()  # the last events (an error, a response's end), then close
             with contextlib.suppress(TimeoutError, asyncio.CancelledError):
                 await asyncio.wait_for(sender, self.config.cortex.client_drain_ms / 1000)

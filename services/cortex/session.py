@@ -2,19 +2,23 @@
 
 Everything the controller decides runs on the event loop; blocking work (ASR, the dialogue model,
 TTS, tools, an LLM arbiter) runs on the components' worker threads, and each result comes back to the
-loop as a controller event. Cancellation is cooperative: a cancelled stream stops at its next piece,
-and whatever it still delivers is dropped by the controller as stale (and counted there).
+loop as a controller event. ASR, the dialogue model and TTS are shared fairly between the sessions
+(services/cortex/fair_queue.py): each job names its session, and the response it serves, whose audio
+this session reports as it sends it (how far ahead of its listener that response is). Cancellation is
+cooperative: a cancelled stream stops at its next piece, and whatever it still delivers is dropped by
+the controller as stale (and counted there).
 """
 
 from __future__ import annotations
 
 import asyncio
 import logging
-import threading
 import time
 from collections import Counter
 from collections.abc import Callable, Iterator
-from concurrent.futures import Executor
+from concurrent.futures import Executor, Future
+from contextlib import closing
+from functools import partial
 from typing import Any
 
 from mira_common.audio import pcm16_to_float, resample, resample_pcm16
@@ -64,6 +68,7 @@ from services.cortex.commands import (
 from services.cortex.components import Components
 from services.cortex.core import InteractionController
 from services.cortex.echo import EchoGuard
+from services.cortex.echo_fallback import FallbackEchoCanceller
 from services.cortex.end_of_turn import transcript_is_complete
 from services.cortex.events import (
     Arbitrated,
@@ -80,6 +85,7 @@ from services.cortex.events import (
     TtsSegmentDone,
     UserText,
 )
+from services.cortex.fair_worker import Job
 from services.cortex.links import Link, Payload
 from services.cortex.listener import JudgeTurn, Listener, ListenerOutput, Transcribe
 from services.cortex.transcription import (
@@ -94,25 +100,6 @@ from services.cortex.transcription import (
 )
 
 log = logging.getLogger("mira.cortex.session")
-
-
-class Stream:
-    """A cancellable producer on a worker thread: every item it yields becomes a controller event."""
-
-    def __init__(self) -> None:
-        self.cancelled = threading.Event()
-
-    def run(self, produce: Callable[[], Iterator[Event]], post: Callable[[Event], None]) -> None:
-        items = produce()
-        try:
-            for event in items:
-                if self.cancelled.is_set():
-                    break
-                post(event)
-        finally:
-            close = getattr(items, "close", None)
-            if close is not None:
-                close()
 
 
 class Session:
@@ -145,10 +132,17 @@ class Session:
             playout_delay_ms=playout_delay_ms,
         )
         self.echo = EchoGuard(config.echo, config.audio.sample_rate_hz)
+        self.echo_fallback = (  # a client that cancels no echo itself: CORTEX does, against the frames it sent
+            FallbackEchoCanceller(config.aec, config.audio.sample_rate_hz, (playout_delay_ms or 0.0) / 1000)
+            if config.aec.fallback_capability in capabilities
+            else None
+        )
         self.listener = Listener(config, components.new_vad(), self.echo)
         self.affect = components.new_affect()
         self.loop = asyncio.get_running_loop()
-        self._streams: dict[tuple[str, int], Stream] = {}  # ("llm" | "tts", response_id) → running stream
+        self._streams: dict[tuple[str, int], Job] = {}  # ("llm" | "tts", response_id) → its queued or running job
+        self._workers = {"llm": components.llm, "tts": components.tts}
+        self._prefill_job: Job | None = None  # the latest prefill asked for
         self._tts_queue: asyncio.Queue[Synthesize] = asyncio.Queue()
         self.transcription = TranscriptionScheduler()
         self._asr_turn = asyncio.Event()  # set when a transcription request is queued
@@ -198,11 +192,14 @@ class Session:
             )
 
     async def close(self) -> None:
+        if self.echo_fallback is not None and (alignment := self.echo_fallback.alignment()):
+            log.info("session %s: echo fallback, %s", self.session_id, alignment)
         self.execute(self.controller.close(time.monotonic()))
         await asyncio.sleep(self.config.cortex.close_flush_ms / 1000)  # let the abort reach the bridge
-        for stream in self._streams.values():
-            stream.cancelled.set()
+        for (kind, _), job in self._streams.items():
+            self._workers[kind].cancel(job)
         await self.supervisor.stop()
+        self.components.forget(self.session_id)
         self.tracer.close_session(self.session_id)
 
     # --- inputs ----------------------------------------------------------------------------------
@@ -220,6 +217,9 @@ class Session:
             if message.session_id != self.session_id:
                 self._error("wrong_session", f"session {message.session_id} is not this connection's")
                 return
+            if self.echo_fallback is not None:
+                done = isinstance(message, PlaybackDone)
+                self.echo_fallback.report(message.response_id, message.played_ms / 1000, done, time.monotonic())
             self._handle_client(message)
         elif isinstance(message, TextInput):
             self._handle_client(UserText(self.listener.next_utterance_id(), message.text))
@@ -257,6 +257,8 @@ class Session:
             )
             return
         audio = resample(frame.samples(), frame.sample_rate, self.config.audio.sample_rate_hz)
+        if self.echo_fallback is not None:
+            audio = self.echo_fallback.clean(audio, time.monotonic())
         self._listened(self.listener.feed(audio, time.monotonic()))
 
     def _listened(self, outputs: list[ListenerOutput]) -> None:
@@ -336,6 +338,12 @@ class Session:
         self.client.offer(frame.encode())
         reference = resample(pcm16_to_float(command.pcm), command.sample_rate_hz, self.config.audio.sample_rate_hz)
         self.echo.played(reference, command.plays_at)
+        runs_out = command.plays_at + len(reference) / self.config.audio.sample_rate_hz
+        for worker in self._workers.values():  # how far ahead of its listener the response now is
+            worker.playing(self.session_id, command.response_id, runs_out)
+        if self.echo_fallback is not None:
+            samples = pcm16_to_float(command.pcm)
+            self.echo_fallback.sent(command.response_id, samples, command.sample_rate_hz, time.monotonic())
 
     # --- workers -----------------------------------------------------------------------------------
 
@@ -351,17 +359,45 @@ class Session:
             log.error("worker failed: %r", future.exception())
             self.counters["worker_failures"] += 1
 
+    def _watch(self, future: Future[Any]) -> asyncio.Future[Any]:
+        """A fair worker's job on the loop: its failure is logged and counted, as `_submit`'s are."""
+        watched = asyncio.wrap_future(future, loop=self.loop)
+        watched.add_done_callback(self._worker_done)
+        return watched
+
+    def _stream(self, kind: str, response_id: int, events: Iterator[Event]) -> asyncio.Future[Any]:
+        """`events` become controller events one by one, on the `kind` worker, as work for `response_id`; each is a
+        step after which the worker may serve another session first."""
+
+        def post() -> Iterator[None]:
+            with closing(events):  # a cancelled job is closed: the backend's stream closes with it
+                for event in events:
+                    self._post(event)
+                    yield
+
+        key = (kind, response_id)
+        job = self._streams[key] = self._workers[kind].submit(self.session_id, post(), lane=response_id)
+        watched = self._watch(job.future)
+        watched.add_done_callback(lambda _: self._ended(key, job))
+        return watched
+
+    def _ended(self, key: tuple[str, int], job: Job) -> None:
+        if self._streams.get(key) is job:
+            del self._streams[key]
+
     def _arbitrate(self, command: Arbitrate) -> None:
         arbiter = self.components.arbiter
 
         def decide() -> None:
             self._post(Arbitrated(command.utterance_id, arbiter.decide(command.context)))
 
-        self._submit(self.components.arbiter_pool, decide)
+        if self.components.arbiter_pool is None:  # the LLM arbiter: on the dialogue model's worker
+            self._watch(self.components.llm.call(self.session_id, decide).future)
+        else:
+            self._submit(self.components.arbiter_pool, decide)
 
     def _generate(self, command: Generate) -> None:
         response_id = command.response_id
-        stream = self._streams[("llm", response_id)] = Stream()
         model = self.components.model
 
         def produce() -> Iterator[Event]:
@@ -376,10 +412,11 @@ class Session:
                 return
             yield LlmDone(response_id)
 
-        self._submit(self.components.llm_pool, lambda: stream.run(produce, self._post))
+        self._stream("llm", response_id, produce())
 
     def _prefill(self, command: Prefill) -> None:
-        """On the dialogue model's thread, so a generation queued after it finds the cache warm."""
+        """On the dialogue model's thread, so a generation queued after it finds the cache warm: background work, run
+        only while the model has nothing else to do (the state it overwrites is kept, backends/kv_switch.py)."""
         model = self.components.model
 
         def prefill() -> None:
@@ -389,12 +426,15 @@ class Session:
                 log.warning("session %s: prefill failed: %s", self.session_id, exc)
                 self.counters["prefill_failures"] += 1
 
-        self._submit(self.components.llm_pool, prefill)
+        if self._prefill_job is not None:  # superseded: the conversation has moved on (a longer partial transcript)
+            self.components.llm.cancel(self._prefill_job)
+        self._prefill_job = self.components.llm.call(self.session_id, prefill, background=True)
+        self._watch(self._prefill_job.future)
 
     def _cancel(self, kind: str, response_id: int) -> None:
-        stream = self._streams.pop((kind, response_id), None)
-        if stream is not None:
-            stream.cancelled.set()
+        job = self._streams.pop((kind, response_id), None)
+        if job is not None:
+            self._workers[kind].cancel(job)
 
     def _run_tool(self, command: RunTool) -> None:
         tools = self.components.tools
@@ -408,10 +448,8 @@ class Session:
         synthesizer = self.components.synthesizer
         while True:
             command = await self._tts_queue.get()
-            response_id = command.response_id
-            if response_id in self._cleared_tts:
+            if command.response_id in self._cleared_tts:
                 continue
-            stream = self._streams[("tts", response_id)] = Stream()
 
             def produce(command: Synthesize = command) -> Iterator[Event]:
                 try:
@@ -422,8 +460,7 @@ class Session:
                     return
                 yield TtsSegmentDone(command.response_id, command.segment)
 
-            await self.loop.run_in_executor(self.components.tts_pool, stream.run, produce, self._post)
-            self._streams.pop(("tts", response_id), None)
+            await self._stream("tts", command.response_id, produce())
 
     async def _asr_worker(self) -> None:
         """The TranscriptionScheduler's decodes, one at a time on the ASR thread."""
@@ -433,10 +470,9 @@ class Session:
             self._asr_turn.clear()
             request = self._transcription(self.transcription.turn())
             while request is not None:
+                decode = partial(recognizer.transcribe, request.audio, request.final)
                 try:
-                    text = await self.loop.run_in_executor(
-                        self.components.asr_pool, recognizer.transcribe, request.audio, request.final
-                    )
+                    text = await asyncio.wrap_future(self.components.asr.call(self.session_id, decode).future)
                 except Exception as exc:
                     commands = self.transcription.failed(request, f"{type(exc).__name__}: {exc}")
                 else:

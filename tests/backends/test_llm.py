@@ -314,6 +314,17 @@ def test_a_story_request_held_to_its_opening_gets_a_story(llama: LlamaCppModel, 
     assert len(spoken.split()) >= 20, spoken
 
 
+def test_a_continuation_writes_the_reply_so_far_again_and_streams_only_what_follows(llama: LlamaCppModel) -> None:
+    so_far = "Once upon a time, in the land of Eldrador, there was a dragon named Eira. She could change her"
+    history = DialogueHistory(CONFIG.dialogue.history_turns)
+    history.add(ChatMessage("user", "Can you tell me a story about a dragon?"))
+    history.add(ChatMessage("assistant", "Once upon a time, in the", interrupted=True, cue="speak"))
+    request = PromptBuilder(CONFIG.dialogue, CUES).build(history, (), continuation=True, cues=("speak",), prefix=so_far)
+    rest = "".join(timed_stream(llama, request))
+    assert "<motion:" not in rest and not rest.lstrip().startswith("Once upon a time"), rest
+    assert "Once upon a time" not in rest, rest  # it goes on with the story, not over again
+
+
 def test_a_history_with_a_tool_round_is_answered_as_text(llama: LlamaCppModel) -> None:
     call = ToolCallRequest("call_0", "get_time", {"timezone": "UTC"})
     history = DialogueHistory(CONFIG.dialogue.history_turns)
@@ -386,8 +397,13 @@ def test_a_prefill_leaves_a_turn_only_its_own_words_to_evaluate(llama: LlamaCppM
     llama.prefill(prompts.build(conversation("Something else entirely, to clear the cache."), ()))
     llama.prefill(prompts.build(history, ()))
     prefilled_turn = evaluated_before_first_piece(llama, prompts.build(history, ()))
+    # Another conversation in between: this one's state is kept (backends/kv_switch.py) and started from again.
     llama.prefill(prompts.build(conversation("Something else entirely, to clear the cache."), ()))
-    cold = evaluated_before_first_piece(llama, prompts.build(history, ()))
+    kept = evaluated_before_first_piece(llama, prompts.build(history, ()))
+    unkept = LlamaCppModel(load_config(llm={"backend": "llama_cpp", "model": "bundled", "kept_kv_mb": 0}).llm, CUES)
+    unkept.prefill(prompts.build(conversation("Something else entirely, to clear the cache."), ()))
+    cold = evaluated_before_first_piece(unkept, prompts.build(history, ()))
     print(f"evaluated before the first token: unprefilled {cold}, after a history prefill {prefilled_history}, "
-          f"after a turn prefill {prefilled_turn}")  # fmt: skip
+          f"after a turn prefill {prefilled_turn}, kept while another conversation ran {kept}")  # fmt: skip
     assert prefilled_turn <= 1 < prefilled_history <= 20 < cold
+    assert kept <= 1

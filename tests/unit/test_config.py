@@ -71,6 +71,7 @@ def test_extra_yaml_files_deep_merge(tmp_path: Path, monkeypatch: pytest.MonkeyP
         ({"rhpc": {"windw_frames": 50}}, "Extra inputs are not permitted"),
         ({"cues": {"fallback_empty": "dance"}}, "not in the vocabulary"),
         ({"udp": {"key": "short"}}, "at least 8 characters"),
+        ({"cortex": {"scheduling": {"park_s": 1.0, "refill_s": 2.0}}}, "park_s must exceed refill_s"),
     ],
 )
 def test_invalid_values_are_refused_with_a_reason(overrides: dict, message: str) -> None:

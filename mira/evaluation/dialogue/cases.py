@@ -15,6 +15,11 @@ The format (YAML; `configs/eval/dialogue.yaml` is the shipped set):
             cue_in: [speak]                     # the response opens with one of these cues
             min_words: 20                       # the reply has at least this many words
             decision: REPLY                     # the turn arbiter's decision
+            aside: Hey Tom, is the door locked? # spoken to someone else while the reply plays (synthesized)
+            continues: true                     # ... and the reply goes on with every word it had left
+
+A turn with an `aside` is typed like any other; once its reply has played `bench.mid_answer_s`, the aside is
+streamed as microphone speech in the simulated user's voice, as a bystander's remark would reach the robot.
 
 The checks are what a case declares, never inferred from the replies: a turn without `says` has no fact
 check. A fact `{result: KEY, turn: N}` names a value of turn N's tool result (this turn's by default); that
@@ -77,11 +82,19 @@ class TurnSpec(Strict):
     no_bare_refusal: bool = False
     cue_in: list[str] | None = Field(None, min_length=1)
     min_words: int | None = Field(None, ge=1)
+    aside: str | None = Field(
+        None, min_length=1, max_length=400, description="a remark to someone else, spoken while the reply plays"
+    )
+    continues: bool = Field(
+        False, description="the aside is ignored and the reply goes on with the rest of its words, word for word"
+    )
 
     @model_validator(mode="after")
     def _args_need_a_tool(self) -> TurnSpec:
         if self.args is not None and self.tool in (None, NO_TOOL):
             raise ValueError("args are checked on a call: name its tool")
+        if self.continues and self.aside is None:
+            raise ValueError("continues is checked after an aside: give the turn one")
         return self
 
     @property

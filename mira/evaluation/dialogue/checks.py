@@ -96,7 +96,18 @@ def check_turn(spec: TurnSpec, transcripts: Sequence[TurnTranscript], index: int
     if spec.min_words is not None:
         count = len(words(turn.said))
         checks.append(CheckResult("min_words", count >= spec.min_words, f"{count} words (at least {spec.min_words})"))
+    if spec.continues:
+        checks.append(_continues(turn))
     return tuple(checks)
+
+
+def _continues(turn: TurnTranscript) -> CheckResult:
+    aside = turn.aside
+    if aside is None:
+        return CheckResult("continues", False, "the aside was never spoken: the reply ended first")
+    if aside.decision not in ("IGNORE", None):
+        return CheckResult("continues", False, f"the aside was taken for a turn: {aside.decision}")
+    return CheckResult("continues", aside.kept, aside.detail)
 
 
 def _calls(tools: Sequence[ToolUse]) -> str:

@@ -11,7 +11,7 @@ from typing import Any
 from mira.evaluation.dialogue.cases import load_cases
 from mira.evaluation.dialogue.checks import CaseResult
 from mira.evaluation.dialogue.report import case_line, format_report, rates
-from mira.evaluation.dialogue.runner import Waits, run_cases, served_llm, with_cortex
+from mira.evaluation.dialogue.runner import Pacing, run_cases, served_llm, with_cortex
 from mira_common.config import MiraConfig
 from mira_common.paths import configs_dir
 
@@ -33,7 +33,7 @@ def evaluate_dialogue(
     """The table and the JSON report. Raises ValueError for a bad case file, CortexUnavailable when ours won't start."""
     case_file = load_cases(cases_path, tool_names(config), config.cues.names())
     cases = case_file.cases
-    waits = Waits.of(config.bench)
+    pacing = Pacing.of(config)
     started_at = datetime.now().astimezone()
     clock = time.monotonic()
 
@@ -41,7 +41,7 @@ def evaluate_dialogue(
         print(f"[{index}/{len(cases)}] {case_line(result, 0, 0)}", file=sys.stderr, flush=True)
 
     def run(session_url: str) -> tuple[str, list[CaseResult]]:
-        return served_llm(session_url), run_cases(session_url, cases, waits, token, progress)
+        return served_llm(session_url), run_cases(session_url, cases, pacing, token, progress)
 
     llm, results = run(url) if url else with_cortex(config, run)
     if not url:  # ours: the configured model is the one it serves

@@ -17,6 +17,19 @@ class ToolUse:
     result: dict[str, Any] | None = None  # None: announced, but no result came (the response was cut short)
 
 
+@dataclass(frozen=True)
+class AsideOutcome:
+    """What followed a remark to someone else during the reply."""
+
+    decision: str | None  # the arbiter's verdict on the aside (None: none came)
+    continued: str  # the words of the reply's continuation ("" when the reply was never stopped)
+    kept: bool  # the listener heard every word of the reply: it was never stopped, or its continuation said the rest
+    detail: str
+
+    def as_dict(self) -> dict[str, Any]:
+        return {"decision": self.decision, "continued": self.continued, "kept": self.kept, "detail": self.detail}
+
+
 @dataclass
 class TurnTranscript:
     say: str
@@ -25,6 +38,7 @@ class TurnTranscript:
     decision: str | None = None
     tools: list[ToolUse] = field(default_factory=list)
     status: str = "completed"  # the response's end status, or why there was none ("timeout", "ignored", …)
+    aside: AsideOutcome | None = None
 
     def result(self, key: str) -> Any:
         """The value of `key` in the first of this turn's tool results that has it, else None."""
@@ -34,7 +48,7 @@ class TurnTranscript:
         tools = [{"name": t.name, "arguments": t.arguments, "result": t.result} for t in self.tools]
         return {
             "say": self.say, "said": self.said, "cue": self.cue, "decision": self.decision, "tools": tools,
-            "status": self.status,
+            "status": self.status, **({"aside": self.aside.as_dict()} if self.aside else {}),
         }  # fmt: skip
 
 

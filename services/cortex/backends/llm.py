@@ -20,6 +20,7 @@ import httpx
 # mira_common first: it sets the one-thread OpenMP environment before llama.cpp is loaded.
 from mira_common.config import LlmConfig, MiraConfig
 from services.cortex.backends.base import DialogueModel, LlmPiece, TextPiece, ToolCallPiece
+from services.cortex.backends.kv_switch import KvSwitch
 from services.cortex.dialogue import ChatMessage, GenerationRequest
 
 if TYPE_CHECKING:
@@ -169,20 +170,25 @@ def bundled_gguf() -> Path:
     return found[0]
 
 
-def cue_grammar(cues: Sequence[str], opening: str = "") -> str:
+def cue_grammar(cues: Sequence[str], opening: str = "", prefix: str = "") -> str:
     """GBNF: a reply is `<motion:CUE> ` with CUE from the vocabulary, then one line of speech without markup.
 
     No `[` either: a small model copies bracketed notes it has seen into its reply.
 
     The line ends the reply (end of stream or a newline), so the small model stops instead of rambling on.
     An `opening` starts the line, as its own words: a comma or a space follows it ("Once upon a timere" is
-    not a story's first words).
+    not a story's first words). A `prefix` (a continuation's reply so far) is written out first, and what
+    follows may go on inside its last word or sentence.
     """
     if not cues:
         raise ValueError("the cue grammar needs at least one cue")
     alternatives = " | ".join(json.dumps(cue) for cue in cues)
-    start = f'{json.dumps(opening)} ","? " " ' if opening else ""
-    return f'root ::= "<motion:" cue "> " {start}text\ncue ::= {alternatives}\ntext ::= [^<[\\n\\t ] [^<[\\n]* "\\n"?\n'
+    if prefix:
+        body = f'{json.dumps(prefix)} rest\nrest ::= [^<[\\n]* "\\n"?\n'
+    else:
+        start = f'{json.dumps(opening)} ","? " " ' if opening else ""
+        body = f'{start}text\ntext ::= [^<[\\n\\t ] [^<[\\n]* "\\n"?\n'
+    return f'root ::= "<motion:" cue "> " {body}cue ::= {alternatives}\n'
 
 
 def plain_messages(request: GenerationRequest) -> list[dict[str, str]]:
@@ -258,10 +264,15 @@ class LlamaCppModel:
             stop_token_ids=[eos],
         )
         self._lock = threading.Lock()
+        self._kv = KvSwitch(self.llama, self._acquire, self._lock.release, round(config.kept_kv_mb * 2**20))
 
     def stream(self, request: GenerationRequest) -> Iterator[LlmPiece]:
-        """Content pieces as llama.cpp decodes them; closing the iterator stops decoding."""
-        self._acquire()
+        """Content pieces as llama.cpp decodes them; closing the iterator stops decoding.
+
+        Between two pieces the model is free: CORTEX's fair scheduler may run another session's generation on
+        it (services/cortex/fair_worker.py), and each piece is decoded with this generation's own KV cache,
+        tokens and sampler in place (`KvSwitch`).
+        """
         try:
             chunks = self.llama.create_chat_completion(
                 messages=plain_messages(request),
@@ -269,17 +280,23 @@ class LlamaCppModel:
                 temperature=self.config.temperature,
                 max_tokens=self.config.max_tokens,
                 repeat_penalty=self.config.repeat_penalty,
-                grammar=self._grammar(request.cues or self.cues, request.opening),
+                grammar=self._grammar(request.cues or self.cues, request.opening, request.prefix),
             )
-            with closing(chunks):
-                for chunk in chunks:
+            with closing(self._kv.run(chunks)) as pieces:
+                # With a prefix, the cue and the prefix the grammar forces are the reply so far: not new text.
+                forced, written = bool(request.prefix and self.config.grammar), ""
+                for chunk in pieces:
                     text = chunk["choices"][0]["delta"].get("content")
+                    if text and forced:
+                        written += text
+                        start = written.find("> ")
+                        if start < 0 or len(written) < start + 2 + len(request.prefix):
+                            continue
+                        text, forced = written[start + 2 + len(request.prefix) :], False
                     if text:
                         yield TextPiece(text)
         except (RuntimeError, ValueError) as exc:  # llama.cpp's failures: context overflow, decode errors
             raise DialogueModelError(f"llama.cpp: {exc}") from exc
-        finally:
-            self._lock.release()
 
     def prefill(self, request: GenerationRequest) -> None:
         """Evaluate `request`'s prompt into llama.cpp's KV cache, as its generation would render it.
@@ -288,30 +305,27 @@ class LlamaCppModel:
         a prefill of the conversation so far, the next turn's own words; after a prefill of the turn as the
         pause's transcript heard it, nothing when the final transcript is the same (measured here: the first
         token of a second turn 196–290 ms cold, 101–130 ms after a prefill of the history). A generation
-        already running has the cache: then this is skipped.
+        decoding on another thread has the cache: then this is skipped. One suspended between two pieces has its
+        state saved first, and the prefill starts from this conversation's kept state (`KvSwitch`).
         """
         if not self._lock.acquire(blocking=False):
             return
         try:
             prompt = self._formatter(messages=plain_messages(request))
             tokens = self.llama.tokenize(prompt.prompt.encode(), add_bos=not prompt.added_special, special=True)
-            cached = self.llama.input_ids[: self.llama.n_tokens]
-            common = 0
-            for have, want in zip(cached, tokens, strict=False):
-                if have != want:
-                    break
-                common += 1
-            if common < len(tokens):
-                self.llama.n_tokens = common  # eval drops the cache past this point first
-                self.llama.eval(tokens[common:])
+            self._kv.prefill(tokens)
         except (RuntimeError, ValueError) as exc:
             raise DialogueModelError(f"llama.cpp prefill: {exc}") from exc
         finally:
             self._lock.release()
 
-    def _grammar(self, cues: tuple[str, ...], opening: str) -> llama_cpp.LlamaGrammar | None:
+    def _grammar(self, cues: tuple[str, ...], opening: str, prefix: str) -> llama_cpp.LlamaGrammar | None:
         if not self.config.grammar:
             return None
+        if prefix:  # one continuation's own: not kept
+            from llama_cpp import LlamaGrammar
+
+            return LlamaGrammar.from_string(cue_grammar(cues, prefix=prefix), verbose=False)
         if (cues, opening) not in self._grammars:
             from llama_cpp import LlamaGrammar
 

@@ -72,10 +72,10 @@ def ignored(harness: Harness, utterance: int) -> None:
 def interrupted(sentence: int, word: str, *later_replies: str, bridge: str = "As I was saying,", **options) -> Harness:
     """The robot says BODY; a bystander's remark trips the gate while `word` of `sentence` plays, and is IGNOREd."""
     resume = options.pop("resume", "word")
+    generation = options.pop("generation", "auto")
     # Whole sentences from the first (no early first piece): the expectations below count sentences.
-    config = load_config(
-        dialogue={"continuation_bridge": bridge, "continuation_resume": resume, "first_piece_words": 0}
-    )
+    dialogue = {"continuation_bridge": bridge, "continuation_resume": resume, "first_piece_words": 0}
+    config = load_config(dialogue={**dialogue, "continuation_generation": generation})
     model = ScriptedModel([chunked("<motion:speak> " + BODY), *(chunked(reply) for reply in later_replies)])
     harness = Harness(config=config, model=model, tts=EvenTts(), report_interval_s=0.01, **options)
     harness.type(0.0, "Tell me about the planets")
@@ -138,7 +138,16 @@ def test_interrupted_while_generating_it_says_the_rest_so_far_and_the_model_writ
     assert continuation(harness) == (expected, expected)
     request = next(g.request for _, g in harness.commands(Generate, 2))
     assert request.continuation and request.cues == ("speak",)
-    assert f'"{remainder}"' in request.messages[-1].content  # the model knows what it is already saying
+    # The embedded model writes the reply so far again (held to it by its grammar) and goes on from there.
+    assert request.prefix == written and request.messages[-1].role == "assistant"
+
+
+def test_a_model_without_a_grammar_is_told_what_it_is_already_saying() -> None:
+    after = "<motion:speak> planet of all, hotter even than Mercury."
+    harness = interrupted(0, "closest", after, token_interval_s=0.25, generation="instruction")
+    request = next(g.request for _, g in harness.commands(Generate, 2))
+    remainder = "closest planet to the sun. Venus is the hottest"
+    assert not request.prefix and f'"{remainder}"' in request.messages[-1].content
 
 
 def test_a_continuation_cut_off_in_its_bridge_phrase_is_continued_with_the_bridge_said_once() -> None:

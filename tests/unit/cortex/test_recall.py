@@ -104,6 +104,4 @@ def test_the_model_sees_the_request_and_the_spoken_answer() -> None:
     _, model = weather_then("What did I just ask you?", "<motion:speak> You asked about Beijing.")
     prompt = plain_messages(model.requests[0])
     assert [m["role"] for m in prompt[1:]] == ["user", "assistant", "user"]
-    assert prompt[2]["content"].endswith(
-        "Today in Beijing it is usually sunny, between minus 7 and 3 degrees."
-    )
+    assert prompt[2]["content"].endswith("Today in Beijing it is usually sunny, between minus 7 and 3 degrees.")

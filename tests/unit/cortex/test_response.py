@@ -30,6 +30,14 @@ def test_split_at_the_playhead() -> None:
     assert split(r, 9.0) == ("One two three four. Five six seven eight.", "Nine ten.")
 
 
+def test_what_played_in_a_window_of_the_audio_is_the_words_under_it() -> None:
+    # What the arbiter's echo rule compares a transcript with: the last seconds played, by the playhead.
+    r = response(("One two three four.", 2.0, True), ("Five six seven eight.", 2.0, True), ("Nine ten.", 0.0, False))
+    assert r.played_text(0.0, 1.0) == "One two three"  # "three" starts at 0.95 s
+    assert r.played_text(1.4, 3.3) == "four. Five six seven"  # "eight." starts at 3.43 s
+    assert r.played_text(-5.0, 0.0) == "One"
+
+
 def test_a_segment_still_synthesizing_is_never_counted_as_fully_heard() -> None:
     r = response(("One two three four.", 1.0, False))
     assert split(r, 5.0) == ("One two three four.", "")  # every word of its audio so far has played

@@ -92,3 +92,8 @@ def test_the_first_piece_leaves_at_a_clause_or_a_phrase(text: str, first: str | 
 def test_only_the_first_piece_is_early() -> None:
     pieces, _ = first_pieces("It is cloudy in Berlin today. Tomorrow it will rain in the morning, then clear up.")
     assert pieces == ["It is cloudy in Berlin today.", "Tomorrow it will rain in the morning, then clear up."]
+
+
+def test_a_sentence_too_long_is_cut_even_when_its_end_arrives_in_the_same_chunk() -> None:
+    text = "Hello " * 10 + "fine. Hello"  # 65 characters to the full stop (found by hypothesis)
+    assert split([text]) == split([text[:61], text[61:]]) == ["Hello " * 9 + "Hello", "fine.", "Hello"]

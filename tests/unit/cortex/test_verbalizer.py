@@ -24,9 +24,7 @@ def said(registry: ToolRegistry, name: str, arguments: dict) -> Statement:
 
 def test_weather_says_the_city_the_condition_and_both_temperatures(registry: ToolRegistry) -> None:
     statement = said(registry, "get_weather", {"city": "Berlin", "day": "today"})
-    assert statement.sentence == (
-        "Today in Berlin it is usually cloudy, between minus 1 and 4 degrees."
-    )
+    assert statement.sentence == ("Today in Berlin it is usually cloudy, between minus 1 and 4 degrees.")
     assert states(statement.sentence, statement)
     tomorrow = said(registry, "get_weather", {"city": "San Francisco", "day": "tomorrow"})
     assert tomorrow.sentence.startswith("Tomorrow in San Francisco it is usually rainy, between 8 and 14 degrees")
