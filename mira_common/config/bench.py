@@ -28,7 +28,12 @@ class BenchConfig(Section):
     unheard_s: float = Field(
         2.0, gt=0, description="a turn the VAD never opened is given up this long after its speech"
     )
-    turn_timeout_s: float = Field(40.0, gt=0, description="longest wait for the robot to finish or reach mid-answer")
+    turn_timeout_s: float = Field(
+        90.0,
+        gt=0,
+        description="longest wait for the robot to finish or reach mid-answer: a story at llm.max_tokens is about a "
+        "minute of speech",
+    )
     # `mira eval dialogue` (mira/evaluation/dialogue/): typed turns, each waited for to the end of its response.
     eval_turn_timeout_s: float = Field(
         120.0,
