@@ -20,6 +20,7 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import Any
 
+import httpx
 import numpy as np
 
 from mira.bench.cortex import user_speech
@@ -106,6 +107,13 @@ def tell_stories(url: str, speech: Sequence[np.ndarray], stop: threading.Event, 
     return session
 
 
+def drained(health_url: str, timeout_s: float = 30.0) -> None:
+    """Until CORTEX has closed every session (the clients' closes reach it a little later)."""
+    deadline = time.monotonic() + timeout_s
+    while httpx.get(health_url).json().get("sessions") and time.monotonic() < deadline:
+        time.sleep(0.1)
+
+
 def churn(url: str, sessions: int, rss: Callable[[], float], every: int) -> list[tuple[int, float]]:
     """`sessions` short sessions, `CHURN_AT_ONCE` at a time; (sessions closed so far, RSS MB) every `every`."""
 
@@ -185,6 +193,7 @@ async def run_bench(
         rss_start = rss_mb(pid)
         idle = await asyncio.to_thread(probe, url, speech, timeout_s)
         loaded = await asyncio.to_thread(_loaded, url, loaders, stories, speech, timeout_s)
+        await asyncio.to_thread(drained, f"{endpoint.http_url}/healthz")
         readings = await asyncio.to_thread(churn, url, churn_sessions, lambda: rss_mb(pid), rss_every)
     return {
         "config": {"llm": config.llm.backend, "asr": config.asr.backend, "tts": config.tts.backend},

@@ -462,11 +462,12 @@ class SchedulingConfig(Section):
     goes first."""
 
     quantum_ms: float = Field(
-        100.0,
+        500.0,
         ge=0,
         le=10_000,
-        description="a job (a generation, piece by piece) keeps its model at least this long before a session "
-        "ranked ahead of it takes over; each hand-over may cost the dialogue model a KV-cache swap (5–15 ms)",
+        description="a job (a generation, piece by piece) keeps its model at least this long before an equally "
+        "urgent job of a session that used the model less takes over: long enough for a response's first phrase "
+        "(~0.3 s); each hand-over may cost the dialogue model a KV-cache swap (5–15 ms)",
     )
     refill_s: float = Field(
         2.0,
@@ -483,7 +484,7 @@ class SchedulingConfig(Section):
         "more (a story is generated ~15× faster than it is spoken); more than refill_s",
     )
     half_life_s: float = Field(
-        10.0,
+        30.0,
         gt=0,
         le=3600,
         description="among due work, the session that used the model least recently goes first; a session's use "

@@ -18,9 +18,9 @@ from typing import Protocol
 
 from mira_common.config import ArbiterConfig
 from mira_common.protocol.client import Decision
+from mira_common.words import phrase, words
 from services.cortex.hold import HoldPhrases
 from services.cortex.self_echo import echo_share
-from services.cortex.tokens import phrase, words
 
 
 @dataclass(frozen=True)

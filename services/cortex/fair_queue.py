@@ -5,13 +5,15 @@ story generations pushed a seventh session's first audio from 0.35 s to 15.6 s (
 the work by what a listener would hear:
 
 - Work is *due* when a listener waits on it: all work of a response that has no audio yet (its generation up
-  to the first sentence, that sentence's synthesis, the decode that ends a turn), and a response's next piece
-  once the audio it has queued is within `refill_s` of running out. Due work goes before work that only runs
-  ahead of playback, and a sliced job that is not due yields to due work at its next step.
-- Among due work, the session that has used this worker least recently goes first (its use decays with
-  `half_life_s`; a running job's counts as it runs, and it gives way at the end of a `quantum_s`): a session
-  telling stories cannot hold up one that has just asked a question by more than one quantum. Equal use (in
-  whole quanta): the earlier due first.
+  to the first sentence, that sentence's synthesis, the decode that ends a turn), and then, once the audio it
+  has queued is within `refill_s` of running out, a response's next piece. Due work goes before work that only
+  runs ahead of playback, a sliced job that is not due yields to due work at its next step, and a response that
+  has no audio yet goes before one whose audio is running low: its listener already waits in silence.
+- Among equally urgent work, the session that has used this worker least recently goes first (its use decays
+  with `half_life_s`; equal use, in whole quanta: the earlier due first). A running job counts its running time
+  in its session's use and gives way at the end of a `quantum_s` to a session that has used the worker less:
+  long enough for a response's first phrase, so that the first of several listeners waiting at once is
+  served to its first words rather than all of them sharing the worker by slices.
 - Work not yet due runs earliest-due first while nothing is due, so the worker never idles while work waits;
   but work `park_s` or more ahead of its playback waits (parked) until its listener has heard more: a story's
   generation, 15× faster than speech, need not run far ahead of it.
@@ -28,6 +30,9 @@ from dataclasses import dataclass, field
 from typing import Generic, TypeVar
 
 K = TypeVar("K", bound=Hashable)
+# How urgent a job is, most first: due work of a response not heard yet; due work of a playing response; work
+# ahead of playback; background work.
+SILENT, RUNNING_LOW, AHEAD, BACKGROUND = range(4)
 
 
 @dataclass(frozen=True)
@@ -128,9 +133,10 @@ class FairQueue(Generic[K]):
         best = self._best(now)
         if best is None:
             return False
-        if self._due(best, now) and not self._due(job, now):
-            return True
         ran = now - self._slice_start
+        urgency, best_urgency = self._rank(job, now, ran)[0], self._rank(best, now)[0]
+        if best_urgency != urgency:
+            return best_urgency < urgency  # more urgent work takes over at once
         return ran >= self.policy.quantum_s and self._rank(best, now) < self._rank(job, now, ran)
 
     def stop(self, now: float, finished: bool) -> None:
@@ -164,17 +170,16 @@ class FairQueue(Generic[K]):
         """Lowest first. `running_s`: how long the job has been running, counted in its session's use."""
         due = self._due_at(job)
         if job.background:
-            return (2, job.order)
-        if due <= now:
-            return (0, self._quanta(job.use + running_s), due, job.order)
-        return (1, due, job.order)
+            return (BACKGROUND, job.order)
+        if due > now:
+            return (AHEAD, due, job.order)
+        # A listener who has heard nothing of the response yet waits in silence: before one whose audio plays on.
+        urgency = SILENT if self._playing(job) is None else RUNNING_LOW
+        return (urgency, self._quanta(job.use + running_s), due, job.order)
 
     def _quanta(self, use_s: float) -> float:
         """Use in whole quanta: sessions less than a quantum apart are equal (a decayed use never reaches 0)."""
         return math.floor(use_s / self.policy.quantum_s) if self.policy.quantum_s > 0 else use_s
-
-    def _due(self, job: _Job[K], now: float) -> bool:
-        return not job.background and self._due_at(job) <= now
 
     def _due_at(self, job: _Job[K]) -> float:
         runs_out = self._playing(job)

@@ -1,21 +1,30 @@
-"""Freed memory goes back to the OS when a session ends.
+"""A closed session's memory goes back to the OS.
 
-A session's turns allocate and free hundreds of MB of native buffers on CORTEX's worker threads (whisper's decodes,
-llama.cpp's batches, onnxruntime's VAD, numpy audio). glibc keeps what is freed in its per-thread arenas, and
-reuses it badly across threads: CORTEX's RSS grew with every session, 741 → 1,064 MB over 50 short sessions
-(`mira bench sessions`), although nothing of them was still referenced (tracemalloc's Python heap stayed flat).
-`malloc_trim(0)` returns the free pages of every arena (measured: 625 → 490 MB). It takes the arenas' locks for
-20–50 ms on a busy 2-core machine, so it runs on a thread, not the event loop, and one at a time.
+Two things kept it (CORTEX's RSS grew by ~5 MB a session, 740 → 975 MB over 50 short sessions, `mira bench
+sessions`):
+
+- A session is a web of references (links and supervised tasks calling back into it), so it is freed only by
+  Python's cyclic collector, whose full collections come rarely: closed sessions, each with its VAD's
+  onnxruntime session and audio buffers, piled up until one did (RSS fell by 320 MB at the 80th session).
+  `release` collects at once. So that a collection need not walk the models and modules (166,000 objects,
+  ~100 ms), `freeze` moves what exists once the models are loaded out of the collector's sight: it lives as long
+  as the service anyway. A collection then takes what the sessions' garbage takes to free (~30–50 ms).
+- glibc keeps memory freed on CORTEX's worker threads (whisper's decodes, llama.cpp's batches, numpy audio) in
+  its per-thread arenas. `malloc_trim(0)` returns the free pages of every arena (measured: 625 → 490 MB).
+
+Both hold the GIL or the arenas' locks for tens of milliseconds, so `release` runs on a thread after a session
+has ended, one release at a time.
 """
 
 from __future__ import annotations
 
 import ctypes
 import ctypes.util
+import gc
 import threading
 from functools import cache
 
-_trimming = threading.Lock()
+_releasing = threading.Lock()
 
 
 @cache
@@ -28,13 +37,16 @@ def _libc() -> ctypes.CDLL | None:
     return libc if libc is not None and hasattr(libc, "malloc_trim") else None  # glibc only (not musl, macOS)
 
 
-def trim() -> bool:
-    """Return freed heap memory to the OS; False where the C library cannot, or a trim is under way already."""
-    libc = _libc()
-    if libc is None or not _trimming.acquire(blocking=False):
-        return False
-    try:
-        libc.malloc_trim(0)
-    finally:
-        _trimming.release()
-    return True
+def freeze() -> None:
+    """Everything alive now (the models, the modules) lives as long as the service: later collections skip it."""
+    gc.collect()
+    gc.freeze()
+
+
+def release() -> None:
+    """Free what ended sessions left and return freed heap memory to the OS (after any release under way)."""
+    with _releasing:
+        gc.collect()
+        libc = _libc()
+        if libc is not None:
+            libc.malloc_trim(0)

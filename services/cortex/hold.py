@@ -22,7 +22,7 @@ from __future__ import annotations
 from collections.abc import Iterable
 
 from mira_common.config import ArbiterConfig
-from services.cortex.tokens import phrase, words
+from mira_common.words import phrase, words
 
 # Discourse words, politeness and request frames ("could you …", "… for a second, thanks"), in any position.
 POLITE = {

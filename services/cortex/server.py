@@ -62,6 +62,7 @@ class CortexService:
     async def start(self) -> None:
         try:
             self.components = await asyncio.to_thread(Components.build, self.config)
+            heap.freeze()  # the models live as long as the service: the collector need not walk them again
             log.info("components ready: %s", self.components.describe())
         except Exception as exc:  # reported by /healthz; the service stays up to say why
             self.load_error = f"{type(exc).__name__}: {exc}"
@@ -156,7 +157,7 @@ class CortexService:
                 await session.close()
                 self.sessions.pop(session.session_id, None)
                 self.active.set(len(self.sessions))
-                await asyncio.to_thread(heap.trim)  # what the session freed goes back to the OS (heap.py)
+                await asyncio.to_thread(heap.release)  # what the session held goes back to the OS (heap.py)
             channel.finish()  # the last events (an error, a response's end), then close
             with contextlib.suppress(TimeoutError, asyncio.CancelledError):
                 await asyncio.wait_for(sender, self.config.cortex.client_drain_ms / 1000)

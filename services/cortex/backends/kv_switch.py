@@ -28,6 +28,7 @@ and its `generate`, wrapped to start from a kept state): written against 0.3.
 from __future__ import annotations
 
 import ctypes
+import mmap
 from collections import OrderedDict
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
@@ -242,7 +243,9 @@ class KvSwitch:
 
         ctx = self.llama._ctx.ctx
         size = llama_cpp.llama_state_seq_get_size(ctx, SEQUENCE)
-        buffer = (ctypes.c_uint8 * size)()
+        # Its own pages, returned to the OS when it is dropped: from malloc, megabytes of copies coming and going
+        # stayed in glibc's heap (RSS grew by 250 MB over 50 sessions with 128 MB kept).
+        buffer = (ctypes.c_uint8 * size).from_buffer(mmap.mmap(-1, size))
         written = llama_cpp.llama_state_seq_get_data(ctx, buffer, size, SEQUENCE)
         if not 0 < written <= size:
             return None  # without a copy, the generation is evaluated again when it continues

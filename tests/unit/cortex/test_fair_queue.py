@@ -113,11 +113,23 @@ def test_work_ahead_of_playback_gives_way_to_due_work_at_its_next_step() -> None
 def test_a_playing_responses_next_work_is_due_refill_s_before_its_audio_runs_out() -> None:
     queue: FairQueue[str] = FairQueue(POLICY)
     queue.playing("teller", lane=1, runs_out=10.0)
+    queue.playing("heavy", lane=1, runs_out=0.5)
     queue.submit("next sentence", "teller", 0.0, lane=1)
-    queue.submit("other", "heavy", 0.0)
-    assert queue.start(0.0) == "other"  # due now; the teller's is due at 8 s
+    queue.submit("other", "heavy", 0.0, lane=1)
+    assert queue.start(0.0) == "other"  # due now (its audio runs out in 0.5 s); the teller's is due at 8 s
     queue.stop(9.0, finished=False)  # session heavy used 9 s of it; the teller's is due since 8 s
     assert queue.start(9.0) == "next sentence"
+
+
+def test_a_response_not_heard_yet_goes_before_one_whose_audio_runs_low() -> None:
+    queue: FairQueue[str] = FairQueue(POLICY)
+    queue.submit("earlier", "asker", 0.0)
+    assert queue.start(0.0) == "earlier"
+    queue.stop(3.0, finished=True)  # the asker has used the worker far more
+    queue.playing("teller", lane=1, runs_out=3.5)
+    queue.submit("running low", "teller", 3.0, lane=1)
+    queue.submit("first words", "asker", 3.0, lane=2)
+    assert queue.start(3.0) == "first words"
 
 
 def test_work_far_ahead_of_playback_is_parked_until_the_listener_catches_up() -> None:
