@@ -139,7 +139,7 @@ def tick_metrics(side: RobotSide, bridge: BridgeConfig) -> dict[str, float]:
         "max_speed_fraction_250hz": float(speed.max()),
         "min_clearance_frames_mm": 1e3 * float(min(frames)),
         "configured_clearance_mm": 1e3 * bridge.safety.min_clearance_m,
-        "clearance_floor_mm": 1e3 * (bridge.safety.min_clearance_m - bridge.safety.ik_step_clearance_loss_m),
+        "clearance_floor_mm": 1e3 * bridge.safety.min_clearance_m,
         "speed_budget_fraction": bridge.safety.velocity_scale,
         "bridge_cpu_p50_ms": float(np.percentile(cpu_ms, 50)),
         "bridge_cpu_p99_ms": float(np.percentile(cpu_ms, 99)),

@@ -21,7 +21,10 @@ class SafetyConfig(Section):
     velocity_scale: float = Field(0.5, gt=0, le=1, description="VelocityLimit = scale × robot.yaml velocity limits")
     ik_iterations: int = Field(4, ge=1, le=50, description="mink solves per frame (posture converges geometrically)")
     ik_step_clearance_loss_m: float = Field(
-        0.002, ge=0, description="an IK step ending closer than min_clearance_m minus this is halved (measured)"
+        0.002,
+        ge=0,
+        description="the IK's collision limit keeps min_clearance_m plus this: its linearised distances lose up to "
+        "this much in one step (measured), and a step ending closer than min_clearance_m is halved",
     )
     solver: str = Field("daqp", description="QP solver for mink.solve_ik")
     fallback: Literal["hold"] = Field("hold", description="what to do when projection fails")

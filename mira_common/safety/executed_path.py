@@ -54,8 +54,7 @@ class ExecutedPath:
         self._segment: Segment | None = None  # the one the controller is on; None: at rest at `_rest`
         self._rest = JointState.at_rest(robot.home)
         self._speed_limit = config.velocity_scale * robot.velocity_limit
-        # The projector's own floor for the frames it moves (passed frames keep min_clearance_m itself).
-        self._floor = max(0.0, config.min_clearance_m - config.ik_step_clearance_loss_m)
+        self._floor = config.min_clearance_m  # what every frame the projector sends keeps
         self._checker = SelfCollisionChecker(robot.load_model(), robot)
 
     def take_over(self, measured: np.ndarray, now: float) -> np.ndarray:

@@ -85,7 +85,6 @@ class SafetyProjector:
         self._dt = dt
         self._budget = config.velocity_scale * robot.velocity_limit * dt
         self._min_clearance = config.min_clearance_m
-        self._step_loss = config.ik_step_clearance_loss_m
         self._checker = SelfCollisionChecker(model, robot)
 
         self._iterations = config.ik_iterations
@@ -93,7 +92,9 @@ class SafetyProjector:
         self._configuration = mink.Configuration(model)
         self._posture = mink.PostureTask(model, cost=1.0)
         self._tasks: list[mink.Task] = [self._posture]
-        self._stack = LimitStack.build(model, robot, config, self._dt_iter, config.min_clearance_m, margin)
+        # The QP's linearised distances lose up to `ik_step_clearance_loss_m` in a step: it aims that much wider.
+        clearance = config.min_clearance_m + config.ik_step_clearance_loss_m
+        self._stack = LimitStack.build(model, robot, config, self._dt_iter, clearance, margin)
         self._q_safe = robot.home.copy()
         self.reset(robot.home)
 
@@ -188,9 +189,8 @@ class SafetyProjector:
         The QP sees only pairs within ``collision_detection_m``, linearised; one step of dt / n can move a
         hand several cm (measured: 6 cm per step with 8 steps), into a pair it never saw or past a curved
         surface. A step is accepted if it ends without penetration and no closer than ``min_clearance_m``
-        minus ``ik_step_clearance_loss_m`` (or, from inside that, no closer than it started); otherwise it
-        is halved. Shortening costs motion (and separation speed), never safety: that is decided on the
-        real geometry.
+        (or, from inside that, no closer than it started); otherwise it is halved. Shortening costs motion
+        (and separation speed), never safety: that is decided on the real geometry.
         """
         configuration = self._configuration
         q = self._q_safe.copy()
@@ -207,7 +207,7 @@ class SafetyProjector:
                 if not iterates:
                     iterates.append(q)  # the last safe frame is already the nearest one to the goal
                 break  # later solves from this configuration would return the same step
-            floor = max(0.0, min(clearance, self._min_clearance - self._step_loss))
+            floor = min(clearance, self._min_clearance)
             vetted = vetted_step(q, step, floor, self._clearance)
             if vetted is None:
                 break  # even 1/8 of this step would end below the floor
@@ -217,15 +217,21 @@ class SafetyProjector:
         return iterates
 
     def _path_is_free(self, q0: np.ndarray, q1: np.ndarray) -> bool:
-        """Whether the straight path from ``q0`` to ``q1`` stays out of contact, ends excluded.
+        """Whether the straight path from ``q0`` to ``q1`` keeps the clearance, ends excluded.
 
         Two safe ends are not enough: in one frame a whole-body jump can carry a forearm through the other
         (measured: 56 of 1800 frames of an adversarial replay did, all projections sliding around an
-        obstacle). The controller's path between frames is close to this chord.
+        obstacle). The controller's path between frames is close to this chord. Its samples keep
+        ``min_clearance_m`` (or, from a start inside it, the start's clearance), as the controller's executed
+        path must: sampled for contact alone, a hand grazing through the other between two samples (0.1 mm deep,
+        both ends 12–15 mm apart) passed.
         """
         delta = q1 - q0
         samples = math.ceil(np.abs(delta).sum() / _SWEEP_STEP_RAD)
-        return not any(self._checker.check(q0 + delta * (k / samples)) for k in range(1, samples))
+        if samples < 2:
+            return True
+        floor = min(self._min_clearance, self._clearance(q0))
+        return all(self._clearance(q0 + delta * (k / samples)) >= floor for k in range(1, samples))
 
     def _clearance(self, q: np.ndarray) -> float:
         """Smallest pair distance at ``q``, saturated at ``min_clearance_m``."""

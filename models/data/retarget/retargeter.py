@@ -231,7 +231,7 @@ class Retargeter:
         q = configuration.q.copy()
         min_clearance = self.settings.safety.min_clearance_m
         floor = min(self._checker.min_clearance(q, distmax=min_clearance)[0], min_clearance)
-        # The floor is the clearance itself (the bridge's allows ik_step_clearance_loss_m less); distances are
+        # The floor is the clearance itself, as the bridge's; distances are
         # measured up to the floor.
         vetted = vetted_step(q, step, floor, lambda candidate: self._checker.min_clearance(candidate, distmax=floor)[0])
         if vetted is None:

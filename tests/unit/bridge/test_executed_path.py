@@ -20,7 +20,7 @@ from services.bridge.scenarios import pose, unsafe_poses
 
 SAFETY = BridgeConfig().safety
 SOURCE = 30.0
-FLOOR = SAFETY.min_clearance_m - SAFETY.ik_step_clearance_loss_m  # the projector's floor for frames it moves
+FLOOR = SAFETY.min_clearance_m  # what every frame the projector sends keeps
 
 
 def play(robot: RobotDescription, frames: list[np.ndarray], response_id: int = 1) -> RobotSide:
