@@ -31,7 +31,7 @@ behavior:
   library_dir: robots/astribot_s1/behaviors
 
 arbiter:
-  backend: lexical             # lexical (embedded classifier) | llm (the dialogue model, constrained)
+  backend: learned             # learned (the addressivity classifier) | lexical (keywords) | llm (the dialogue model)
 
 asr:
   backend: whisper             # whisper (faster-whisper, offline) | openai (a /v1/audio/transcriptions endpoint)

@@ -1,4 +1,4 @@
-"""Transcripts and the robot's text as lower-case words: what every lexical rule compares."""
+"""Transcripts and the robot's text as lower-case words: what the arbiter's rules and its classifier compare."""
 
 from __future__ import annotations
 

@@ -56,6 +56,26 @@ def cmd_data_synth(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_train_addressivity(args: argparse.Namespace) -> int:
+    from mira_common.config import get_config
+    from mira_common.paths import repo_root
+    from models.addressivity.configuration import AddressivityConfig
+    from models.addressivity.train import train
+
+    model = train(AddressivityConfig())
+    out = Path(args.out) if args.out else repo_root() / get_config().arbiter.learned_model
+    path = model.save(out)
+    report = model.report
+    print(
+        f"held-out wordings: accuracy {report['test_accuracy']:.3f} over {report['examples']['test']} utterances "
+        f"({report['wordings']['test']} wordings never trained on); C = {report['c']}; {report['seconds']} s"
+    )
+    for category, row in report["test_by_category"].items():
+        print(f"  {category:26}{row['n']:>6}{row['accuracy']:>8.3f}")
+    print(f"wrote {path} ({path.stat().st_size / 1e3:.0f} KB)")
+    return 0
+
+
 def cmd_train_rosco(args: argparse.Namespace) -> int:
     from dataclasses import replace
 
@@ -89,6 +109,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     synth.set_defaults(func=cmd_data_synth)
 
     train = sub.add_parser("train", help="training").add_subparsers(dest="train_command", required=True)
+    addressivity = train.add_parser("addressivity", help="the turn arbiter's classifier on its generated corpus")
+    addressivity.add_argument("--out", help="weights folder (default: arbiter.learned_model)")
+    addressivity.set_defaults(func=cmd_train_addressivity)
     rosco = train.add_parser("rosco", help="train ROSCO-DiT on mira-motion/1 clips (train/ and val/)")
     rosco.add_argument("--config", required=True, help="YAML: preset + overrides, e.g. configs/rosco/small.yaml")
     rosco.add_argument("--data", required=True, help="folder with train/ and val/ clip folders")

@@ -127,6 +127,20 @@ def cmd_eval_speech(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_eval_arbiter(args: argparse.Namespace) -> int:
+    from mira.evaluation.arbiter import evaluate_arbiter
+    from mira_common.config import get_config
+
+    config = get_config()
+    try:
+        table, report = evaluate_arbiter(config, args.backend or [config.arbiter.backend])
+    except FileNotFoundError as error:
+        print(f"mira eval arbiter: {error}", file=sys.stderr)
+        return 2
+    emit(table, report, args.json)
+    return 0
+
+
 def register(sub: argparse._SubParsersAction) -> None:
     evaluate = sub.add_parser("eval", help="evaluations that print tables").add_subparsers(dest="eval", required=True)
     motion = evaluate.add_parser("motion", help="BC, BeatAlign, FID-G, collisions (paper Table 2)")
@@ -170,6 +184,16 @@ def register(sub: argparse._SubParsersAction) -> None:
     speech.add_argument("--time-step-min", type=int, default=37, help="minutes between the clock times said")
     add_json_flag(speech)
     speech.set_defaults(func=cmd_eval_speech)
+
+    arbiter = evaluate.add_parser("arbiter", help="the turn arbiter on held-out wordings: accuracy per category")
+    arbiter.add_argument(
+        "--backend",
+        action="append",
+        choices=("learned", "lexical", "llm"),
+        help="a backend to score (repeat to compare; default: arbiter.backend)",
+    )
+    add_json_flag(arbiter)
+    arbiter.set_defaults(func=cmd_eval_arbiter)
 
     turn = evaluate.add_parser("turn", help="end of turn: silence vs the end-of-turn model on labelled pauses")
     turn.add_argument("--sentences", type=int, help="only the first N synthetic sentences (default: all 50)")

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Literal, Self
 
 from pydantic import Field, SecretStr, field_validator, model_validator
@@ -77,8 +78,23 @@ class ArbiterConfig(Section):
         8.0, gt=0, description="what the robot played this long before the final transcript is what an echo repeats"
     )
     backend_timeout_ms: float = Field(3000.0, gt=0, description="model/classifier query budget")
-    backend: Literal["lexical", "llm"] = Field(
-        "lexical", description="lexical: the embedded classifier; llm: ask the configured dialogue model"
+    backend: Literal["learned", "lexical", "llm"] = Field(
+        "learned",
+        description="learned: the addressivity classifier trained on models/addressivity's corpus; lexical: the "
+        "earlier keyword classifier; llm: ask the configured dialogue model",
+    )
+    learned_model: Path = Field(
+        Path("models/checkpoints/addressivity"), description="the learned backend's weights, relative to the repo"
+    )
+    # The two errors cost differently by the robot's state. Silent, ignoring a person who spoke to it (who must
+    # say it again, or thinks it deaf) is worse than answering a remark meant for someone else: answer from 1/3.
+    # Speaking, stopping for a remark and talking over a person both cost the conversation (and a stop or hold
+    # phrase stops it anyway, by rule): the even odds.
+    learned_threshold_silent: float = Field(
+        1 / 3, gt=0, lt=1, description="silent, the learned backend answers from this probability of being meant for it"
+    )
+    learned_threshold_speaking: float = Field(
+        0.5, gt=0, lt=1, description="speaking, the learned backend stops to answer from this probability"
     )
 
 

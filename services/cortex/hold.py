@@ -60,6 +60,10 @@ class HoldPhrases:
         """Is the transcript one or more stop phrases with politeness (and hold phrases) around them?"""
         return bool(self._commands_only(words(transcript), 0))
 
+    def command_words(self, transcript: str) -> set[str]:
+        """The words of a stop command that are not politeness ("that's enough, thanks" → that's, enough)."""
+        return set(words(transcript)) - self._polite if self.is_stop(transcript) else set()
+
     def _commands_only(self, tokens: list[str], at: int) -> int | None:
         """How many stop phrases `tokens[at:]` holds, or None if it has words other than commands and politeness."""
         stops = 0

@@ -49,10 +49,20 @@ def decide(transcript: str, playing: bool = True, robot: str = STORY) -> tuple[D
         ("Mira.", True, Decision.INTERRUPT_AND_REPLY, "wake_word"),
         ("Hey Mira what's next", False, Decision.REPLY, "wake_word"),
         ("at the edge of a quiet forest", True, Decision.IGNORE, "self_echo"),
+        ("Maria, could you pass me the salt?", True, Decision.IGNORE, "other_addressee"),
+        ("Hey Emily, is dinner ready?", False, Decision.IGNORE, "other_addressee"),
     ],
 )
 def test_rules(transcript: str, playing: bool, expected: Decision, rule: str) -> None:
     assert decide(transcript, playing) == (expected, rule)
+
+
+@pytest.mark.parametrize("opener", ["Hmm", "Um", "Yeah", "Okay", "Honestly", "Mira", "Huh", "Basically"])
+def test_a_filler_or_discourse_word_before_a_comma_names_nobody(opener: str) -> None:
+    assert decide(f"{opener}, what's the tallest mountain in Africa?", playing=False) in {
+        (Decision.REPLY, None),
+        (Decision.REPLY, "wake_word"),
+    }
 
 
 def test_a_backchannel_when_idle_is_not_a_rule_decision() -> None:
@@ -210,3 +220,16 @@ def test_the_robot_never_answers_its_own_echo_but_answers_the_person() -> None:
     harness.run(14.0)
     assert decision(harness, person).rule != "self_echo"
     assert harness.commands(ResponseStart, 2)
+
+
+@pytest.mark.parametrize(
+    ("transcript", "robot", "rule"),
+    [
+        ("Mira, set a timer for five minutes.", "Okay, I've set a timer for ten minutes.", "wake_word"),
+        ("That's enough, thanks.", "The tree grew so big that more than a thousand birds lived in it.", "stop_command"),
+        ("set a timer for ten minutes", "Okay, I've set a timer for ten minutes.", "self_echo"),
+        ("I'm Mira, a companion robot", "Hi, I'm MIRA, a companion robot.", "self_echo"),  # its own name, played
+    ],
+)
+def test_a_command_the_robot_never_said_is_no_echo_of_it(transcript: str, robot: str, rule: str) -> None:
+    assert decide(transcript, playing=True, robot=robot)[1] == rule
