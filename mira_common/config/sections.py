@@ -67,6 +67,13 @@ class InterruptionConfig(Section):
     final_transcript_timeout_ms: float = Field(
         6000.0, gt=0, description="after an early abort, no final transcript this long after speech end = IGNORE"
     )
+    confirm_with_words: bool = Field(
+        True,
+        description="beyond the paper: when the gate fires, the speech so far is transcribed at once and stops "
+        "the robot only if it has words other than fillers and backchannels ('mhm', 'okay', a cough heard as "
+        "nothing); otherwise the next partial transcript with such words does, or the final transcript's "
+        "decision. False: the paper's gate, on voiced time alone",
+    )
 
 
 class CueRoute(StrEnum):

@@ -1,7 +1,8 @@
 """Deliberative Turn Arbiter (paper section 3.2): IGNORE / REPLY / INTERRUPT_AND_REPLY for a final transcript.
 
-Deterministic rules decide the unambiguous cases (empty, filler, laughter, backchannel during playback,
-stop commands, the wake word, an echo of the robot's own speech, someone else named as the one spoken to);
+Deterministic rules decide the unambiguous cases (empty, filler, laughter, a backchannel or no content word
+("the", "M-A-M.") during playback, stop commands, the wake word, an echo of the robot's own speech, someone
+else named as the one spoken to);
 everything else goes to a backend — the addressivity classifier (backends/arbiter_learned.py), a language
 model, or the keyword `LexicalClassifier` — given the transcript, playback state, the
 robot's current or last utterance, recent history and the preliminary rule outcome. A backend error
@@ -20,6 +21,7 @@ from typing import Protocol
 from mira_common.config import ArbiterConfig
 from mira_common.protocol.client import Decision
 from mira_common.words import phrase, words
+from services.cortex.backchannels import Backchannels
 from services.cortex.hold import HoldPhrases
 from services.cortex.self_echo import echo_share
 
@@ -70,6 +72,7 @@ class TurnArbiter:
         self._laughter = {phrase(p) for p in config.laughter}
         self._backchannels = {phrase(p) for p in config.backchannels}
         self._stops = HoldPhrases(config)
+        self._listener_sounds = Backchannels(config)
         self._wake = sorted({phrase(p) for p in config.wake_words}, key=len, reverse=True)
         self._name = set(words(config.robot_name))
         # Words whisper capitalises before a comma that name nobody ("Hmm, …", "Yeah, …", "Honestly, …").
@@ -115,8 +118,10 @@ class TurnArbiter:
             return "filler", Decision.IGNORE, "hesitation only"
         if said in self._laughter or all(token in self._laughter for token in tokens):
             return "laughter", Decision.IGNORE, "laughter only"
-        if context.playback_active and said in self._backchannels:
+        if context.playback_active and self._listener_sounds.only(said):
             return "backchannel", Decision.IGNORE, "listener feedback while the robot speaks"
+        if context.playback_active and self._listener_sounds.says_nothing(said):
+            return "no_content", Decision.IGNORE, "no word that asks anything, while the robot speaks"
         # Before the stop and wake-word rules: the robot's own "…, stop" or "I'm MIRA" heard back is no command.
         if context.playback_active and len(tokens) >= self.config.echo_min_words:
             played = words(context.robot_played or context.robot_utterance)

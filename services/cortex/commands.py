@@ -67,6 +67,13 @@ class ToBridge:
 
 
 @dataclass(frozen=True)
+class TranscribeNow:
+    """Decode the utterance's speech so far at once: the gate waits for its words."""
+
+    utterance_id: int
+
+
+@dataclass(frozen=True)
 class Arbitrate:
     utterance_id: int
     context: TurnContext
@@ -127,6 +134,7 @@ Command = (
     | RoscoAudio
     | ToBehavior
     | ToBridge
+    | TranscribeNow
     | Arbitrate
     | Generate
     | CancelGeneration

@@ -80,6 +80,7 @@ from mira_common.protocol.client import (
 from mira_common.protocol.rosco import CoSpeechAbort, CoSpeechAudioEnd, CoSpeechClock, CoSpeechClosed, CoSpeechOpen
 from mira_common.tracing import EventName
 from services.cortex.arbiter import TurnContext
+from services.cortex.backchannels import Backchannels
 from services.cortex.capability import cannot_do, uses_capability_guard
 from services.cortex.capability import reply as capability_reply
 from services.cortex.commands import (
@@ -100,6 +101,7 @@ from services.cortex.commands import (
     ToClient,
     ToRosco,
     Trace,
+    TranscribeNow,
 )
 from services.cortex.continuation import continuation_text, own_words, uses_prefix_continuation, without_bridge
 from services.cortex.cue_prior import CuePrior, uses_cue_prior
@@ -149,6 +151,9 @@ class Utterance:
     interrupted: int | None = None  # the response the gate aborted (or paused) during this utterance
     transcript: str = ""
     affect: str | None = None
+    partial: str = ""  # its latest partial transcript
+    gate_waiting_since: float | None = None  # the gate fired and waits for words (interruption.confirm_with_words)
+    gate_sustained_ms: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -184,6 +189,7 @@ class InteractionController:
         ) / 1000
         self.gate = InterruptionGate(config.interruption.threshold_ms / 1000)
         self.holds = HoldPhrases(config.arbiter)
+        self.backchannels = Backchannels(config.arbiter)
         self.prompts = PromptBuilder(config.dialogue, config.cues.names())
         self.history = DialogueHistory(config.dialogue.history_turns)
         self.response: Response | None = None  # the newest response
@@ -320,12 +326,22 @@ class InteractionController:
             return []
         utterance = self.utterances.get(self._speaking) if self._speaking is not None else None
         sustained_ms = round(fired.sustained_s * 1e3, 1)
+        if self.config.interruption.confirm_with_words and utterance is not None:
+            if not self.backchannels.says_nothing(utterance.partial):
+                return self._interrupt(response, utterance, now, "early barge-in", sustained_ms=sustained_ms)
+            # A filler or backchannel lasts the gate's 450 ms too ("Mhm.", "Okay."): its words decide.
+            utterance.gate_waiting_since, utterance.gate_sustained_ms = now, sustained_ms
+            self.counters["gate_waits_for_words"] += 1
+            return [TranscribeNow(utterance.id)]
         return self._interrupt(response, utterance, now, "early barge-in", sustained_ms=sustained_ms)
 
     def _on_partial(self, event: TranscriptPartial, now: float) -> list[Command]:
         """To an idle robot, the turn so far is prefilled; a stop or hold phrase heard while the robot speaks
-        stops it now, before the turn ends (hold.py)."""
+        stops it now, before the turn ends (hold.py), and so do words other than backchannels once the gate
+        waits for them."""
         response, utterance = self.response, self.utterances.get(event.utterance_id)
+        if utterance is not None:
+            utterance.partial = event.text
         if utterance is not None and not utterance.during_playback and not self._busy():
             base = self._request()
             turn = ChatMessage("user", event.text)
@@ -333,10 +349,18 @@ class InteractionController:
         if response is None or utterance is None or utterance.interrupted is not None or not self.playback_active:
             return []
         held = self.holds.heard(event.text)
-        if held is None:
+        if held is not None:
+            self.counters["stopped_on_partial"] += 1
+            return self._interrupt(response, utterance, now, f"'{held}' heard", phrase=held)
+        if utterance.gate_waiting_since is None:
             return []
-        self.counters["stopped_on_partial"] += 1
-        return self._interrupt(response, utterance, now, f"'{held}' heard", phrase=held)
+        if self.backchannels.says_nothing(event.text):
+            self.counters["gate_kept_on_backchannel"] += 1
+            return []
+        waited_ms = round((now - utterance.gate_waiting_since) * 1e3, 1)
+        return self._interrupt(
+            response, utterance, now, "early barge-in", sustained_ms=utterance.gate_sustained_ms, words_ms=waited_ms
+        )
 
     def _interrupt(
         self, response: Response, utterance: Utterance | None, now: float, reason: str, **attrs: Any

@@ -32,14 +32,15 @@ POLITE = {
 }  # fmt: skip
 
 
-def _longest_first(phrases: Iterable[str]) -> list[tuple[str, ...]]:
+def longest_first(phrases: Iterable[str]) -> list[tuple[str, ...]]:
+    """Phrases as word tuples, longest first, so that a match takes the longest phrase at a place."""
     return sorted({tuple(phrase(p).split()) for p in phrases} - {()}, key=len, reverse=True)
 
 
 class HoldPhrases:
     def __init__(self, config: ArbiterConfig) -> None:
-        self._stops = _longest_first(config.stop_phrases)
-        self._holds = _longest_first(config.hold_phrases)
+        self._stops = longest_first(config.stop_phrases)
+        self._holds = longest_first(config.hold_phrases)
         self._polite = POLITE | {phrase(p) for p in config.fillers} | set(words(config.robot_name))
 
     def heard(self, transcript: str) -> str | None:
@@ -47,9 +48,9 @@ class HoldPhrases:
         tokens = words(transcript)
         at = 0
         while at < len(tokens):
-            if (hold := self._match(self._holds, tokens, at)) is not None:
+            if (hold := match_at(self._holds, tokens, at)) is not None:
                 return " ".join(hold)
-            if (stop := self._match(self._stops, tokens, at)) is not None:
+            if (stop := match_at(self._stops, tokens, at)) is not None:
                 return " ".join(stop) if self._commands_only(tokens, at + len(stop)) is not None else None
             if tokens[at] not in self._polite:
                 return None
@@ -68,9 +69,9 @@ class HoldPhrases:
         """How many stop phrases `tokens[at:]` holds, or None if it has words other than commands and politeness."""
         stops = 0
         while at < len(tokens):
-            if (stop := self._match(self._stops, tokens, at)) is not None:
+            if (stop := match_at(self._stops, tokens, at)) is not None:
                 stops, at = stops + 1, at + len(stop)
-            elif (hold := self._match(self._holds, tokens, at)) is not None:
+            elif (hold := match_at(self._holds, tokens, at)) is not None:
                 at += len(hold)
             elif tokens[at] in self._polite:
                 at += 1
@@ -78,9 +79,10 @@ class HoldPhrases:
                 return None
         return stops
 
-    @staticmethod
-    def _match(phrases: list[tuple[str, ...]], tokens: list[str], at: int) -> tuple[str, ...] | None:
-        for words_ in phrases:
-            if tuple(tokens[at : at + len(words_)]) == words_:
-                return words_
-        return None
+
+def match_at(phrases: list[tuple[str, ...]], tokens: list[str], at: int) -> tuple[str, ...] | None:
+    """The first of `phrases` (longest first) that `tokens` has at `at`, or None."""
+    for candidate in phrases:
+        if tuple(tokens[at : at + len(candidate)]) == candidate:
+            return candidate
+    return None

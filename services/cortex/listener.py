@@ -147,6 +147,13 @@ class Listener:
         assert self._utterance is not None
         return Transcribe(self._utterance_id, np.concatenate(self._utterance), final, self._voiced_until_s)
 
+    def transcribe_now(self, utterance_id: int) -> list[ListenerOutput]:
+        """A decode of the open utterance so far, out of turn (the interruption gate waits for its words)."""
+        if self._utterance is None or utterance_id != self._utterance_id:
+            return []
+        self._since_partial = 0
+        return [self._transcribe(final=False)]
+
     def idle(self, now: float) -> list[ListenerOutput]:
         """No audio has come since the last feed: an utterance left open that long ends (a client stopped
         sending, e.g. push-to-talk, or a file streamed to its end), as its silence would have ended it."""

@@ -64,6 +64,7 @@ from services.cortex.commands import (
     ToClient,
     ToRosco,
     Trace,
+    TranscribeNow,
 )
 from services.cortex.components import Components
 from services.cortex.core import InteractionController
@@ -313,6 +314,8 @@ class Session:
                     rate = self.config.audio.sample_rate_hz
                     pcm = resample_pcm16(command.pcm, command.sample_rate_hz, rate)
                     self.links["rosco"].send(AudioFrame(command.response_id, command.seq, rate, pcm).encode())
+                case TranscribeNow(utterance_id=utterance_id):
+                    self._listened(self.listener.transcribe_now(utterance_id))
                 case Arbitrate():
                     self._arbitrate(command)
                 case Generate():

@@ -24,6 +24,7 @@ class LearnedArbiter:
     def __init__(self, model: AddressivityModel, threshold_silent: float, threshold_speaking: float) -> None:
         self.model = model
         self.thresholds = {False: threshold_silent, True: threshold_speaking}
+        model.probability(Heard("hello there", False, "", ()))  # the featurizer's first call is ~10 ms
 
     @classmethod
     def from_config(cls, config: ArbiterConfig) -> LearnedArbiter:

@@ -40,6 +40,7 @@ from services.cortex.commands import (
     Synthesize,
     ToClient,
     Trace,
+    TranscribeNow,
 )
 from services.cortex.core import InteractionController
 from services.cortex.dialogue import GenerationRequest
@@ -130,6 +131,7 @@ class Harness:
     tts_first_chunk_s: float = 0.05
     tts_speedup: float = 20.0  # synthesis speed relative to real time
     asr_final_s: float = 0.15
+    asr_partial_s: float = 0.1  # a decode of the speech so far, asked for by the gate
     tool_s: float = 0.02
     straggle_s: float = 0.05
     playout_delay_s: float = 0.1
@@ -157,6 +159,7 @@ class Harness:
         self._cancelled: dict[tuple[str, int], float] = {}  # (stream kind, response_id) → when it was cancelled
         self._tts_free_at: dict[int, float] = {}
         self.players: dict[int, ClientPlayer] = {}
+        self._spoken: dict[int, tuple[float, float, str]] = {}  # utterance → (start, duration, words)
 
     # --- the script ------------------------------------------------------------------------------
 
@@ -175,6 +178,7 @@ class Harness:
 
         `partial`: (seconds into the speech, text) of a partial transcript ASR delivers on the way."""
         utterance = next(self._utterances)
+        self._spoken[utterance] = (start, duration, text)
         self.at(start, SpeechStarted(utterance, start * 1e3, 0.0))
         t = start + VAD_CHUNK_S
         while t < start + duration:
@@ -210,6 +214,8 @@ class Harness:
         for command in commands:
             self.log.append((self.now, command))
             match command:
+                case TranscribeNow(utterance_id=utterance_id):
+                    self._transcribe_now(utterance_id)
                 case Arbitrate():
                     result = self.arbiter.decide(command.context)
                     self.at(self.now + result.latency_ms / 1e3, Arbitrated(command.utterance_id, result))
@@ -231,6 +237,14 @@ class Harness:
                     self._receive_audio(command)
                 case ToClient(message=TtsStop() | TtsPause() | TtsResume() | TtsEnd() as message):
                     self._client_control(message)
+
+    def _transcribe_now(self, utterance_id: int) -> None:
+        """The words said so far, in proportion to the time spoken; no partial if none yet (ASR emits none)."""
+        start, duration, text = self._spoken[utterance_id]
+        said = text.split()
+        heard = said[: round(len(said) * min(1.0, (self.now - start) / duration))]
+        if heard:
+            self.at(self.now + self.asr_partial_s, TranscriptPartial(utterance_id, " ".join(heard)))
 
     def _generate(self, command: Generate) -> None:
         t = self.now + self.first_token_s

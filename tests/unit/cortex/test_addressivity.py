@@ -52,7 +52,7 @@ def test_the_shipped_weights_are_this_code_s_and_report_what_they_score() -> Non
     p = MODEL.probabilities([heard(e) for e in test])
     accuracy = float(np.mean([(q >= 0.5) == addressed(e) for q, e in zip(p, test, strict=True)]))
     assert accuracy == pytest.approx(MODEL.report["test_accuracy"], abs=1e-3)
-    assert accuracy >= 0.8  # on wordings never trained on; the lexical rules score 0.59 here
+    assert accuracy >= 0.8  # on wordings never trained on; the keyword rules score 0.61 here
 
 
 def test_saved_weights_load_back_to_the_same_probabilities(tmp_path) -> None:

@@ -12,6 +12,7 @@ from mira.cli import main
 from mira_common.config import load_config
 from mira_common.protocol.client import Decision, ResponseStart
 from services.cortex.arbiter import ArbiterBackend, LexicalClassifier, TurnArbiter, TurnContext
+from services.cortex.backchannels import Backchannels
 from services.cortex.backends import build_arbiter
 from tests.unit.cortex.test_controller import decision, presenting
 
@@ -44,6 +45,7 @@ def decide(transcript: str, playing: bool = True, robot: str = STORY) -> tuple[D
         ("Um... uh", True, Decision.IGNORE, "filler"),
         ("ha ha", False, Decision.IGNORE, "laughter"),
         ("Uh-huh.", True, Decision.IGNORE, "backchannel"),
+        ("Okay, okay, yeah, mm-hmm.", True, Decision.IGNORE, "backchannel"),
         ("Stop!", True, Decision.INTERRUPT_AND_REPLY, "stop_command"),
         ("Please be quiet.", True, Decision.INTERRUPT_AND_REPLY, "stop_command"),
         ("Mira.", True, Decision.INTERRUPT_AND_REPLY, "wake_word"),
@@ -233,3 +235,42 @@ def test_the_robot_never_answers_its_own_echo_but_answers_the_person() -> None:
 )
 def test_a_command_the_robot_never_said_is_no_echo_of_it(transcript: str, robot: str, rule: str) -> None:
     assert decide(transcript, playing=True, robot=robot)[1] == rule
+
+
+@pytest.mark.parametrize(
+    ("heard", "only"),
+    [
+        ("Mhm.", True),
+        ("Uh-huh, okay.", True),
+        ("yeah yeah I see", True),
+        ("ha ha, right", True),
+        ("", False),
+        ("Okay, stop.", False),
+        ("Um, the moon", False),
+        ("I see what you mean", False),
+    ],
+)
+def test_backchannels_are_listener_sounds_only(heard: str, only: bool) -> None:
+    assert Backchannels(CONFIG.arbiter).only(heard) is only
+
+
+@pytest.mark.parametrize(
+    ("heard", "nothing"),
+    [
+        ("", True),
+        ("and", True),
+        ("M-A-M.", True),  # a hum, spelled
+        ("and then the", True),
+        ("So. Okay.", True),
+        ("No.", False),
+        ("What?", False),
+        ("Hey Tom", False),
+        ("Can you?", False),
+        ("to the moon", False),
+    ],
+)
+def test_what_says_nothing_while_the_robot_speaks(heard: str, nothing: bool) -> None:
+    assert Backchannels(CONFIG.arbiter).says_nothing(heard) is nothing
+    if heard:
+        verdict = ARBITER.decide(TurnContext(heard, True, STORY))
+        assert (verdict.rule in {"no_content", "backchannel", "filler"}) is nothing

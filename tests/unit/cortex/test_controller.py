@@ -35,6 +35,7 @@ PROPOSAL = (
     "into two parts. The first part covers the budget, and the second part covers hiring for the spring."
 )
 THRESHOLD_S = load_config().interruption.threshold_ms / 1000
+PAPER_GATE = load_config(interruption={"confirm_with_words": False})  # the paper's gate: voiced time alone
 
 
 def chunked(text: str, size: int = 5) -> list[str]:
@@ -63,7 +64,7 @@ def end_status(harness: Harness, response_id: int) -> str:
 
 
 def test_case_a_bystander_early_abort_then_ignore_then_continuation() -> None:
-    harness = presenting()
+    harness = presenting(config=PAPER_GATE)
     utterance = harness.say(3.0, 1.4, "Just sent the location to them")
     harness.run(25.0)
 
@@ -126,7 +127,7 @@ def test_case_c_short_filler_neither_aborts_nor_disturbs_playback() -> None:
 
 
 def test_case_d_wake_word_aborts_at_the_gate_and_interrupts_by_rule() -> None:
-    harness = presenting("<motion:listen> Yes? I'm listening.")
+    harness = presenting("<motion:listen> Yes? I'm listening.", config=PAPER_GATE)
     utterance = harness.say(3.0, 0.6, "MIRA")
     harness.run(20.0)
 
@@ -204,6 +205,42 @@ def test_listening_mode_disables_the_gate() -> None:
     harness.run(3.2)  # the user has spoken 1.5 s over the robot; the transcript is not final yet
     assert harness.traces(EventName.EARLY_BARGE_IN_ABORT) == []
     assert harness.commands(TtsStop) == [] and harness.controller.playback_active
+
+
+@pytest.mark.parametrize("said", ["Mhm.", "Okay, okay.", "Uh-huh, yeah."])
+def test_a_backchannel_as_long_as_the_gate_does_not_stop_the_robot(said: str) -> None:
+    harness = presenting()
+    utterance = harness.say(3.0, 0.65, said)
+    harness.run(20.0)
+    assert harness.controller.counters["gate_waits_for_words"] == 1  # the gate fired, on voiced time
+    assert harness.traces(EventName.EARLY_BARGE_IN_ABORT) == []
+    assert harness.commands(TtsStop) == [] and harness.commands(BridgeAbort) == []
+    verdict = decision(harness, utterance)
+    assert verdict.decision is Decision.IGNORE and verdict.rule in {"filler", "backchannel"}
+    assert end_status(harness, 1) == "completed"
+    assert [s.response_id for _, s in harness.commands(ResponseStart)] == [1]
+
+
+def test_the_gate_stops_the_robot_on_the_words_of_the_speech_so_far() -> None:
+    harness = presenting("<motion:apologize> Sorry. What would work better for you?")
+    utterance = harness.say(3.0, 1.2, "No, that will not work")
+    harness.run(20.0)
+    ((abort_t, abort),) = harness.traces(EventName.EARLY_BARGE_IN_ABORT)
+    decoded = 3.0 + THRESHOLD_S + harness.asr_partial_s
+    assert decoded <= abort_t <= decoded + 0.033  # the decode the gate asked for, not the final transcript
+    assert abort.attrs["words_ms"] == pytest.approx(harness.asr_partial_s * 1e3, abs=33)
+    assert harness.first(TtsStop, 1)[0] == abort_t
+    assert decision(harness, utterance).decision is Decision.INTERRUPT_AND_REPLY
+
+
+def test_a_filler_first_stops_the_robot_when_words_follow() -> None:
+    harness = presenting("<motion:apologize> Sorry. What would work better for you?")
+    text = "Um um um, actually that will not work"
+    harness.say(3.0, 2.0, text, partial=(1.2, "Um um um, actually that"))  # "Um um" when the gate fires
+    harness.run(20.0)
+    ((abort_t, _),) = harness.traces(EventName.EARLY_BARGE_IN_ABORT)
+    assert harness.controller.counters["gate_kept_on_backchannel"] == 1
+    assert abort_t == pytest.approx(3.0 + 1.2, abs=0.033)  # on the later partial, before speech ends
 
 
 def test_resume_option_pauses_and_resumes_without_regenerating() -> None:

@@ -84,6 +84,17 @@ def test_an_utterance_goes_to_asr_with_pre_roll_partials_and_a_final() -> None:
     assert SpeechContinues in kinds
 
 
+def test_the_speech_so_far_is_decoded_at_once_when_asked_and_only_for_the_open_utterance() -> None:
+    listener = Listener(CONFIG, EnergyVad(), EchoGuard(CONFIG.echo, RATE))
+    listen(listener, np.concatenate([silence(1.0), voice(0.5)]))
+    ((now,),) = [listener.transcribe_now(1)]
+    assert isinstance(now, Transcribe) and not now.final and now.utterance_id == 1
+    assert len(now.audio) / RATE == pytest.approx(CONFIG.vad.pre_roll_ms / 1000 + 0.5, abs=0.07)
+    assert listener.transcribe_now(2) == []  # not the open one
+    listen(listener, silence(0.8), start=1.5)
+    assert listener.transcribe_now(1) == []  # closed since
+
+
 def test_speech_at_the_very_start_of_the_stream_gets_silence_for_its_pre_roll() -> None:
     listener = Listener(CONFIG, EnergyVad(), EchoGuard(CONFIG.echo, RATE))
     speech = voice(1.2)
