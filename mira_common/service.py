@@ -19,6 +19,7 @@ from prometheus_client import CONTENT_TYPE_LATEST, CollectorRegistry, Counter, g
 
 from mira_common.config import Endpoint, RestartConfig
 from mira_common.rejection import Rejection
+from mira_common.request_deadline import with_request_deadline
 from mira_common.udp import Packet, UdpCodec
 
 LOG_FORMAT = "%(asctime)s %(levelname)s %(name)s: %(message)s"
@@ -82,9 +83,11 @@ def create_app(
     return app
 
 
-def serve(app: FastAPI, endpoint: Endpoint, log_level: str = "warning") -> None:
-    """Run the app until SIGINT/SIGTERM (uvicorn handles both and shuts down gracefully)."""
-    uvicorn.run(app, host=endpoint.host, port=endpoint.port, log_level=log_level, lifespan="on")
+def serve(app: FastAPI, endpoint: Endpoint, request_deadline_s: float, log_level: str = "warning") -> None:
+    """Run the app until SIGINT/SIGTERM (uvicorn handles both and shuts down gracefully); a connection that has
+    not sent its first request within `request_deadline_s` is closed."""
+    http = with_request_deadline(request_deadline_s)
+    uvicorn.run(app, host=endpoint.host, port=endpoint.port, log_level=log_level, lifespan="on", http=http)
 
 
 class _DatagramReceiver(asyncio.DatagramProtocol):

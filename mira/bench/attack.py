@@ -2,10 +2,11 @@
 
 By default it starts the whole stack as `mira up` would, with what makes each probe decisive and quick: a fresh
 per-deployment key (the bench holds it, as every service of the deployment does), a client token on CORTEX
-(so guessing it is a probe), a hello timeout of 2 s and a cap of 3 sessions, and the loopback LLM and ASR of
-`mira bench e2e --fake-llm-ms` (a story with co-speech motion for the live probes). With `--running` it attacks
-the stack at the configured endpoints instead; it must read the stack's configuration (key, token, limits), and
-the probes that need the key are skipped when it does not hold the stack's.
+(so guessing it is a probe), a hello timeout of 2 s, a cap of 3 sessions, a 3 s deadline for a connection's
+first request, and the loopback LLM and ASR of `mira bench e2e --fake-llm-ms` (a story with co-speech motion
+for the live probes). With `--running` it attacks the stack at the configured endpoints instead; it must read
+the stack's configuration (key, token, limits), and the probes that need the key are skipped when it does not
+hold the stack's.
 
 Order: the probes that need the robot at rest first, then the live ones while a client session tells its story.
 An eavesdropping control connection joins before that story opens, so it would hear its `motion_started`. Last,
@@ -40,6 +41,7 @@ def stack_env(llm_url: str) -> dict[str, str]:
         "MIRA_CORTEX__AUTH_TOKEN": secrets.token_hex(16),
         "MIRA_CORTEX__HELLO_TIMEOUT_S": "2",
         "MIRA_CORTEX__MAX_SESSIONS": "3",
+        "MIRA_SERVICES__REQUEST_DEADLINE_S": "3",
         "MIRA_LLM__BACKEND": "openai",
         "MIRA_LLM__URL": llm_url,
         "MIRA_LLM__MODEL": "fixed",

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import contextlib
 import json
+import socket
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -33,6 +34,8 @@ from mira.bench.attack_target import (
 )
 from mira_common.protocol.base import new_session_id
 from mira_common.udp import Packet, PacketKind
+
+HTTP_SERVICES = ("cortex", "behavior", "rosco", "bridge", "sim")
 
 Outcome = tuple[bool | None, str]
 MAX_U64 = 2**64 - 1
@@ -238,6 +241,41 @@ def hello_timeout(target: Target) -> Outcome:
     if error.get("code") != "hello_timeout" or code != POLICY_VIOLATION or elapsed > limit + 2:
         return False, f"got {error.get('code')!r}, closed with {code} after {elapsed:.1f} s (limit {limit:g} s)"
     return True, f"hello_timeout, closed 1008 after {elapsed:.1f} s (cortex.hello_timeout_s {limit:g})"
+
+
+def half_open_connections(target: Target) -> Outcome:
+    """Issue: half-open handshakes stayed open > 75 s (uvicorn closes no connection before its first request)."""
+    limit = target.config.services.request_deadline_s
+    silent, trickled = {}, {}
+    for name in HTTP_SERVICES:
+        endpoint = target.endpoints[name]
+        silent[name] = socket.create_connection((endpoint.host, endpoint.port))  # the handshake, then nothing
+        trickled[name] = socket.create_connection((endpoint.host, endpoint.port))
+        trickled[name].sendall(b"GET /v1/session HTTP/1.1\r\nHost: x\r\n")  # headers never finished
+    started = time.monotonic()
+    open_after: list[str] = []
+    for kind, sockets in (("silent", silent), ("trickled", trickled)):
+        for name, sock in sockets.items():
+            sock.settimeout(max(0.1, started + limit + 3 - time.monotonic()))
+            try:
+                closed = sock.recv(1) == b""
+            except TimeoutError:
+                closed = False
+            except OSError:
+                closed = True  # reset: closed too
+            sock.close()
+            if not closed:
+                open_after.append(f"{name} ({kind})")
+    elapsed = time.monotonic() - started
+    if open_after:
+        return False, f"still open {elapsed:.1f} s on: {', '.join(open_after)} (services.request_deadline_s {limit:g})"
+    healthy = [name for name in HTTP_SERVICES if target.healthy(name)]
+    if len(healthy) != len(HTTP_SERVICES):
+        return False, f"only {healthy} answer afterwards"
+    return True, (
+        f"{2 * len(HTTP_SERVICES)} connections (a bare handshake and unfinished headers on each service) closed "
+        f"within {elapsed:.1f} s (services.request_deadline_s {limit:g}); every service answers"
+    )
 
 
 def session_cap(target: Target) -> Outcome:
@@ -455,6 +493,7 @@ IDLE = (
     Probe("play_ns = int64 max", True, int64_play_time),
     Probe("bad-token guessing on CORTEX", False, bad_token_guessing),
     Probe("hello timeout", False, hello_timeout),
+    Probe("half-open connections", False, half_open_connections),
     Probe("session cap", False, session_cap),
 )
 EAVESDROPPING = Probe("bridge events to another connection", True, foreign_events)

@@ -169,9 +169,17 @@ class ServicesConfig(Section):
     bridge_state_udp: Endpoint = Endpoint(port=8732)
     sim: Endpoint = Endpoint(port=8740)
     sim_command_udp: Endpoint = Endpoint(port=8741)
+    request_deadline_s: float = Field(
+        10.0,
+        gt=0,
+        le=300,
+        description="a connection to any service that has not sent its whole first request (HTTP or WebSocket "
+        "handshake) this long after it opened is closed: a half-open handshake holds nothing for good",
+    )
 
     def endpoints(self) -> dict[str, Endpoint]:
-        return {name: getattr(self, name) for name in type(self).model_fields}
+        fields = ((name, getattr(self, name)) for name in type(self).model_fields)
+        return {name: value for name, value in fields if isinstance(value, Endpoint)}
 
 
 class UdpConfig(Section):

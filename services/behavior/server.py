@@ -126,4 +126,4 @@ def build_app(config: MiraConfig) -> FastAPI:
 
 def main(config: MiraConfig) -> None:
     configure_logging()
-    serve(build_app(config), config.services.behavior)
+    serve(build_app(config), config.services.behavior, config.services.request_deadline_s)

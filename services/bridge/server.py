@@ -194,4 +194,4 @@ def build_app(config: MiraConfig) -> FastAPI:
 
 def main(config: MiraConfig) -> None:
     configure_logging()
-    serve(build_app(config), config.services.bridge)
+    serve(build_app(config), config.services.bridge, config.services.request_deadline_s)

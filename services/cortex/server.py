@@ -268,4 +268,4 @@ def mount_web_client(app: FastAPI, config: MiraConfig) -> None:
 
 def main(config: MiraConfig) -> None:
     configure_logging()
-    serve(build_app(config), config.services.cortex)
+    serve(build_app(config), config.services.cortex, config.services.request_deadline_s)

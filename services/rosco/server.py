@@ -222,4 +222,4 @@ def build_app(config: MiraConfig) -> FastAPI:
 
 def main(config: MiraConfig) -> None:
     configure_logging()
-    serve(build_app(config), config.services.rosco)
+    serve(build_app(config), config.services.rosco, config.services.request_deadline_s)

@@ -246,4 +246,4 @@ def build_app(config: MiraConfig) -> FastAPI:
 
 def main(config: MiraConfig) -> None:
     configure_logging()
-    serve(build_app(config), config.services.sim)
+    serve(build_app(config), config.services.sim, config.services.request_deadline_s)
