@@ -37,34 +37,23 @@ def cmd_arbitrate(args: argparse.Namespace) -> int:
     """Run the turn arbiter (the service's code path and configured backend) over JSON-lines cases."""
     from collections import Counter
 
+    from mira.evaluation.arbiter import read_cases
     from mira_common.config import get_config
-    from services.cortex.arbiter import Turn, TurnContext
     from services.cortex.backends import build_arbiter
 
     arbiter = build_arbiter(get_config())
     results, confusion = [], Counter()
-    for line in Path(args.file).read_text().splitlines():
-        if not line.strip():
-            continue
-        case = json.loads(line)
-        context = TurnContext(
-            transcript=case["transcript"],
-            playback_active=case["playback_active"],
-            robot_utterance=case.get("robot_utterance", ""),
-            robot_played=case.get("robot_played", ""),
-            history=tuple(Turn(t["role"], t["text"]) for t in case.get("history", [])),
-            affect=case.get("affect"),
-        )
-        verdict = arbiter.decide(context)
-        expected = case.get("expected")
+    for case in read_cases(Path(args.file)):
+        verdict = arbiter.decide(case.context)
+        expected = case.expected
         confusion[expected, verdict.decision.value] += 1
         results.append({
-            "id": case.get("id"), "decision": verdict.decision.value, "expected": expected,
+            "id": case.id, "decision": verdict.decision.value, "expected": expected,
             "basis": verdict.rule or verdict.basis, "latency_ms": round(verdict.latency_ms, 3),
-            "category": case.get("category"),
+            "category": case.category or None,
         })  # fmt: skip
         mark = "" if expected is None else ("ok " if expected == verdict.decision.value else "XX ")
-        print(f"{mark}{case.get('id')}: {verdict.decision.value} ({verdict.rule or verdict.basis}, "
+        print(f"{mark}{case.id}: {verdict.decision.value} ({verdict.rule or verdict.basis}, "
               f"{verdict.latency_ms:.2f} ms) {verdict.reason}")  # fmt: skip
     scored = [r for r in results if r["expected"] is not None]
     accuracy = sum(r["decision"] == r["expected"] for r in scored) / len(scored) if scored else None

@@ -33,8 +33,28 @@ DEV_SET = repo_root().parent / "shared" / "eval" / "arbitration_dev.jsonl"
 @dataclass(frozen=True)
 class Case:
     context: TurnContext
-    expected: str
+    expected: str | None  # None: a case to decide, not to score
     category: str
+    id: str | None = None
+
+
+def read_cases(path: Path) -> list[Case]:
+    """Cases as JSON lines (`mira arbitrate`'s format, the dev set's): the arbiter's context and the label."""
+    cases = []
+    for line in path.read_text().splitlines():
+        if not line.strip():
+            continue
+        case = json.loads(line)
+        context = TurnContext(
+            transcript=case["transcript"],
+            playback_active=case["playback_active"],
+            robot_utterance=case.get("robot_utterance", ""),
+            robot_played=case.get("robot_played", ""),
+            history=tuple(Turn(t["role"], t["text"]) for t in case.get("history", [])),
+            affect=case.get("affect"),
+        )
+        cases.append(Case(context, case.get("expected"), case.get("category") or "", case.get("id")))
+    return cases
 
 
 def context(example: Example) -> TurnContext:
@@ -52,18 +72,7 @@ def held_out_cases(model: AddressivityModel) -> list[Case]:
 
 
 def dev_cases(path: Path = DEV_SET) -> list[Case]:
-    if not path.is_file():
-        return []
-    cases = []
-    for line in path.read_text().splitlines():
-        if line.strip():
-            case = json.loads(line)
-            history = tuple(Turn(t["role"], t["text"]) for t in case.get("history", []))
-            heard = TurnContext(
-                case["transcript"], case["playback_active"], case.get("robot_utterance", ""), "", history
-            )
-            cases.append(Case(heard, case["expected"], case.get("category", "")))
-    return cases
+    return read_cases(path) if path.is_file() else []
 
 
 def score(arbiter: TurnArbiter, cases: Sequence[Case]) -> dict[str, Any]:

@@ -355,7 +355,7 @@ class InteractionController:
         if utterance.gate_waiting_since is None:
             return []
         if self.backchannels.says_nothing(event.text):
-            self.counters["gate_kept_on_backchannel"] += 1
+            self.counters["gate_kept_on_no_words"] += 1
             return []
         waited_ms = round((now - utterance.gate_waiting_since) * 1e3, 1)
         return self._interrupt(

@@ -239,7 +239,7 @@ def test_a_filler_first_stops_the_robot_when_words_follow() -> None:
     harness.say(3.0, 2.0, text, partial=(1.2, "Um um um, actually that"))  # "Um um" when the gate fires
     harness.run(20.0)
     ((abort_t, _),) = harness.traces(EventName.EARLY_BARGE_IN_ABORT)
-    assert harness.controller.counters["gate_kept_on_backchannel"] == 1
+    assert harness.controller.counters["gate_kept_on_no_words"] == 1
     assert abort_t == pytest.approx(3.0 + 1.2, abs=0.033)  # on the later partial, before speech ends
 
 
