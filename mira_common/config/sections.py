@@ -74,6 +74,19 @@ class InterruptionConfig(Section):
         "nothing); otherwise the next partial transcript with such words does, or the final transcript's "
         "decision. False: the paper's gate, on voiced time alone",
     )
+    words_lead_ms: float = Field(
+        250.0,
+        ge=0,
+        description="with confirm_with_words: the speech so far is decoded this long before the gate's "
+        "threshold, so its words are in when the gate fires (a decode takes ~70 ms idle here, several hundred "
+        "with both cores busy); 0 = decode when it fires",
+    )
+
+    @model_validator(mode="after")
+    def _lead_within_threshold(self) -> Self:
+        if self.words_lead_ms >= self.threshold_ms:
+            raise ValueError("words_lead_ms must be less than threshold_ms")
+        return self
 
 
 class CueRoute(StrEnum):

@@ -125,7 +125,7 @@ from services.cortex.events import (
     TtsSegmentDone,
     UserText,
 )
-from services.cortex.gate import EarlyAbort, InterruptionGate
+from services.cortex.gate import Approaching, GateEvent, InterruptionGate
 from services.cortex.hold import HoldPhrases
 from services.cortex.recall import recall
 from services.cortex.refusal import answerable_act, is_bare_refusal, mentions, uses_refusal_guard
@@ -187,7 +187,9 @@ class InteractionController:
         self.playout_delay_s = (
             playout_delay_ms if playout_delay_ms is not None else config.dialogue.playout_delay_ms
         ) / 1000
-        self.gate = InterruptionGate(config.interruption.threshold_ms / 1000)
+        interruption = config.interruption
+        lead_s = interruption.words_lead_ms / 1000 if interruption.confirm_with_words else 0.0
+        self.gate = InterruptionGate(interruption.threshold_ms / 1000, lead_s)
         self.holds = HoldPhrases(config.arbiter)
         self.backchannels = Backchannels(config.arbiter)
         self.prompts = PromptBuilder(config.dialogue, config.cues.names())
@@ -320,13 +322,20 @@ class InteractionController:
             self._client(VadEvent, state=VadState.SPEECH_ENDED, at_ms=event.audio_ms),
         ]
 
-    def _on_gate(self, fired: EarlyAbort | None, now: float) -> list[Command]:
+    def _on_gate(self, event: GateEvent | None, now: float) -> list[Command]:
         response = self.response
-        if fired is None or response is None or not response.active:
+        if event is None or response is None or not response.active:
             return []
         utterance = self.utterances.get(self._speaking) if self._speaking is not None else None
-        sustained_ms = round(fired.sustained_s * 1e3, 1)
-        if self.config.interruption.confirm_with_words and utterance is not None:
+        confirm = self.config.interruption.confirm_with_words
+        if isinstance(event, Approaching):
+            # Decoded now, the words are in when the gate fires: a stop waits for no decode of its own.
+            if confirm and utterance is not None and self.backchannels.says_nothing(utterance.partial):
+                self.counters["gate_words_decoded_ahead"] += 1
+                return [TranscribeNow(utterance.id)]
+            return []
+        sustained_ms = round(event.sustained_s * 1e3, 1)
+        if confirm and utterance is not None:
             if not self.backchannels.says_nothing(utterance.partial):
                 return self._interrupt(response, utterance, now, "early barge-in", sustained_ms=sustained_ms)
             # A filler or backchannel lasts the gate's 450 ms too ("Mhm.", "Okay."): its words decide.

@@ -12,6 +12,9 @@ audio's own clock (the `…_audio_s` arguments, seconds into the microphone audi
   (speech before the robot talks is not an interruption of it): the count is the smaller of the two.
 - When that reaches `threshold_s` (450 ms), it fires once for the segment; shorter speech (a filler,
   a cough) never fires. Speech end re-arms it for the next segment.
+- `lead_s` before that (beyond the paper), it says once that the threshold is near (`Approaching`): a
+  controller that confirms a stop with words has the speech so far decoded then, so that its words are in
+  when the gate fires instead of a decode later.
 """
 
 from __future__ import annotations
@@ -25,24 +28,36 @@ class EarlyAbort:
     fired_at: float  # session clock
 
 
+@dataclass(frozen=True)
+class Approaching:
+    sustained_s: float  # the speech counted so far, `lead_s` or less short of the threshold
+
+
+GateEvent = EarlyAbort | Approaching
+
+
 @dataclass
 class _Segment:
     voiced_s: float
+    approached: bool = False
     fired: bool = False
 
 
 class InterruptionGate:
-    def __init__(self, threshold_s: float) -> None:
+    def __init__(self, threshold_s: float, lead_s: float = 0.0) -> None:
         if threshold_s <= 0:
             raise ValueError("threshold_s must be positive")
+        if not 0 <= lead_s < threshold_s:
+            raise ValueError("lead_s must be at least 0 and less than threshold_s")
         self.threshold_s = threshold_s
+        self.lead_s = lead_s
         self.playback_started_at: float | None = None
         self.listening = False
         self._segment: _Segment | None = None
 
     # --- inputs --------------------------------------------------------------------------------
 
-    def on_playback(self, active: bool, now: float) -> EarlyAbort | None:
+    def on_playback(self, active: bool, now: float) -> GateEvent | None:
         if active and self.playback_started_at is None:
             self.playback_started_at = now
         elif not active:
@@ -52,13 +67,13 @@ class InterruptionGate:
     def set_listening(self, listening: bool) -> None:
         self.listening = listening
 
-    def on_speech_start(self, voiced_s: float, now: float) -> EarlyAbort | None:
+    def on_speech_start(self, voiced_s: float, now: float) -> GateEvent | None:
         """VAD opened a segment on `voiced_s` of voiced audio."""
         if self._segment is None:
             self._segment = _Segment(voiced_s)
         return self._check(now)
 
-    def on_speech(self, voiced_s: float, now: float) -> EarlyAbort | None:
+    def on_speech(self, voiced_s: float, now: float) -> GateEvent | None:
         """VAD reports a voiced chunk; the segment has `voiced_s` of voiced audio so far (once per chunk)."""
         if self._segment is not None:
             self._segment.voiced_s = max(self._segment.voiced_s, voiced_s)
@@ -73,13 +88,16 @@ class InterruptionGate:
     def armed(self) -> bool:
         return self.playback_started_at is not None and not self.listening
 
-    def _check(self, now: float) -> EarlyAbort | None:
+    def _check(self, now: float) -> GateEvent | None:
         segment = self._segment
         if segment is None or segment.fired or not self.armed:
             return None
         assert self.playback_started_at is not None
         counted = min(segment.voiced_s, now - self.playback_started_at)
         if counted + 1e-9 < self.threshold_s:
+            if self.lead_s and not segment.approached and counted + 1e-9 >= self.threshold_s - self.lead_s:
+                segment.approached = True
+                return Approaching(counted)
             return None
         segment.fired = True
         return EarlyAbort(counted, now)

@@ -25,8 +25,8 @@ from services.cortex.backends.llm import (
     DialogueModelError,
     LlamaCppModel,
     OpenAiChatModel,
-    cue_grammar,
     plain_messages,
+    reply_grammar,
 )
 from services.cortex.cues import parse_reply
 from services.cortex.dialogue import ChatMessage, DialogueHistory, GenerationRequest, PromptBuilder, ToolCallRequest
@@ -248,15 +248,31 @@ def test_a_tool_result_the_robot_has_spoken_leaves_the_embedded_models_prompt() 
     ]
 
 
-def test_the_cue_grammar_lists_the_vocabulary() -> None:
-    grammar = cue_grammar(["speak", "wave"])
-    assert 'root ::= "<motion:" cue "> " text' in grammar
-    assert 'cue ::= "speak" | "wave"' in grammar
+def test_the_cue_grammar_lists_the_vocabulary_and_forces_only_what_they_share() -> None:
+    grammar = reply_grammar(["speak", "wave"])
+    assert grammar.forced == "<motion:"
+    assert grammar.rules.startswith('root ::= cue "> " text')
+    assert 'cue ::= "speak" | "wave"' in grammar.rules
+
+
+def test_a_reply_held_to_one_cue_has_its_whole_tag_forced_and_writes_the_space_with_its_first_word() -> None:
+    grammar = reply_grammar(["speak"])
+    assert grammar.forced == "<motion:speak>"
+    assert grammar.rules.startswith('root ::= " " text')
 
 
 def test_an_opening_starts_the_line_as_its_own_words() -> None:
-    grammar = cue_grammar(["speak"], "Once upon a time")
-    assert 'root ::= "<motion:" cue "> " "Once upon a time" ","? " " text' in grammar
+    one = reply_grammar(["speak"], "Once upon a time")
+    assert one.forced == "<motion:speak> Once upon a time"
+    assert one.rules.startswith('root ::= ","? " " text')
+    several = reply_grammar(["speak", "wave"], "Once upon a time")
+    assert several.rules.startswith('root ::= cue "> " "Once upon a time" ","? " " text')
+
+
+def test_a_continuations_reply_so_far_is_forced_after_its_cue() -> None:
+    grammar = reply_grammar(["speak"], prefix="She could change her")
+    assert grammar.forced == "<motion:speak> She could change her"
+    assert grammar.rules.startswith("root ::= rest")
 
 
 # --- the embedded llama.cpp model ------------------------------------------------------------
@@ -365,19 +381,34 @@ def test_an_llm_arbiter_configured_by_name_runs_on_its_own_embedded_model(llama:
     assert arbiter.backend.classify(context, Decision.INTERRUPT_AND_REPLY)[0] in LABELS
 
 
-def evaluated_before_first_piece(model: LlamaCppModel, request: GenerationRequest) -> int:
-    """How many prompt tokens llama.cpp evaluates before the reply's first piece (a spy on its eval)."""
+def evaluations_before_first_piece(model: LlamaCppModel, request: GenerationRequest) -> tuple[list[int], str]:
+    """The sizes of llama.cpp's evaluations before the reply's first piece (a spy on its eval), and that piece:
+    the prompt's (a batch; a prompt wholly in the cache has its last token evaluated again), then any tokens
+    decoded one by one."""
     evaluated: list[int] = []
     original = model.llama.eval
     model.llama.eval = lambda tokens: (evaluated.append(len(tokens)), original(tokens))[1]  # type: ignore[method-assign]
     try:
         pieces = model.stream(request)
-        next(pieces)
-        before = sum(evaluated[:-1]) if len(evaluated) > 1 else 0  # the last eval is the sampled token's
+        first = next(pieces)
         pieces.close()
     finally:
         model.llama.eval = original  # type: ignore[method-assign]
-    return before
+    assert isinstance(first, TextPiece)
+    return evaluated, first.text
+
+
+def evaluated_before_first_piece(model: LlamaCppModel, request: GenerationRequest) -> int:
+    """How many prompt tokens llama.cpp evaluates before the reply's first piece."""
+    return sum(evaluations_before_first_piece(model, request)[0])
+
+
+def test_a_reply_held_to_one_cue_decodes_nothing_before_its_first_word(llama: LlamaCppModel) -> None:
+    request = replace(turn("What is the capital of France?"), cues=("speak",))
+    evaluations, first = evaluations_before_first_piece(llama, request)
+    # The tag was written into the prompt: one batch with it, not five decodes of one token before the first word.
+    assert re.match(r"<motion:speak> \S", first), first
+    assert len(evaluations) == 1 and evaluations[0] > 5, evaluations
 
 
 def conversation(*turns: str) -> DialogueHistory:

@@ -7,11 +7,13 @@ failure reply. `complete()` is greedy (temperature 0): its caller is the turn ar
 
 from __future__ import annotations
 
+import functools
 import importlib.util
 import json
 import threading
 from collections.abc import Iterator, Sequence
 from contextlib import closing
+from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -170,25 +172,52 @@ def bundled_gguf() -> Path:
     return found[0]
 
 
-def cue_grammar(cues: Sequence[str], opening: str = "", prefix: str = "") -> str:
-    """GBNF: a reply is `<motion:CUE> ` with CUE from the vocabulary, then one line of speech without markup.
+@dataclass(frozen=True)
+class ReplyGrammar:
+    """The cue grammar of one reply, cut where the model's first choice is.
 
-    No `[` either: a small model copies bracketed notes it has seen into its reply.
+    A reply is `<motion:CUE> ` with CUE from the allowed cues, then one line of speech without markup (no `[`
+    either: a small model copies bracketed notes it has seen into its reply). The line ends the reply (end of
+    stream or a newline), so the small model stops instead of rambling on. An `opening` starts the line, as its
+    own words: a comma or a space follows it ("Once upon a timere" is not a story's first words). A `prefix` (a
+    continuation's reply so far) is written out first, and what follows may go on inside its last word.
 
-    The line ends the reply (end of stream or a newline), so the small model stops instead of rambling on.
-    An `opening` starts the line, as its own words: a comma or a space follows it ("Once upon a timere" is
-    not a story's first words). A `prefix` (a continuation's reply so far) is written out first, and what
-    follows may go on inside its last word or sentence.
+    What every allowed reply starts with is `forced`: it goes into the prompt instead of being generated. Forced
+    characters still cost one decode a token when the model writes them (the tag of a reply held to one cue is
+    ~5 tokens, ~0.1 s on a busy core before its first word); in the prompt they are evaluated in one batch, and
+    a prefill evaluates them before the turn has ended. A lone tag stops before its space: the model writes the
+    space with its first word (" Hello" is one token), as it would have.
     """
+
+    forced: str
+    rules: str  # GBNF for what the model writes after `forced`
+
+
+def reply_grammar(cues: Sequence[str], opening: str = "", prefix: str = "") -> ReplyGrammar:
     if not cues:
         raise ValueError("the cue grammar needs at least one cue")
-    alternatives = " | ".join(json.dumps(cue) for cue in cues)
+    text = 'text ::= [^<[\\n\\t ] [^<[\\n]* "\\n"?\n'
     if prefix:
-        body = f'{json.dumps(prefix)} rest\nrest ::= [^<[\\n]* "\\n"?\n'
+        words, after = prefix, 'rest\nrest ::= [^<[\\n]* "\\n"?\n'
+    elif opening:
+        words, after = opening, f'","? " " text\n{text}'
     else:
-        start = f'{json.dumps(opening)} ","? " " ' if opening else ""
-        body = f'{start}text\ntext ::= [^<[\\n\\t ] [^<[\\n]* "\\n"?\n'
-    return f'root ::= "<motion:" cue "> " {body}cue ::= {alternatives}\n'
+        words, after = "", f"text\n{text}"
+    if len(cues) == 1:
+        tag = f"<motion:{cues[0]}>"
+        if words:
+            return ReplyGrammar(f"{tag} {words}", f"root ::= {after}")
+        return ReplyGrammar(tag, f'root ::= " " {after}')
+    line = f"{json.dumps(words)} {after}" if words else after
+    return ReplyGrammar("<motion:", f'root ::= cue "> " {line}cue ::= {" | ".join(json.dumps(c) for c in cues)}\n')
+
+
+@functools.lru_cache(maxsize=16)
+def compiled(rules: str) -> llama_cpp.LlamaGrammar:
+    """A grammar's rules compiled once: the same few serve every turn (a continuation's, with its words, rarely)."""
+    from llama_cpp import LlamaGrammar
+
+    return LlamaGrammar.from_string(rules, verbose=False)
 
 
 def plain_messages(request: GenerationRequest) -> list[dict[str, str]]:
@@ -253,7 +282,6 @@ class LlamaCppModel:
             verbose=False,
         )
         self.cues = tuple(cues)
-        self._grammars: dict[tuple[tuple[str, ...], str], llama_cpp.LlamaGrammar] = {}  # by cue set and opening
         # The chat template create_chat_completion renders with (the GGUF's own, built as Llama builds it), for
         # `prefill`.
         eos, bos = self.llama.token_eos(), self.llama.token_bos()
@@ -269,32 +297,34 @@ class LlamaCppModel:
     def stream(self, request: GenerationRequest) -> Iterator[LlmPiece]:
         """Content pieces as llama.cpp decodes them; closing the iterator stops decoding.
 
-        Between two pieces the model is free: CORTEX's fair scheduler may run another session's generation on
-        it (services/cortex/fair_worker.py), and each piece is decoded with this generation's own KV cache,
-        tokens and sampler in place (`KvSwitch`).
+        The grammar's forced start comes with the first piece the model writes. Between two pieces the model is
+        free: CORTEX's fair scheduler may run another session's generation on it
+        (services/cortex/fair_worker.py), and each piece is decoded with this generation's own KV cache, tokens
+        and sampler in place (`KvSwitch`).
         """
+        grammar = self._reply_grammar(request)
         try:
-            chunks = self.llama.create_chat_completion(
-                messages=plain_messages(request),
+            prompt = self._formatter(messages=plain_messages(request))
+            chunks = self.llama.create_completion(
+                prompt=self._prompt_tokens(prompt, grammar),
                 stream=True,
                 temperature=self.config.temperature,
                 max_tokens=self.config.max_tokens,
                 repeat_penalty=self.config.repeat_penalty,
-                grammar=self._grammar(request.cues or self.cues, request.opening, request.prefix),
+                stop=prompt.stop,
+                stopping_criteria=prompt.stopping_criteria,
+                grammar=compiled(grammar.rules) if grammar is not None else None,
             )
             with closing(self._kv.run(chunks)) as pieces:
-                # With a prefix, the cue and the prefix the grammar forces are the reply so far: not new text.
-                forced, written = bool(request.prefix and self.config.grammar), ""
+                # A continuation's forced start (its cue and the reply so far) is not new text.
+                head = grammar.forced if grammar is not None and not request.prefix else ""
                 for chunk in pieces:
-                    text = chunk["choices"][0]["delta"].get("content")
-                    if text and forced:
-                        written += text
-                        start = written.find("> ")
-                        if start < 0 or len(written) < start + 2 + len(request.prefix):
-                            continue
-                        text, forced = written[start + 2 + len(request.prefix) :], False
+                    text = chunk["choices"][0]["text"]
                     if text:
-                        yield TextPiece(text)
+                        yield TextPiece(head + text)
+                        head = ""
+                if head:
+                    yield TextPiece(head)
         except (RuntimeError, ValueError) as exc:  # llama.cpp's failures: context overflow, decode errors
             raise DialogueModelError(f"llama.cpp: {exc}") from exc
 
@@ -304,33 +334,34 @@ class LlamaCppModel:
         A later generation evaluates only from the first token its prompt does not share with the cache: after
         a prefill of the conversation so far, the next turn's own words; after a prefill of the turn as the
         pause's transcript heard it, nothing when the final transcript is the same (measured here: the first
-        token of a second turn 196–290 ms cold, 101–130 ms after a prefill of the history). A generation
-        decoding on another thread has the cache: then this is skipped. One suspended between two pieces has its
-        state saved first, and the prefill starts from this conversation's kept state (`KvSwitch`).
+        token of a second turn 196–290 ms cold, 101–130 ms after a prefill of the history). The grammar's forced
+        start is part of the prompt, so it is prefilled too. A generation decoding on another thread has the
+        cache: then this is skipped. One suspended between two pieces has its state saved first, and the
+        prefill starts from this conversation's kept state (`KvSwitch`).
         """
         if not self._lock.acquire(blocking=False):
             return
         try:
             prompt = self._formatter(messages=plain_messages(request))
-            tokens = self.llama.tokenize(prompt.prompt.encode(), add_bos=not prompt.added_special, special=True)
-            self._kv.prefill(tokens)
+            self._kv.prefill(self._prompt_tokens(prompt, self._reply_grammar(request)))
         except (RuntimeError, ValueError) as exc:
             raise DialogueModelError(f"llama.cpp prefill: {exc}") from exc
         finally:
             self._lock.release()
 
-    def _grammar(self, cues: tuple[str, ...], opening: str, prefix: str) -> llama_cpp.LlamaGrammar | None:
+    def _prompt_tokens(
+        self, prompt: llama_cpp.llama_chat_format.ChatFormatterResponse, grammar: ReplyGrammar | None
+    ) -> list[int]:
+        """The chat template's prompt as create_chat_completion tokenizes it, then the reply's forced start."""
+        tokens = self.llama.tokenize(prompt.prompt.encode(), add_bos=not prompt.added_special, special=True)
+        if grammar is not None:
+            tokens += self.llama.tokenize(grammar.forced.encode(), add_bos=False, special=False)
+        return tokens
+
+    def _reply_grammar(self, request: GenerationRequest) -> ReplyGrammar | None:
         if not self.config.grammar:
             return None
-        if prefix:  # one continuation's own: not kept
-            from llama_cpp import LlamaGrammar
-
-            return LlamaGrammar.from_string(cue_grammar(cues, prefix=prefix), verbose=False)
-        if (cues, opening) not in self._grammars:
-            from llama_cpp import LlamaGrammar
-
-            self._grammars[cues, opening] = LlamaGrammar.from_string(cue_grammar(cues, opening), verbose=False)
-        return self._grammars[cues, opening]
+        return reply_grammar(request.cues or self.cues, request.opening, request.prefix)
 
     def complete(self, request: GenerationRequest, max_tokens: int, grammar: str | None = None) -> str:
         """A greedy completion, optionally constrained by a GBNF `grammar` (the arbiter's labels)."""

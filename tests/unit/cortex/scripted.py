@@ -239,7 +239,10 @@ class Harness:
                     self._client_control(message)
 
     def _transcribe_now(self, utterance_id: int) -> None:
-        """The words said so far, in proportion to the time spoken; no partial if none yet (ASR emits none)."""
+        """The words said so far, in proportion to the time spoken; no partial if none yet (ASR emits none), nor
+        for sound fed in as VAD events (it says no words)."""
+        if utterance_id not in self._spoken:
+            return
         start, duration, text = self._spoken[utterance_id]
         said = text.split()
         heard = said[: round(len(said) * min(1.0, (self.now - start) / duration))]

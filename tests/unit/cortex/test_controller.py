@@ -212,6 +212,7 @@ def test_a_backchannel_as_long_as_the_gate_does_not_stop_the_robot(said: str) ->
     harness = presenting()
     utterance = harness.say(3.0, 0.65, said)
     harness.run(20.0)
+    assert harness.controller.counters["gate_words_decoded_ahead"] == 1  # its words, decoded ahead, said nothing
     assert harness.controller.counters["gate_waits_for_words"] == 1  # the gate fired, on voiced time
     assert harness.traces(EventName.EARLY_BARGE_IN_ABORT) == []
     assert harness.commands(TtsStop) == [] and harness.commands(BridgeAbort) == []
@@ -221,8 +222,22 @@ def test_a_backchannel_as_long_as_the_gate_does_not_stop_the_robot(said: str) ->
     assert [s.response_id for _, s in harness.commands(ResponseStart)] == [1]
 
 
-def test_the_gate_stops_the_robot_on_the_words_of_the_speech_so_far() -> None:
+def test_the_words_decoded_ahead_of_the_gate_stop_the_robot_when_it_fires() -> None:
     harness = presenting("<motion:apologize> Sorry. What would work better for you?")
+    utterance = harness.say(3.0, 1.2, "No, that will not work")
+    harness.run(20.0)
+    ((abort_t, abort),) = harness.traces(EventName.EARLY_BARGE_IN_ABORT)
+    lead_s = harness.config.interruption.words_lead_ms / 1e3
+    assert lead_s > harness.asr_partial_s and harness.controller.counters["gate_words_decoded_ahead"] == 1
+    assert 3.0 + THRESHOLD_S <= abort_t <= 3.0 + THRESHOLD_S + 0.033  # on voiced time: no decode waited for
+    assert "words_ms" not in abort.attrs and harness.controller.counters["gate_waits_for_words"] == 0
+    assert harness.first(TtsStop, 1)[0] == abort_t
+    assert decision(harness, utterance).decision is Decision.INTERRUPT_AND_REPLY
+
+
+def test_without_a_lead_the_gate_stops_the_robot_on_the_decode_it_asks_for() -> None:
+    config = load_config(interruption={"words_lead_ms": 0})
+    harness = presenting("<motion:apologize> Sorry. What would work better for you?", config=config)
     utterance = harness.say(3.0, 1.2, "No, that will not work")
     harness.run(20.0)
     ((abort_t, abort),) = harness.traces(EventName.EARLY_BARGE_IN_ABORT)

@@ -10,7 +10,7 @@ from mira_common.config import load_config
 from mira_common.tracing import EventName
 from services.cortex.echo import EchoGuard
 from services.cortex.events import SpeechContinues, SpeechEnded, SpeechStarted
-from services.cortex.gate import EarlyAbort, InterruptionGate
+from services.cortex.gate import Approaching, EarlyAbort, GateEvent, InterruptionGate
 from services.cortex.listener import Listener
 from tests.unit.cortex.test_controller import presenting
 from tests.unit.cortex.test_listener import CONFIG, RATE, EnergyVad, silence, voice
@@ -19,7 +19,7 @@ CHUNK = 0.032  # silero-vad chunk at 16 kHz
 THRESHOLD = load_config().interruption.threshold_ms / 1000
 
 
-def speak(gate: InterruptionGate, start: float, duration: float, handled_every: float = CHUNK) -> list[EarlyAbort]:
+def speak(gate: InterruptionGate, start: float, duration: float, handled_every: float = CHUNK) -> list[GateEvent]:
     """The user speaks for `duration` seconds of audio from `start`, each chunk handled `handled_every`
     seconds after the previous one (the chunk length in real time); returns every time the gate fired."""
     fired = [gate.on_speech_start(0.0, now=start)]
@@ -31,8 +31,8 @@ def speak(gate: InterruptionGate, start: float, duration: float, handled_every: 
     return [f for f in fired if f is not None]
 
 
-def playing_gate() -> InterruptionGate:
-    gate = InterruptionGate(THRESHOLD)
+def playing_gate(lead_s: float = 0.0) -> InterruptionGate:
+    gate = InterruptionGate(THRESHOLD, lead_s)
     gate.on_playback(True, 0.0)
     return gate
 
@@ -46,6 +46,20 @@ def test_sustained_speech_during_playback_fires_once_at_the_threshold() -> None:
     [abort] = speak(gate, start=1.0, duration=1.5)
     assert THRESHOLD <= abort.sustained_s < THRESHOLD + CHUNK
     assert abort.fired_at == pytest.approx(1.0 + abort.sustained_s)
+
+
+def test_with_a_lead_it_says_once_that_the_threshold_is_near_then_fires() -> None:
+    near, abort = speak(playing_gate(lead_s=0.25), start=1.0, duration=1.5)
+    assert isinstance(near, Approaching) and isinstance(abort, EarlyAbort)
+    assert THRESHOLD - 0.25 <= near.sustained_s < THRESHOLD - 0.25 + CHUNK
+    assert speak(playing_gate(lead_s=0.25), start=1.0, duration=0.3) == [near]  # a filler comes near, no more
+
+
+def test_a_lead_as_long_as_the_threshold_is_refused() -> None:
+    with pytest.raises(ValueError, match="lead_s"):
+        InterruptionGate(THRESHOLD, THRESHOLD)
+    with pytest.raises(ValueError, match="words_lead_ms"):
+        load_config(interruption={"words_lead_ms": 450})
 
 
 @pytest.mark.parametrize("duration", [0.1, 0.3, 0.41])
