@@ -2,14 +2,15 @@
 
 "Mhm.", "uh-huh, okay", "yeah, yeah", "ha ha": every word belongs to one of the configured phrases
 (`arbiter.fillers`, `arbiter.backchannels`, `arbiter.laughter`), matched longest first (`only`). Whisper's
-guess at half a second of a hum is often no word at all: a lone "and" or "the", or the sound spelled out
-letter by letter ("M-A-M."); `says_nothing` takes those too. The arbiter's rules take either as IGNORE while
-the robot speaks, and the interruption gate, when it waits for words (`interruption.confirm_with_words`),
-does not stop the robot for one.
+guess at half a second of a hum is often no word at all: a lone "and" or "the", the sound spelled out
+letter by letter ("M-A-M.") or held as one word ("Mmmmm"); `says_nothing` takes those too. The arbiter's
+rules take either as IGNORE while the robot speaks, and the interruption gate, when it waits for words
+(`interruption.confirm_with_words`), does not stop the robot for one.
 """
 
 from __future__ import annotations
 
+import re
 from collections.abc import Callable
 
 from mira_common.config import ArbiterConfig
@@ -18,6 +19,7 @@ from services.cortex.hold import longest_first, match_at
 
 # Words that ask nothing alone: articles, conjunctions, prepositions. Not "no", "what", "wait": those do.
 FUNCTION_WORDS = frozenset(("the", "a", "an", "and", "or", "of", "to", "in", "on", "at", "for", "with", "then", "so"))
+HUM = re.compile(r"[mh]*m[mh]*")  # "mmmm", "hmmm", "mhm": no English word is only m and h
 
 
 class Backchannels:
@@ -31,7 +33,10 @@ class Backchannels:
 
     def says_nothing(self, transcript: str) -> bool:
         """No word that asks anything: nothing heard, listener sounds, function words, single letters."""
-        return self._sounds(words(transcript), lambda token: token in FUNCTION_WORDS or len(token) == 1)
+        return self._sounds(
+            words(transcript),
+            lambda token: token in FUNCTION_WORDS or len(token) == 1 or HUM.fullmatch(token) is not None,
+        )
 
     def _sounds(self, tokens: list[str], also: Callable[[str], bool]) -> bool:
         at = 0

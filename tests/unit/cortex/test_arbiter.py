@@ -260,6 +260,8 @@ def test_backchannels_are_listener_sounds_only(heard: str, only: bool) -> None:
         ("", True),
         ("and", True),
         ("M-A-M.", True),  # a hum, spelled
+        ("Mmmmm", True),  # a hum, held
+        ("Hmmm, mm.", True),
         ("and then the", True),
         ("So. Okay.", True),
         ("No.", False),
