@@ -21,6 +21,7 @@ from models.rosco.inference import RoscoModel
 from models.rosco.rhpc import WindowRequest
 
 STREAMS = (1, 2, 4, 8)
+LOADS = ("idle", "busy")  # busy: the other core kept loaded by a spinning process
 
 
 def time_steps(model: RoscoModel, streams: int, repeats: int, window: int) -> list[float]:
@@ -43,15 +44,26 @@ def time_steps(model: RoscoModel, streams: int, repeats: int, window: int) -> li
     return times
 
 
-def run_bench(config: MiraConfig, repeats: int, steps: tuple[int, ...]) -> dict[str, Any]:
+def run_bench(
+    config: MiraConfig,
+    repeats: int,
+    steps: tuple[int, ...],
+    checkpoint: Path | None = None,
+    guidance_mode: str | None = None,
+    loads: tuple[str, ...] = LOADS,
+) -> dict[str, Any]:
+    """`checkpoint` and `guidance_mode` replace the service's (None: its own); `loads` picks idle and/or busy."""
     torch.set_num_threads(config.rosco.threads)
     rosco = config.rosco
     t_motion_ms = config.t_motion_ms
     rows: dict[str, Any] = {}
-    for busy in (False, True):
+    for load in loads:
+        busy = load == "busy"
         with cpu_load(busy):
             for sample_steps in steps:
-                model = RoscoModel.from_config(rosco, sample_steps=sample_steps)
+                model = RoscoModel.from_config(
+                    rosco, checkpoint, sample_steps=sample_steps, guidance_mode=guidance_mode
+                )
                 for streams in STREAMS:
                     t = np.array(time_steps(model, streams, repeats, config.rhpc.window_frames))
                     p50, p90 = np.percentile(t, [50, 90])
@@ -61,11 +73,17 @@ def run_bench(config: MiraConfig, repeats: int, steps: tuple[int, ...]) -> dict[
                         "t_gen_p90_ms": round(float(p90), 1),
                         "rtf_p50": round(float(p50) / t_motion_ms, 3),
                     }
-    return {"checkpoint": str(model.folder), "threads": rosco.threads, "t_motion_ms": t_motion_ms, "rows": rows}
+    return {
+        "checkpoint": str(model.folder),
+        "guidance_mode": model.settings.guidance_mode,
+        "threads": rosco.threads,
+        "t_motion_ms": t_motion_ms,
+        "rows": rows,
+    }
 
 
 def format_report(report: dict[str, Any]) -> str:
-    title = f"ROSCO {Path(report['checkpoint']).name}, {report['threads']} thread(s)"
+    title = f"ROSCO {Path(report['checkpoint']).name} ({report['guidance_mode']}), {report['threads']} thread(s)"
     lines = [
         f"{title}, T_motion {report['t_motion_ms']:.0f} ms",
         f"{'load / DDIM steps / streams':36} {'T_gen P50':>10} {'P90':>8} {'RTF':>6}",

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import asyncio
+import sys
 from pathlib import Path
 
 from mira.cli.output import add_json_flag, emit
@@ -41,7 +42,17 @@ def cmd_bench_rosco(args: argparse.Namespace) -> int:
     from mira.bench.rosco import format_report, run_bench
     from mira_common.config import get_config
 
-    report = run_bench(get_config(), args.repeats, tuple(int(s) for s in args.steps.split(",")))
+    loads = tuple(args.loads.split(","))
+    if not loads or not set(loads) <= {"idle", "busy"}:
+        print(f"mira bench rosco: --loads takes idle and/or busy, got {args.loads!r}", file=sys.stderr)
+        return 2
+    checkpoint = Path(args.checkpoint) if args.checkpoint else None
+    steps = tuple(int(s) for s in args.steps.split(","))
+    try:
+        report = run_bench(get_config(), args.repeats, steps, checkpoint, args.guidance_mode, loads)
+    except (FileNotFoundError, ValueError) as error:
+        print(f"mira bench rosco: {error}", file=sys.stderr)
+        return 2
     emit(format_report(report), report, args.json)
     return 0
 
@@ -147,6 +158,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     rosco = bench.add_parser("rosco", help="T_gen and RTF per RHPC step for 1-8 concurrent streams")
     rosco.add_argument("--repeats", type=int, default=10)
     rosco.add_argument("--steps", default="5,10", help="DDIM step counts to compare, comma-separated")
+    rosco.add_argument("--checkpoint", help="default: rosco.checkpoint")
+    rosco.add_argument(
+        "--guidance-mode", choices=("passes", "distilled"), help="default: rosco.guidance_mode (see `mira eval rosco`)"
+    )
+    rosco.add_argument(
+        "--loads", default="idle,busy", help="idle and/or busy (the other core kept loaded), comma-separated"
+    )
     add_json_flag(rosco)
     rosco.set_defaults(func=cmd_bench_rosco)
 

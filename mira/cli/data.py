@@ -86,10 +86,16 @@ def cmd_train_rosco(args: argparse.Namespace) -> int:
         config = replace(config, train=replace(config.train, max_steps=args.max_steps))
     budget = args.time_budget_min * 60 if args.time_budget_min else None
     init = Path(args.init) if args.init else None
-    summary = train(config, Path(args.data), Path(args.out), args.resume, budget, not args.quiet, init)
+    teacher = Path(args.distil_from) if args.distil_from else None
+    try:
+        summary = train(config, Path(args.data), Path(args.out), args.resume, budget, not args.quiet, init, teacher)
+    except ValueError as error:
+        print(f"mira train rosco: {error}", file=sys.stderr)
+        return 2
+    name = "val_rich" if teacher is None else "val_distil"  # against the data, or against the teacher
     print(
         f"trained {summary['steps']} steps in {summary['elapsed_s'] / 60:.1f} min; "
-        f"val rich loss {summary['val_rich']:.4f}; checkpoint in {args.out}"
+        f"{name} {summary[name]:.4f}; checkpoint in {args.out}"
     )
     return 0
 
@@ -119,6 +125,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     rosco.add_argument("--resume", action="store_true", help="continue from the checkpoint in --out")
     rosco.add_argument(
         "--init", help="fine-tune: start from this checkpoint's weights and normalization (fresh optimizer)"
+    )
+    rosco.add_argument(
+        "--distil-from",
+        help="guidance distillation: this checkpoint is the frozen teacher whose guided x0 the student learns "
+        "(a config with guidance_embedding: true, started from the teacher with --init)",
     )
     rosco.add_argument("--max-steps", type=int, help="override train.max_steps")
     rosco.add_argument(

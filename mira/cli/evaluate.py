@@ -38,16 +38,21 @@ def cmd_eval_rosco(args: argparse.Namespace) -> int:
 
     config = get_config()
     torch.set_num_threads(config.rosco.threads)
-    model = RoscoModel.from_config(
-        config.rosco,
-        Path(args.checkpoint) if args.checkpoint else None,
-        sample_steps=args.steps,
-        guidance=args.guidance,
-        temperature=args.temperature,
-        decode=args.decode,
-        timing_guidance=args.timing_guidance,
-    )
-    ablation = model.sibling(Path(args.ablation)) if args.ablation else None
+    try:
+        model = RoscoModel.from_config(
+            config.rosco,
+            Path(args.checkpoint) if args.checkpoint else None,
+            sample_steps=args.steps,
+            guidance=args.guidance,
+            temperature=args.temperature,
+            decode=args.decode,
+            timing_guidance=args.timing_guidance,
+            guidance_mode=args.guidance_mode,
+        )
+        ablation = model.sibling(Path(args.ablation)) if args.ablation else None
+    except (FileNotFoundError, ValueError) as error:  # no checkpoint; distilled sampling of a teacher
+        print(f"mira eval rosco: {error}", file=sys.stderr)
+        return 2
     data = Path(args.data)
     held_out_folder = Path(args.held_out) if args.held_out else data / "test"
     try:
@@ -163,6 +168,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     rosco.add_argument("--guidance", type=float, help="audio guidance scale (default: rosco.guidance)")
     rosco.add_argument(
         "--timing-guidance", type=float, help="weight of the delayed-audio contrast (default: rosco.timing_guidance)"
+    )
+    rosco.add_argument(
+        "--guidance-mode",
+        choices=("passes", "distilled"),
+        help="guidance from the model's passes, or one pass of a distilled checkpoint (default: rosco.guidance_mode)",
     )
     rosco.add_argument("--temperature", type=float, help="sampler noise scale (default: rosco.temperature)")
     rosco.add_argument("--decode", choices=("q", "q_dq"), help="window decode (default: rosco.decode)")

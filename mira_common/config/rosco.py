@@ -34,6 +34,12 @@ class RoscoServiceConfig(Section):
         description="weight on x0(audio) − x0(the same audio delayed): what the model ties to the timing of the speech;"
         " 0 = off (the paper), else one more model pass",
     )
+    guidance_mode: Literal["passes", "distilled"] = Field(
+        "passes",
+        description="passes: guidance from the model's passes combined (one each for audio, no audio, late audio); "
+        "distilled: one pass of a guidance-distilled checkpoint given (guidance, timing_guidance) — "
+        "`mira train rosco --distil-from`; it needs that checkpoint",
+    )
     timing_shift_frames: int = Field(8, ge=1, description="timing guidance: how late the contrasting audio is heard")
     timing_components: list[Literal["q", "dq", "p_local", "r6d"]] = Field(
         ["dq"], min_length=1, description="timing guidance moves these parts of the motion representation only"

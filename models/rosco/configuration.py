@@ -88,6 +88,47 @@ class TrainConfig:
     device: Literal["auto", "cpu", "cuda"] = "auto"  # auto: CUDA when torch sees one, else the CPU
 
 
+TIMING_COMPONENTS = ("q", "dq", "p_local", "r6d")  # the parts of the rich vector timing guidance may move
+
+
+@dataclass(frozen=True)
+class DistillationConfig:
+    """Guidance distillation (Meng et al. 2023, stage one; `mira train rosco --distil-from`): the student learns,
+    in one pass conditioned on (w, w_τ), the frozen teacher's guided x0 — its three passes — at those weights.
+
+    Each batch row draws its weights: a share `anchor_fraction` exactly at the weights the service samples with
+    (where the student must be best), the rest uniform over the ranges (so nearby weights stay usable)."""
+
+    guidance: float = 3.0  # the anchor: the service's audio guidance w …
+    timing_guidance: float = 2.0  # … and timing guidance w_τ
+    anchor_fraction: float = 0.5
+    guidance_range: tuple[float, float] = (1.0, 4.0)
+    timing_guidance_range: tuple[float, float] = (0.0, 3.0)
+    # The teacher's timing term, as the service computes it (`rosco.timing_shift_frames`, `timing_components`):
+    # the student learns this one contrast, so sampling it with another shift or mask is refused.
+    timing_shift_frames: int = 8
+    timing_components: tuple[str, ...] = ("dq",)
+    # Clearance hinge on the student's prediction (LossConfig's margin): the teacher's extrapolated x0 is not
+    # itself kept clear of the body, so the student is asked to be.
+    clearance: float = 0.0
+
+    def __post_init__(self) -> None:
+        for name in ("guidance_range", "timing_guidance_range", "timing_components"):
+            object.__setattr__(self, name, tuple(getattr(self, name)))  # YAML / JSON give lists
+        for name in ("guidance_range", "timing_guidance_range"):
+            low, high = getattr(self, name)
+            if not low <= high:
+                raise ValueError(f"distillation.{name} must be (low, high) with low <= high, got {(low, high)}")
+        if not 0 <= self.anchor_fraction <= 1:
+            raise ValueError(f"distillation.anchor_fraction must be in [0, 1], got {self.anchor_fraction}")
+        if self.timing_shift_frames < 1:
+            raise ValueError(f"distillation.timing_shift_frames must be >= 1, got {self.timing_shift_frames}")
+        if not self.timing_components or not set(self.timing_components) <= set(TIMING_COMPONENTS):
+            raise ValueError(f"distillation.timing_components must be some of {TIMING_COMPONENTS}")
+        if self.clearance < 0:
+            raise ValueError(f"distillation.clearance must be >= 0, got {self.clearance}")
+
+
 @dataclass(frozen=True)
 class RoscoConfig:
     motion_dim: int = 397  # [q, Δq, p_local, R_6D] of the S1 (models/rosco/representation.py)
@@ -117,9 +158,14 @@ class RoscoConfig:
     # before the syllable it lands on, so a model that hears only the past can react to an onset but
     # cannot strike on it. RHPC then waits for L more frames of TTS audio before each step.
     audio_lookahead_frames: int = 0
+    # Not in the paper: the guidance weights (w, w_τ) embedded (small MLP, zero-initialized) and added to the
+    # timestep condition, so one pass can give what guidance costs three passes for (guidance distillation,
+    # `distillation` below). Off, the model is the teacher; switched on, the teacher's weights load unchanged.
+    guidance_embedding: bool = False
     diffusion: DiffusionConfig = field(default_factory=DiffusionConfig)
     loss: LossConfig = field(default_factory=LossConfig)
     train: TrainConfig = field(default_factory=TrainConfig)
+    distillation: DistillationConfig = field(default_factory=DistillationConfig)
 
     @classmethod
     def paper(cls, **overrides: Any) -> Self:
@@ -151,7 +197,12 @@ class RoscoConfig:
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> Self:
-        nested = {"diffusion": DiffusionConfig, "loss": LossConfig, "train": TrainConfig}
+        nested = {
+            "diffusion": DiffusionConfig,
+            "loss": LossConfig,
+            "train": TrainConfig,
+            "distillation": DistillationConfig,
+        }
         known = {f.name for f in fields(cls)}
         unknown = set(data) - known
         if unknown:

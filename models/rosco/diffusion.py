@@ -65,6 +65,7 @@ def sample_window(
     timing_guidance: float = 0.0,
     timing_shift: int = 8,
     timing_channels: Tensor | None = None,
+    distilled: bool = False,
 ) -> Tensor:
     """Sample `frames` clean target frames after `prefix` [B, C, D], given audio [B, C + frames, A].
 
@@ -83,6 +84,10 @@ def sample_window(
     term to some channels: RoscoModel gives it the Δq slice, since timing is where the motion slows, and
     extrapolating the poses as well walks the arms into the body.
 
+    `distilled`: the model has the guidance embedding (a guidance-distilled student) and gives the guided x0 at
+    (`guidance`, `timing_guidance`) in one pass a step, instead of the two or three passes above (its timing
+    shift and channels are the ones it was distilled with).
+
     `temperature` τ scales the starting noise (and DDPM's / DDIM-η's step noise): τ < 1 trades variety for
     motion nearer the model's most likely one (τ = 1 is the plain sampler).
     """
@@ -93,7 +98,11 @@ def sample_window(
     batch, _, dim = prefix.shape
     x = temperature * _noise((batch, frames, dim), generator, prefix)
     alphas_bar = schedule.alphas_bar.to(prefix.device)
-    predict = _denoiser(model, prefix, audio, guidance, timing_guidance, timing_shift, timing_channels)
+    predict = (
+        _distilled_denoiser(model, prefix, audio, guidance, timing_guidance)
+        if distilled
+        else _denoiser(model, prefix, audio, guidance, timing_guidance, timing_shift, timing_channels)
+    )
     for index, t in enumerate(steps):
         x0 = predict(x, torch.full((batch,), t, dtype=torch.long, device=prefix.device))
         t_prev = steps[index + 1] if index + 1 < len(steps) else -1
@@ -138,16 +147,39 @@ def _denoiser(
 
     def predict(x: Tensor, t: Tensor) -> Tensor:
         predictions = model(prefixes, torch.cat([x] * n), torch.cat([t] * n), audios).chunk(n)
-        conditional = predictions[0]
-        x0 = conditional
-        if guidance != 1.0:
-            x0 = predictions[1] + guidance * (conditional - predictions[1])
-        if timing_guidance != 0.0:
-            timing = timing_guidance * (conditional - predictions[-1])
-            x0 = x0 + (timing if mask is None else timing * mask)
-        return x0
+        silent = predictions[1] if guidance != 1.0 else None
+        late = predictions[-1] if timing_guidance != 0.0 else None
+        return guided(predictions[0], silent, late, guidance, timing_guidance, mask)
 
     return predict
+
+
+def _distilled_denoiser(
+    model: RoscoDiT, prefix: Tensor, audio: Tensor, guidance: float, timing_guidance: float
+) -> Callable[[Tensor, Tensor], Tensor]:
+    """(x_t, t) → a guidance-distilled student's x0 at (w, w_τ): one model pass."""
+    if model.guidance_embedding is None:
+        raise ValueError("distilled sampling needs a checkpoint with the guidance embedding (guidance_embedding)")
+    weights = prefix.new_tensor([guidance, timing_guidance]).expand(prefix.shape[0], 2)
+    return lambda x, t: model(prefix, x, t, audio, weights)
+
+
+def guided(
+    conditional: Tensor,
+    silent: Tensor | None,
+    late: Tensor | None,
+    guidance: float | Tensor,
+    timing_guidance: float | Tensor,
+    mask: Tensor | None,
+) -> Tensor:
+    """The guided x0 from the model's passes: x0(audio), x0(no audio) (None: w = 1) and x0(audio heard late)
+    (None: w_τ = 0). The weights are numbers or tensors broadcasting over [B, K, D] (per row, [B, 1, 1]);
+    `mask` [D] limits the timing term to some channels (None: all)."""
+    x0 = conditional if silent is None else silent + guidance * (conditional - silent)
+    if late is None:
+        return x0
+    timing = timing_guidance * (conditional - late)
+    return x0 + (timing if mask is None else timing * mask)
 
 
 def delayed(audio: Tensor, frames: int) -> Tensor:

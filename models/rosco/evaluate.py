@@ -193,6 +193,8 @@ def write_card(checkpoint: Path, tables: str, report: dict[str, Any]) -> None:
     config = json.loads((checkpoint / "config.json").read_text())
     log = (checkpoint / "train_log.csv").read_text().splitlines() if (checkpoint / "train_log.csv").exists() else []
     last = dict(zip(log[0].split(","), log[-1].split(","), strict=True)) if len(log) > 1 else {}
+    distilled = report.get("guidance_mode") == "distilled"  # a card written before the mode existed: passes
+    passes = "one distilled pass per step" if distilled else "guidance from the model's passes"
     card = f"""# ROSCO-DiT checkpoint `{checkpoint.name}`
 
 - Model: d_model {config["d_model"]}, {config["n_blocks"]} Prefix-DiT blocks, FFN {config["ffn_dim"]},
@@ -200,7 +202,7 @@ def write_card(checkpoint: Path, tables: str, report: dict[str, Any]) -> None:
   {config["target_frames"]}; DDPM {config["diffusion"]["train_steps"]} steps ({config["diffusion"]["beta_schedule"]}),
   audio lookahead {config.get("audio_lookahead_frames", 0)} frames; sampled with DDIM {report["sample_steps"]} steps,
   audio guidance {report["guidance"]}, timing guidance {report["timing_guidance"]} (audio
-  {report["timing_shift_frames"]} frames late, on {", ".join(report["timing_components"])}), temperature
+  {report["timing_shift_frames"]} frames late, on {", ".join(report["timing_components"])}), {passes}, temperature
   {report["temperature"]}, decode {report["decode"]}.
 - Training (this folder's run; a fine-tune's earlier stages belong in the notes below): {last.get("step", "?")}
   optimizer steps in {float(last.get("time_s", 0)) / 60:.0f} min on a 2-core CPU (1 thread), batch

@@ -40,6 +40,22 @@ class RoscoModel:
         for component in self.settings.timing_components:
             self.timing_channels[self.representation.slices[component]] = True
         self.silence = silence_features()  # once, not at every response's start (~5 ms of feature extraction)
+        self.check(self.settings)
+
+    def check(self, settings: SamplingSettings) -> None:
+        """Distilled sampling needs a student, sampled with the timing contrast it learned (another shift or
+        channel set would silently give the learned one)."""
+        if not settings.distilled:
+            return
+        if not self.config.guidance_embedding:
+            raise ValueError(f"guidance_mode 'distilled' needs a distilled checkpoint; {self.folder} is not one")
+        learned = self.config.distillation
+        given = (settings.timing_shift_frames, tuple(settings.timing_components))
+        if given != (learned.timing_shift_frames, learned.timing_components):
+            raise ValueError(
+                f"{self.folder} was distilled with timing shift {learned.timing_shift_frames} on "
+                f"{list(learned.timing_components)}; sampling asks for {given[0]} on {list(given[1])}"
+            )
 
     @classmethod
     def from_config(cls, config: RoscoServiceConfig, checkpoint: Path | None = None, **overrides: Any) -> RoscoModel:
@@ -70,6 +86,8 @@ class RoscoModel:
 
         `settings` replaces the model's sampler settings for this batch (the decode stays the model's)."""
         settings = settings or self.settings
+        if settings is not self.settings:
+            self.check(settings)
         prefix = torch.stack([r.prefix for r in requests])
         audio = torch.stack([r.audio for r in requests])
         length = frames if frames is not None else audio.shape[1] - prefix.shape[1]
@@ -88,6 +106,7 @@ class RoscoModel:
             timing_guidance=settings.timing_guidance,
             timing_shift=settings.timing_shift_frames,
             timing_channels=self.timing_channels,
+            distilled=settings.distilled,
         )
         return list(windows)
 

@@ -138,7 +138,8 @@ def causal_fir(x: Tensor, taps: tuple[float, ...], history: Tensor) -> Tensor:
 
 class RoscoDiT(nn.Module):
     # Zero-initialized optional modules: a run may resume with one switched on and go on where it was.
-    ADDABLE_ON_RESUME = ("frame_audio.",)
+    ADDABLE_ON_RESUME = ("frame_audio.", "guidance_embedding.")
+    PLAIN_GUIDANCE = (1.0, 0.0)  # (w, w_τ) of the plain conditional sampler: what the teacher's one pass gives
 
     def __init__(self, config: RoscoConfig) -> None:
         super().__init__()
@@ -158,9 +159,23 @@ class RoscoDiT(nn.Module):
         if self.frame_audio is not None:
             nn.init.zeros_(self.frame_audio.weight)
             nn.init.zeros_(self.frame_audio.bias)
+        # (w, w_τ) → the timestep condition's space. Raw weights in, not sinusoids: the student is trained on a
+        # range of weights and should interpolate smoothly between them. The zeroed output layer makes the
+        # embedding start as nothing, so the teacher's weights load into it unchanged.
+        self.guidance_embedding = (
+            nn.Sequential(nn.Linear(2, d), nn.SiLU(), nn.Linear(d, d)) if config.guidance_embedding else None
+        )
+        if self.guidance_embedding is not None:
+            nn.init.zeros_(self.guidance_embedding[2].weight)
+            nn.init.zeros_(self.guidance_embedding[2].bias)
 
-    def forward(self, prefix: Tensor, noisy: Tensor, timestep: Tensor, audio: Tensor) -> Tensor:
-        """prefix [B, C, D], noisy [B, K, D], timestep [B] (ints), audio [B, C + K, audio_dim] → clean [B, K, D]."""
+    def forward(
+        self, prefix: Tensor, noisy: Tensor, timestep: Tensor, audio: Tensor, guidance: Tensor | None = None
+    ) -> Tensor:
+        """prefix [B, C, D], noisy [B, K, D], timestep [B] (ints), audio [B, C + K, audio_dim] → clean [B, K, D].
+
+        `guidance` [B, 2]: the (w, w_τ) a model with the guidance embedding predicts the guided x0 of (None: the
+        plain conditional x0, `PLAIN_GUIDANCE`); a model without it takes none."""
         prefix_len = prefix.shape[1]
         length = prefix_len + noisy.shape[1]
         if audio.shape[1] != length:
@@ -176,6 +191,12 @@ class RoscoDiT(nn.Module):
             x = x + self.frame_audio(encoded)
         audio_tokens = encoded + time_code
         condition = self.time_mlp(sinusoid(timestep, self.config.d_model))
+        if self.guidance_embedding is not None:
+            if guidance is None:
+                guidance = prefix.new_tensor(self.PLAIN_GUIDANCE).expand(prefix.shape[0], 2)
+            condition = condition + self.guidance_embedding(guidance.to(condition))
+        elif guidance is not None:
+            raise ValueError("guidance weights given to a model without the guidance embedding")
         mask = torch.ones(length, length, dtype=torch.bool, device=prefix.device).tril()
         for block in self.blocks:
             x = block(x, audio_tokens, condition, mask)

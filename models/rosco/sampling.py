@@ -10,6 +10,8 @@ from typing import Any
 
 from mira_common.config import RoscoServiceConfig
 
+GUIDANCE_MODES = ("passes", "distilled")
+
 
 @dataclass(frozen=True)
 class SamplingSettings:
@@ -25,9 +27,17 @@ class SamplingSettings:
     timing_shift_frames: int = 8
     timing_components: tuple[str, ...] = ("dq",)
     first_window_steps: int | None = None  # steps of a response's first window; None: `sample_steps`
+    # passes: guidance as the model's passes combined (teacher); distilled: one pass of a guidance-distilled student
+    guidance_mode: str = "passes"
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "timing_components", tuple(self.timing_components))  # frozen, hashable
+        if self.guidance_mode not in GUIDANCE_MODES:
+            raise ValueError(f"guidance_mode must be one of {GUIDANCE_MODES}, got {self.guidance_mode!r}")
+
+    @property
+    def distilled(self) -> bool:
+        return self.guidance_mode == "distilled"
 
     @classmethod
     def from_config(cls, config: RoscoServiceConfig) -> SamplingSettings:
@@ -41,7 +51,8 @@ class SamplingSettings:
     def for_step(self, step: int) -> SamplingSettings:
         """The settings RHPC step `step` samples with. With `first_window_steps`, the first window is the plain
         conditional sampler (one model pass a step, no guidance) in that many steps: its motion plays under the
-        bridge's cross-fade from the measured pose, where lateness shows and detail does not."""
+        bridge's cross-fade from the measured pose, where lateness shows and detail does not. (A distilled
+        student gives it at (w, w_τ) = (1, 0), also in one pass.)"""
         if step == 0 and self.first_window_steps is not None:
             return replace(self, sample_steps=self.first_window_steps, guidance=1.0, timing_guidance=0.0)
         return self

@@ -5,6 +5,10 @@ the model (its weight average, what sampling uses), the normalization statistics
 and — while training — the raw weights and the optimizer, step and RNG states. Logs go to `train_log.csv` beside
 them; a progress bar shows the loss. Validation runs on fixed batches (same windows, same noise) of
 the averaged weights, so numbers compare across steps.
+
+With `distil_from` (a teacher checkpoint), the same loop trains a guidance-distilled student instead
+(`models/rosco/distillation.py`): the objective is the teacher's guided x0, and validation (`val_distil`)
+compares the student with the teacher at the service's weights.
 """
 
 from __future__ import annotations
@@ -12,7 +16,8 @@ from __future__ import annotations
 import csv
 import math
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
+from functools import partial, reduce
 from pathlib import Path
 from typing import Any
 
@@ -27,6 +32,8 @@ from models.rosco.checkpoint import load_checkpoint, save_checkpoint
 from models.rosco.configuration import RoscoConfig
 from models.rosco.dataset import Batch, TrainingWindows, clip_features, fit_audio_stats
 from models.rosco.diffusion import NoiseSchedule
+from models.rosco.distillation import distillation_loss
+from models.rosco.distillation import validate as validate_distillation
 from models.rosco.ema import WeightAverage
 from models.rosco.features import AudioFeatureConfig
 from models.rosco.kinematics import TorchKinematics
@@ -35,6 +42,27 @@ from models.rosco.modeling import RoscoDiT
 from models.rosco.representation import MotionRepresentation, NormalizationStats
 
 PRESETS = {"paper": RoscoConfig.paper, "mid": RoscoConfig.mid, "small": RoscoConfig.small}
+# What a distilled student must share with its teacher: the network's shape (the weights load) and what its
+# inputs mean (the teacher must see the windows it was trained on). Dropout, window length, losses may differ.
+TEACHER_FIELDS = (
+    "motion_dim",
+    "audio_dim",
+    "d_model",
+    "n_blocks",
+    "n_heads",
+    "ffn_dim",
+    "audio_kernel",
+    "audio_dilations",
+    "prefix_frames",
+    "output_taps",
+    "taps_history",
+    "frame_audio",
+    "audio_lookahead_frames",
+    "diffusion.train_steps",
+    "diffusion.beta_schedule",
+    "diffusion.beta_start",
+    "diffusion.beta_end",
+)
 VAL_BATCHES = 4
 LOG_FIELDS = (
     "step",
@@ -50,6 +78,7 @@ LOG_FIELDS = (
     "rollout",
     "total",
     "val_rich",
+    "val_distil",
 )
 
 
@@ -157,9 +186,21 @@ def train_step(
     full: bool,
 ) -> LossTerms:
     """One optimizer step on `batch` (on the model's device): the objective, its gradient, clipped, applied."""
+    return optimizer_step(
+        model,
+        optimizer,
+        config,
+        lambda: training_loss(model, schedule, batch, representation, config.loss, commit, generator, full),
+    )
+
+
+def optimizer_step(
+    model: RoscoDiT, optimizer: torch.optim.Optimizer, config: RoscoConfig, objective: Callable[[], LossTerms]
+) -> LossTerms:
+    """`objective` evaluated (under the config's autocast), its gradient clipped and applied."""
     device = next(model.parameters()).device
     with torch.autocast(device.type, dtype=torch.bfloat16, enabled=config.train.bf16):
-        loss = training_loss(model, schedule, batch, representation, config.loss, commit, generator, full)
+        loss = objective()
     optimizer.zero_grad(set_to_none=True)
     loss.total.backward()
     torch.nn.utils.clip_grad_norm_(model.parameters(), config.train.grad_clip)
@@ -183,10 +224,13 @@ def train(
     time_budget_s: float | None = None,
     progress: bool = True,
     init: Path | None = None,
+    distil_from: Path | None = None,
 ) -> dict[str, Any]:
     """Train into `out`; `resume` continues its run, else `init` (a checkpoint folder) gives the starting
     weights and normalization — a fine-tune with a fresh optimizer and schedule — else training starts at
-    random weights with normalization fitted on the train split."""
+    random weights with normalization fitted on the train split. `distil_from` (a checkpoint folder, the
+    teacher) makes the run a guidance distillation: it needs `guidance_embedding` and the teacher's
+    normalization (start from the teacher with `init`)."""
     tc = config.train
     torch.set_num_threads(tc.threads)
     torch.manual_seed(tc.seed)
@@ -197,8 +241,11 @@ def train(
     if start is not None:  # its normalization, not one refitted on this data: the weights were trained on it
         trained, motion_stats, audio_stats = load_checkpoint(start)
         stats = (motion_stats, audio_stats)
+    teacher = _teacher(distil_from, config, stats) if distil_from is not None else None
     train_windows, val_windows, motion_stats, audio_stats = prepare(config, data, stats)
     device = training_device(tc.device)
+    if teacher is not None:
+        teacher = teacher.to(device)
     representation = representation_for(motion_stats).to(device)
     commit = load_config().rhpc.commit_frames
     model = RoscoDiT(config).to(device)
@@ -233,6 +280,19 @@ def train(
     writer: csv.DictWriter[str] | None = None
     bar = tqdm(total=tc.max_steps, initial=step, disable=not progress, desc="rosco", unit="step")
     last: dict[str, float] = {}
+    val_column = "val_rich" if teacher is None else "val_distil"
+
+    def distil(teacher: RoscoDiT, batch: Batch) -> LossTerms:
+        return distillation_loss(
+            model, teacher, schedule, batch, representation, config.loss, config.distillation, generator
+        )
+
+    def validation() -> float:
+        if teacher is None:
+            return validate(average.model, schedule, val_batches, representation, config)
+        return validate_distillation(
+            average.model, teacher, schedule, val_batches, representation, config.loss, config.distillation
+        )
 
     def checkpoint() -> None:
         state = {
@@ -253,8 +313,11 @@ def train(
             for group in optimizer.param_groups:
                 group["lr"] = learning_rate(step, config)
             batch = train_windows.batch(tc.batch_size, rng).to(device)
-            full = step >= tc.curriculum_full_after
-            loss = train_step(model, optimizer, schedule, batch, representation, config, commit, generator, full)
+            if teacher is None:
+                full = step >= tc.curriculum_full_after
+                loss = train_step(model, optimizer, schedule, batch, representation, config, commit, generator, full)
+            else:
+                loss = optimizer_step(model, optimizer, config, partial(distil, teacher, batch))
             average.update(model)
             step += 1
             last = loss.terms
@@ -267,8 +330,8 @@ def train(
                 **loss.terms,
             }
             if step % tc.val_every == 0 or step == tc.max_steps:
-                row["val_rich"] = validate(average.model, schedule, val_batches, representation, config)
-            if step % tc.log_every == 0 or "val_rich" in row:
+                row[val_column] = validation()
+            if step % tc.log_every == 0 or val_column in row:
                 if writer is None:
                     writer = csv.DictWriter(log_file, fieldnames=log_fields, extrasaction="ignore")
                     if fresh_log:
@@ -285,8 +348,34 @@ def train(
         "steps": step,
         "elapsed_s": elapsed_before + time.monotonic() - started,
         "last": last,
-        "val_rich": validate(average.model, schedule, val_batches, representation, config),
+        val_column: validation(),
     }
+
+
+def _teacher(
+    folder: Path, config: RoscoConfig, stats: tuple[NormalizationStats, NormalizationStats] | None
+) -> RoscoDiT:
+    """The frozen teacher of a distillation; its windows must be normalized as it was trained."""
+    if not config.guidance_embedding:
+        raise ValueError("distillation trains a student with the guidance embedding: set guidance_embedding: true")
+    teacher, motion_stats, audio_stats = load_checkpoint(folder)
+    differing = [name for name in TEACHER_FIELDS if _field(config, name) != _field(teacher.config, name)]
+    if differing:
+        raise ValueError(f"the student's config differs from the teacher's ({folder}) in {differing}")
+    if teacher.guidance_embedding is not None:
+        raise ValueError(f"the teacher {folder} is itself a distilled student; distil from a guided checkpoint")
+    same = stats is not None and all(
+        torch.equal(ours.mean, theirs.mean) and torch.equal(ours.std, theirs.std)
+        for ours, theirs in zip(stats, (motion_stats, audio_stats), strict=True)
+    )
+    if not same:
+        raise ValueError(f"the student must start from the teacher's normalization: --init {folder} (or --resume)")
+    return teacher.requires_grad_(False).eval()
+
+
+def _field(config: RoscoConfig, name: str) -> Any:
+    """A config value by its dotted name (`diffusion.train_steps`)."""
+    return reduce(getattr, name.split("."), config)
 
 
 @torch.no_grad()

@@ -329,3 +329,41 @@ def test_the_shipped_checkpoint_samples_deterministically_under_a_seed() -> None
     first, again, other = (stream_wav(config, model, audio, seed) for seed in (3, 3, 4))
     np.testing.assert_array_equal(first, again)
     assert np.isfinite(first).all() and np.abs(first - other).max() > 1e-3
+
+
+def test_a_distilled_student_trains_deterministically_and_samples_in_one_pass(tiny_checkpoint: Path, capsys) -> None:
+    """`--distil-from`: the teacher's weights plus the guidance embedding, trained on the teacher's guided x0; the
+    same seed gives the same student; `--guidance-mode distilled` samples it and refuses the teacher."""
+    config = repo_root() / "configs" / "rosco" / "tiny.yaml"
+    data = tiny_checkpoint.parent / "data"
+    students = []
+    for name in ("student-a", "student-b"):
+        out = tiny_checkpoint.parent / name
+        arguments = ["--config", str(config), "--data", str(data), "--out", str(out), "--max-steps", "3", "--quiet"]
+        teacher = ["--distil-from", str(tiny_checkpoint), "--init", str(tiny_checkpoint)]
+        assert main(["train", "rosco", *arguments, *teacher, "--set", "guidance_embedding=true"]) == 0
+        students.append(torch.load(out / "model.pt", weights_only=True))
+    assert all(torch.equal(students[0][name], students[1][name]) for name in students[0])
+    assert bool(students[0]["guidance_embedding.2.weight"].abs().sum() > 0)  # the embedding has learned
+    log = (tiny_checkpoint.parent / "student-a" / "train_log.csv").read_text()
+    assert "val_distil" in log.splitlines()[0]
+    no_embedding = ["--config", str(config), "--data", str(data), "--out", str(tiny_checkpoint.parent / "no")]
+    assert (
+        main(["train", "rosco", *no_embedding, "--distil-from", str(tiny_checkpoint), "--init", str(tiny_checkpoint)])
+        == 2
+    )
+    capsys.readouterr()
+    arguments = ["--data", str(data), "--held-out", str(data / "val"), "--steps", "2", "--clips", "1"]
+    student = ["--checkpoint", str(tiny_checkpoint.parent / "student-a"), "--guidance-mode", "distilled"]
+    assert main(["eval", "rosco", *arguments, *student, "--json"]) == 0
+    report = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+    assert report["guidance_mode"] == "distilled"
+    teacher = ["--checkpoint", str(tiny_checkpoint), "--guidance-mode", "distilled"]
+    assert main(["eval", "rosco", *arguments, *teacher]) == 2
+    assert "distilled checkpoint" in capsys.readouterr().err
+    bench = ["bench", "rosco", *student, "--steps", "2", "--repeats", "1", "--loads", "idle", "--json"]
+    assert main(bench) == 0
+    report = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+    assert report["guidance_mode"] == "distilled" and set(report["rows"]) == {
+        f"idle/steps 2/{n} stream(s)" for n in (1, 2, 4, 8)
+    }
