@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 
 from mira.cli.output import add_json_flag, emit
+from models.rosco.sampling import GUIDANCE_MODES
 
 
 def cmd_bench_bridge(args: argparse.Namespace) -> int:
@@ -39,11 +40,11 @@ def cmd_bench_sessions(args: argparse.Namespace) -> int:
 
 
 def cmd_bench_rosco(args: argparse.Namespace) -> int:
-    from mira.bench.rosco import format_report, run_bench
+    from mira.bench.rosco import LOADS, format_report, run_bench
     from mira_common.config import get_config
 
     loads = tuple(args.loads.split(","))
-    if not loads or not set(loads) <= {"idle", "busy"}:
+    if not loads or not set(loads) <= set(LOADS):
         print(f"mira bench rosco: --loads takes idle and/or busy, got {args.loads!r}", file=sys.stderr)
         return 2
     checkpoint = Path(args.checkpoint) if args.checkpoint else None
@@ -160,7 +161,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     rosco.add_argument("--steps", default="5,10", help="DDIM step counts to compare, comma-separated")
     rosco.add_argument("--checkpoint", help="default: rosco.checkpoint")
     rosco.add_argument(
-        "--guidance-mode", choices=("passes", "distilled"), help="default: rosco.guidance_mode (see `mira eval rosco`)"
+        "--guidance-mode", choices=GUIDANCE_MODES, help="default: rosco.guidance_mode (see `mira eval rosco`)"
     )
     rosco.add_argument(
         "--loads", default="idle,busy", help="idle and/or busy (the other core kept loaded), comma-separated"

@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 
 from mira.cli.output import add_json_flag, emit
+from models.rosco.sampling import GUIDANCE_MODES
 
 
 def cmd_eval_motion(args: argparse.Namespace) -> int:
@@ -171,7 +172,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     rosco.add_argument(
         "--guidance-mode",
-        choices=("passes", "distilled"),
+        choices=GUIDANCE_MODES,
         help="guidance from the model's passes, or one pass of a distilled checkpoint (default: rosco.guidance_mode)",
     )
     rosco.add_argument("--temperature", type=float, help="sampler noise scale (default: rosco.temperature)")

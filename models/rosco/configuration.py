@@ -10,6 +10,9 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass, field, fields, is_dataclass, replace
 from typing import Any, Literal, Self, get_args, get_origin, get_type_hints
 
+# The parts of the rich motion vector, in its order (models/rosco/representation.py lays them out).
+COMPONENTS = ("q", "dq", "p_local", "r6d")
+
 
 def _check_choices(config: Any, prefix: str = "") -> None:
     """Every `Literal` field, nested configs' too, holds one of its values (dataclasses check no types)."""
@@ -88,9 +91,6 @@ class TrainConfig:
     device: Literal["auto", "cpu", "cuda"] = "auto"  # auto: CUDA when torch sees one, else the CPU
 
 
-TIMING_COMPONENTS = ("q", "dq", "p_local", "r6d")  # the parts of the rich vector timing guidance may move
-
-
 @dataclass(frozen=True)
 class DistillationConfig:
     """Guidance distillation (Meng et al. 2023, stage one; `mira train rosco --distil-from`): the student learns,
@@ -123,8 +123,8 @@ class DistillationConfig:
             raise ValueError(f"distillation.anchor_fraction must be in [0, 1], got {self.anchor_fraction}")
         if self.timing_shift_frames < 1:
             raise ValueError(f"distillation.timing_shift_frames must be >= 1, got {self.timing_shift_frames}")
-        if not self.timing_components or not set(self.timing_components) <= set(TIMING_COMPONENTS):
-            raise ValueError(f"distillation.timing_components must be some of {TIMING_COMPONENTS}")
+        if not self.timing_components or not set(self.timing_components) <= set(COMPONENTS):
+            raise ValueError(f"distillation.timing_components must be some of {COMPONENTS}")
         if self.clearance < 0:
             raise ValueError(f"distillation.clearance must be >= 0, got {self.clearance}")
 

@@ -23,14 +23,6 @@ from models.rosco.modeling import RoscoDiT
 from models.rosco.representation import MotionRepresentation
 
 
-def timing_mask(representation: MotionRepresentation, config: DistillationConfig) -> Tensor:
-    """The channels [D] the teacher's timing term moves (as `RoscoModel` builds it for the service)."""
-    mask = torch.zeros(representation.dim, dtype=torch.bool)
-    for component in config.timing_components:
-        mask[representation.slices[component]] = True
-    return mask
-
-
 def draw_weights(batch: int, config: DistillationConfig, generator: torch.Generator) -> Tensor:
     """[B, 2] (w, w_τ) per row: the anchor for a share `anchor_fraction` of the rows, else uniform in the ranges."""
     anchored = torch.rand(batch, generator=generator) < config.anchor_fraction
@@ -77,7 +69,7 @@ def distillation_loss(
     noise = torch.randn(batch.target.shape, generator=generator).to(device)
     noisy = schedule.q_sample(batch.target, t, noise)
     weights = draw_weights(b, config, generator).to(device)
-    mask = timing_mask(representation, config).to(device)
+    mask = representation.channels(config.timing_components).to(device)
     target = teacher_target(
         teacher, condition.prefix, noisy, t, condition.audio, weights, config.timing_shift_frames, mask
     )
@@ -109,7 +101,7 @@ def validate(
     was_training = student.training
     student.eval()
     generator = torch.Generator().manual_seed(0)
-    mask = timing_mask(representation, config)
+    mask = representation.channels(config.timing_components)
     losses = []
     for batch in batches:
         b, device = batch.target.shape[0], batch.target.device

@@ -36,9 +36,7 @@ class RoscoModel:
         self.schedule = NoiseSchedule(self.config.diffusion)
         self.robot = robot or load_robot()
         self.representation = MotionRepresentation(TorchKinematics.from_robot(self.robot), stats=motion_stats)
-        self.timing_channels = torch.zeros(self.config.motion_dim, dtype=torch.bool)
-        for component in self.settings.timing_components:
-            self.timing_channels[self.representation.slices[component]] = True
+        self.timing_channels = self.representation.channels(self.settings.timing_components)
         self.silence = silence_features()  # once, not at every response's start (~5 ms of feature extraction)
         self.check(self.settings)
 

@@ -29,10 +29,10 @@ import numpy as np
 import torch
 from torch import Tensor
 
+from models.rosco.configuration import COMPONENTS
 from models.rosco.kinematics import TorchKinematics
 
 ROOT_BODY = "chassis_base"
-COMPONENTS = ("q", "dq", "p_local", "r6d")
 MIN_STD = 1e-2  # rad or m: a dimension that varies less carries no gesture; its std is floored to this
 STATS_FORMAT = "mira-rosco-norm/1"
 _R6D_ENTRIES = ("R00", "R10", "R20", "R01", "R11", "R21")
@@ -111,6 +111,13 @@ class MotionRepresentation:
         if stats is not None and stats.names != self.names:
             raise ValueError("normalization statistics were computed for another layout (robot, bodies or root)")
         self.stats = stats
+
+    def channels(self, components: Iterable[str]) -> Tensor:
+        """A boolean mask [dim] over the rich vector: the channels of `components`."""
+        mask = torch.zeros(self.dim, dtype=torch.bool)
+        for component in components:
+            mask[self.slices[component]] = True
+        return mask
 
     def to(self, *args: object, **kwargs: object) -> MotionRepresentation:
         """Move or cast the kinematics (statistics follow each input's dtype and device)."""

@@ -10,7 +10,7 @@ import torch
 from models.rosco.configuration import DistillationConfig, RoscoConfig
 from models.rosco.dataset import Batch
 from models.rosco.diffusion import NoiseSchedule, sample_window
-from models.rosco.distillation import distillation_loss, draw_weights, teacher_target, timing_mask
+from models.rosco.distillation import distillation_loss, draw_weights, teacher_target
 from models.rosco.losses import LossTerms
 from models.rosco.modeling import RoscoDiT
 from models.rosco.sampling import SamplingSettings
@@ -96,7 +96,7 @@ def test_the_teachers_target_is_its_guided_x0_row_by_row() -> None:
     """Per-row weights give each row what the sampler's guidance gives it alone at those weights."""
     teacher, _ = teacher_and_student()
     schedule, representation = NoiseSchedule(TINY.diffusion), representation_for()
-    batch, mask, k = fixed_batch(2), timing_mask(representation, SERVICE), TINY.target_frames
+    batch, mask, k = fixed_batch(2), representation.channels(SERVICE.timing_components), TINY.target_frames
     seeds, weights = (2, 3), torch.tensor([[3.0, 2.0], [1.5, 0.0]])
     # One DDIM step from the first timestep returns the guided x0 of the starting noise itself.
     noise = torch.cat([torch.randn(1, k, TINY.motion_dim, generator=torch.Generator().manual_seed(s)) for s in seeds])
