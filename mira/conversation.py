@@ -155,16 +155,19 @@ class StateRecorder:
 
 
 class Conversation:
-    def __init__(self, cortex_url: str, sim_url: str, rate_hz: int, pacing: BenchConfig, bridge: str) -> None:
+    def __init__(
+        self, cortex_url: str, sim_url: str, rate_hz: int, pacing: BenchConfig, bridge: str, robot: str | None = None
+    ) -> None:
         self.client = CortexClient(cortex_url)
-        self.state = StateRecorder(sim_url)
+        self.state = StateRecorder(sim_url)  # the robot's own simulator
+        self.robot = robot  # the robot the session moves (None: CORTEX's first)
         self.rate_hz = rate_hz
         self.pacing = pacing
         self.bridge = bridge  # CORTEX's continuation bridge phrase (dialogue.continuation_bridge)
         self.session_id = ""
 
     def run(self, script: tuple[Turn, ...]) -> list[TurnRecord]:
-        self.session_id = self.client.hello()["session_id"]
+        self.session_id = self.client.hello(robot=self.robot)["session_id"]
         records = []
         try:
             for turn in script:

@@ -1,5 +1,8 @@
 """`mira up`: one OS process per service, health-checked, logs prefixed, restarted, stopped together.
 
+Each robot (`services.robot`, `services.robots`) has its own sim and bridge process, named `sim-NAME` and
+`bridge-NAME` when there are several; CORTEX, ROSCO and behavior serve them all.
+
 Policy: start services in dependency order, each only after the previous one is healthy. A child that
 exits while the stack runs is reported and restarted after a back-off (doubling per quick crash), the
 others running on: every link between services reconnects, so one dead process costs its own work, not
@@ -22,9 +25,10 @@ from dataclasses import dataclass, field
 
 import httpx
 
-from mira_common.config import LauncherConfig, MiraConfig, RestartConfig
+from mira_common.config import Endpoint, LauncherConfig, MiraConfig, RestartConfig
 
 SERVICE_ORDER = ("sim", "bridge", "behavior", "rosco", "cortex")
+ROBOT_SERVICES = ("sim", "bridge")  # one process of each per robot, started with `--robot NAME`
 COLORS = ("\033[36m", "\033[33m", "\033[35m", "\033[32m", "\033[34m")
 RESET = "\033[0m"
 
@@ -50,19 +54,25 @@ def available_services() -> list[str]:
 def service_processes(
     config: MiraConfig, names: Sequence[str], env: Mapping[str, str] | None = None
 ) -> list[ServiceProcess]:
-    endpoints = config.services.endpoints()
+    endpoints, fleet = config.services.endpoints(), config.services.fleet()
+
+    def process(label: str, endpoint: Endpoint, argv: tuple[str, ...]) -> ServiceProcess:
+        return ServiceProcess(
+            name=label,
+            argv=(sys.executable, "-m", "mira", *argv),
+            health_url=f"{endpoint.http_url}/healthz",
+            urls=(endpoint.http_url,),
+            env=dict(env or {}),
+        )
+
     processes = []
     for name in names:
-        endpoint = endpoints[name]
-        processes.append(
-            ServiceProcess(
-                name=name,
-                argv=(sys.executable, "-m", "mira", name),
-                health_url=f"{endpoint.http_url}/healthz",
-                urls=(endpoint.http_url,),
-                env=dict(env or {}),
-            )
-        )
+        if name not in ROBOT_SERVICES:
+            processes.append(process(name, endpoints[name], (name,)))
+            continue
+        for robot, own in fleet.items():
+            label = name if len(fleet) == 1 else f"{name}-{robot}"
+            processes.append(process(label, getattr(own, name), (name, "--robot", robot)))
     return processes
 
 

@@ -162,7 +162,7 @@ def foreign_behavior(target: Target) -> Outcome:
                 problems.append(f"{attempt['type']} from another connection: {reply['type']} {reply.get('code', '')}")
         if overheard := [m["type"] for m in heard(other, 0.3) if m.get("session_id") == ids["session_id"]]:
             problems.append(f"another connection heard the owner's {overheard}")
-        if target.json("behavior", "/healthz")["playing"] != started["clip"]:
+        if started["clip"] not in target.json("behavior", "/healthz")["playing"].values():
             problems.append("the owner's clip no longer plays")
     return problems_to_outcome(problems, "another connection's play and stop: not_owner; it heard nothing; plays on")
 

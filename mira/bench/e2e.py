@@ -13,10 +13,12 @@ Rows from the services' traces (`mira_common.tracing.RUNTIME_WINDOWS`), and five
   reply's first sample played at the client and its first frame played at the controller
   (`mira.bench.perceived`).
 
-`mira bench e2e --sessions N` runs N scripted sessions one after another on the whole stack (one
-simulated robot; concurrent ROSCO streams are `mira bench rosco`'s), with the configured LLM, or with
-`--fake-llm-ms`: a local OpenAI-compatible server that streams a fixed reply after a fixed delay, so
-that the system's own overhead shows without the model's.
+`mira bench e2e --sessions N` runs N scripted sessions one after another on the whole stack, with the
+configured LLM, or with `--fake-llm-ms`: a local OpenAI-compatible server that streams a fixed reply after
+a fixed delay, so that the system's own overhead shows without the model's. With `--robots R` the first R
+configured robots (`services.robot`, `services.robots`), each its own bridge and sim, hold their sessions
+at the same time, one client per robot, on one CORTEX, ROSCO and behavior library; each robot's table comes
+from its own sessions' traces (a trace folder is one session's).
 """
 
 from __future__ import annotations
@@ -25,6 +27,7 @@ import asyncio
 import os
 import time
 from collections.abc import Sequence
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -144,63 +147,115 @@ def format_runtime(rows: list[WindowSummary]) -> str:
 # --- the benchmark -------------------------------------------------------------------------------
 
 
-def converse(config: MiraConfig, script: tuple[Turn, ...]) -> tuple[Conversation, list[TurnRecord]]:
+def converse(
+    config: MiraConfig, script: tuple[Turn, ...], robot: str | None = None
+) -> tuple[Conversation, list[TurnRecord]]:
+    """One scripted session with robot `robot` (None: the first), its state read from that robot's own sim."""
     services = config.services
+    sim = services.fleet()[robot or services.robot].sim
     conversation = Conversation(
         f"{services.cortex.ws_url}/v1/session",
-        f"{services.sim.ws_url}/v1/state",
+        f"{sim.ws_url}/v1/state",
         config.audio.sample_rate_hz,
         config.bench,
         config.dialogue.continuation_bridge,
+        robot,
     )
     return conversation, conversation.run(script)
 
 
-async def run_bench(config: MiraConfig, sessions: int, fake_llm_ms: float | None = None) -> dict[str, Any]:
+@dataclass
+class RobotRun:
+    """What one robot's sessions left: their traces (only theirs), clients and turn records."""
+
+    events: list[TraceEvent] = field(default_factory=list)
+    clients: list[CortexClient] = field(default_factory=list)
+    records: list[TurnRecord] = field(default_factory=list)
+
+    @classmethod
+    def merged(cls, runs: Sequence[RobotRun]) -> RobotRun:
+        return cls(
+            [e for run in runs for e in run.events],
+            [c for run in runs for c in run.clients],
+            [r for run in runs for r in run.records],
+        )
+
+    def add(self, conversation: Conversation, records: list[TurnRecord], traces: Path) -> None:
+        self.events += conversation.records(records, traces)
+        self.clients.append(conversation.client)
+        self.records += records
+
+    def report(self, t_motion_ms: float) -> dict[str, Any]:
+        rows = runtime_rows(self.events, self.clients, t_motion_ms)
+        return {
+            "misbehaving": [f"{r.turn.name}: {c.what}" for r in self.records for c in r.checks if not c.ok],
+            "turns_behaving": f"{sum(r.ok for r in self.records)}/{len(self.records)}",
+            "rows": rows_by_label(rows),
+            "table": format_runtime(rows),
+        }
+
+
+def converse_in_turn(config: MiraConfig, robot: str, sessions: int, traces: Path) -> RobotRun:
+    """`sessions` scripted sessions with `robot`, one after another."""
+    run = RobotRun()
+    for _ in range(sessions):
+        conversation, records = converse(config, DEMO_SCRIPT, robot)
+        run.add(conversation, records, traces)
+    return run
+
+
+async def run_bench(
+    config: MiraConfig, sessions: int, fake_llm_ms: float | None = None, robots: int = 1
+) -> dict[str, Any]:
     if fake_llm_ms is not None:
         with fixed_latency_llm(fake_llm_ms) as fake:
             os.environ.update(MIRA_LLM__BACKEND="openai", MIRA_LLM__URL=fake.base_url, MIRA_LLM__MODEL="fixed")
-            report = await _bench(config, sessions)
+            report = await _bench(config, sessions, robots)
         report["llm"] = f"fake, first token after {fake_llm_ms:.0f} ms"
         return report
-    report = await _bench(config, sessions)
+    report = await _bench(config, sessions, robots)
     report["llm"] = config.llm.backend
     return report
 
 
-async def _bench(config: MiraConfig, sessions: int) -> dict[str, Any]:
+async def _bench(config: MiraConfig, sessions: int, robots: int) -> dict[str, Any]:
     traces = Path(config.tracing.runs_dir) / "traces"
-    events: list[TraceEvent] = []
-    clients = []
-    turns_ok = turns = 0
-    all_records: list[TurnRecord] = []
+    names = list(config.services.fleet())[:robots]
     started = time.monotonic()
     async with running_stack(config, SERVICE_ORDER):
-        for _ in range(sessions):
-            conversation, records = await asyncio.to_thread(converse, config, DEMO_SCRIPT)
-            events += conversation.records(records, traces)
-            clients.append(conversation.client)
-            turns += len(records)
-            turns_ok += sum(record.ok for record in records)
-            all_records += records
-    rows = runtime_rows(events, clients, config.t_motion_ms)
-    failures = [f"{r.turn.name}: {c.what}" for r in all_records for c in r.checks if not c.ok]
+        runs = await asyncio.gather(
+            *(asyncio.to_thread(converse_in_turn, config, robot, sessions, traces) for robot in names)
+        )
     return {
-        "misbehaving": failures,
+        **RobotRun.merged(runs).report(config.t_motion_ms),
         "sessions": sessions,
-        "turns_behaving": f"{turns_ok}/{turns}",
         "elapsed_s": round(time.monotonic() - started, 1),
-        "rows": rows_by_label(rows),
-        "table": format_runtime(rows),
+        "robots": {robot: run.report(config.t_motion_ms) for robot, run in zip(names, runs, strict=True)},
     }
 
 
 def format_bench(report: dict[str, Any]) -> str:
-    lines = [
-        f"{report['sessions']} session(s), LLM {report['llm']}; turns behaving as scripted {report['turns_behaving']}"
-    ]
-    lines += [f"  ✗ {failure}" for failure in report["misbehaving"]]
-    return "\n".join([*lines, report["table"]])
+    """One robot: the table. Several: each robot's own table, under how its sessions' turns behaved."""
+    head = f"{report['sessions']} session(s), LLM {report['llm']}"
+
+    def behaved(run: dict[str, Any]) -> list[str]:
+        return [f"turns behaving as scripted {run['turns_behaving']}", *(f"  ✗ {f}" for f in run["misbehaving"])]
+
+    robots = report["robots"]
+    if len(robots) == 1:
+        first, *failures = behaved(report)
+        return "\n".join([f"{head}; {first}", *failures, report["table"]])
+    lines = [f"{head} per robot; {len(robots)} robots at once, a client each"]
+    for name, run in robots.items():
+        first, *failures = behaved(run)
+        lines += ["", f"robot {name}: {first}", *failures, run["table"]]
+    return "\n".join(lines)
+
+
+def without_tables(report: dict[str, Any]) -> dict[str, Any]:
+    """The report for `--json`: everything but the tables made for people."""
+    robots = {name: {k: v for k, v in run.items() if k != "table"} for name, run in report["robots"].items()}
+    return {**{k: v for k, v in report.items() if k != "table"}, "robots": robots}
 
 
 def fixed_latency_llm(first_token_ms: float) -> Any:

@@ -68,11 +68,19 @@ def cmd_bench_train(args: argparse.Namespace) -> int:
 
 
 def cmd_bench_e2e(args: argparse.Namespace) -> int:
-    from mira.bench.e2e import format_bench, run_bench
+    from mira.bench.e2e import format_bench, run_bench, without_tables
     from mira_common.config import get_config
 
-    report = asyncio.run(run_bench(get_config(), args.sessions, args.fake_llm_ms))
-    emit(format_bench(report), {k: v for k, v in report.items() if k != "table"}, args.json)
+    config = get_config()
+    if not 1 <= args.robots <= (configured := len(config.services.fleet())):
+        print(
+            f"mira bench e2e --robots {args.robots}: {configured} robot(s) configured (from 1; more in "
+            "services.robots, docs/configuration.md)",
+            file=sys.stderr,
+        )
+        return 2
+    report = asyncio.run(run_bench(config, args.sessions, args.fake_llm_ms, args.robots))
+    emit(format_bench(report), without_tables(report), args.json)
     return 0
 
 
@@ -113,7 +121,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     cortex.set_defaults(func=cmd_bench_cortex)
 
     e2e = bench.add_parser("e2e", help="the paper's runtime table from scripted sessions on the whole stack")
-    e2e.add_argument("--sessions", type=int, default=1, help="scripted sessions, one after another")
+    e2e.add_argument("--sessions", type=int, default=1, help="scripted sessions per robot, one after another")
+    e2e.add_argument(
+        "--robots",
+        type=int,
+        default=1,
+        help="robots at once, each its own bridge and sim and one client (the first configured; a table each)",
+    )
     e2e.add_argument(
         "--fake-llm-ms", type=float, help="a loopback OpenAI-compatible LLM with this fixed time to first token"
     )

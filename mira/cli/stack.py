@@ -7,10 +7,14 @@ import importlib
 import os
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from mira.cli.output import add_json_flag, emit
-from mira.launcher import SERVICE_ORDER, available_services, launch, service_module
+from mira.launcher import ROBOT_SERVICES, SERVICE_ORDER, available_services, launch, service_module
 from mira.remote_backends import backend_env, config_with, endpoint_url
+
+if TYPE_CHECKING:
+    from mira_common.config import MiraConfig
 
 
 def cmd_up(args: argparse.Namespace) -> int:
@@ -43,23 +47,37 @@ def cmd_up(args: argparse.Namespace) -> int:
     return launch(processes, limits.health_timeout_s, limits.stop_grace_s, limits.restart)
 
 
+def robot_config(args: argparse.Namespace) -> MiraConfig | None:
+    """The configuration, as `--robot NAME`'s bridge or sim reads it (its own endpoints); None: no such robot."""
+    from mira_common.config import get_config
+
+    config = get_config()
+    robot = getattr(args, "robot", None)
+    if robot is None:
+        return config
+    if robot not in (fleet := config.services.fleet()):
+        print(f"mira {args.command}: no robot {robot!r}; configured: {', '.join(fleet)}", file=sys.stderr)
+        return None
+    return config.for_robot(robot)
+
+
 def cmd_service(args: argparse.Namespace) -> int:
     if args.command not in available_services():
         print(f"mira {args.command}: this service is not built yet", file=sys.stderr)
         return 2
-    from mira_common.config import get_config
-
+    if (config := robot_config(args)) is None:
+        return 2
     module = importlib.import_module(service_module(args.command))
-    module.main(get_config())
+    module.main(config)
     return 0
 
 
 def cmd_sim_stats(args: argparse.Namespace) -> int:
     import httpx
 
-    from mira_common.config import get_config
-
-    url = f"{get_config().services.sim.http_url}/stats"
+    if (config := robot_config(args)) is None:
+        return 2
+    url = f"{config.services.sim.http_url}/stats"
     try:
         stats = httpx.get(url, timeout=2.0).json()
     except httpx.HTTPError as exc:
@@ -186,5 +204,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     for name in SERVICE_ORDER:
         service = sub.add_parser(name, help=f"run the {name} service alone")
         service.set_defaults(func=cmd_service)
+        if name in ROBOT_SERVICES:
+            service.add_argument(
+                "--robot", metavar="NAME", help="the robot whose process this is (services.robots; default the first)"
+            )
         if name in SERVICE_ACTIONS:  # `mira <service> ACTION`: tools around one service
             SERVICE_ACTIONS[name](service.add_subparsers(dest="action", metavar="ACTION"))

@@ -49,6 +49,7 @@ from mira_common.config.sections import (
     MotionConfig,
     RestartConfig,
     RhpcConfig,
+    RobotEndpoints,
     ServicesConfig,
     TracingConfig,
     UdpConfig,
@@ -119,9 +120,13 @@ class MiraConfig(BaseSettings):
         """Motion frames of audio a response's first RHPC step waits for (`rosco.first_window_audio_s`)."""
         return max(1, round(self.rosco.first_window_audio_s * self.motion.source_rate_hz))
 
+    def for_robot(self, name: str) -> Self:
+        """The configuration robot `name`'s bridge and sim run with (`ServicesConfig.for_robot`)."""
+        return self.model_copy(update={"services": self.services.for_robot(name)})
+
     @model_validator(mode="after")
     def _no_dev_key_off_loopback(self) -> Self:
-        exposed = [name for name, ep in self.services.endpoints().items() if not ep.is_loopback]
+        exposed = [name for name, ep in self.services.all_endpoints().items() if not ep.is_loopback]
         if exposed and self.udp.key.get_secret_value() == DEV_UDP_KEY:
             raise ValueError(
                 f"services {exposed} bind beyond loopback but udp.key is the development key; "
@@ -211,6 +216,7 @@ __all__ = [
     "MotionConfig",
     "RestartConfig",
     "RhpcConfig",
+    "RobotEndpoints",
     "RoomBenchConfig",
     "RoscoServiceConfig",
     "SafetyConfig",

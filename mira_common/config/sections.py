@@ -5,10 +5,11 @@ from __future__ import annotations
 import ipaddress
 from enum import StrEnum
 from pathlib import Path
-from typing import Literal, Self
+from typing import Annotated, Literal, Self
 
-from pydantic import BaseModel, ConfigDict, Field, SecretStr, field_validator, model_validator
+from pydantic import BaseModel, ConfigDict, Field, SecretStr, StringConstraints, field_validator, model_validator
 
+from mira_common.fleet import DEFAULT_ROBOT, ROBOT_NAME_PATTERN
 from mira_common.udp import controller_key
 
 DEV_UDP_KEY = "mira-dev-key-change-me"  # documented, loopback-only development key
@@ -171,6 +172,20 @@ class Endpoint(Section):
         return f"ws://{self.host}:{self.port}"
 
 
+class RobotEndpoints(Section):
+    """Where one robot's own processes listen: its bridge (control WebSocket, motion and state UDP) and its sim."""
+
+    bridge: Endpoint
+    bridge_motion_udp: Endpoint
+    bridge_state_udp: Endpoint
+    sim: Endpoint
+    sim_command_udp: Endpoint
+
+
+ROBOT_FIELDS = tuple(RobotEndpoints.model_fields)
+RobotName = Annotated[str, StringConstraints(pattern=ROBOT_NAME_PATTERN)]
+
+
 class ServicesConfig(Section):
     """Where each process listens. Everything binds loopback unless configured otherwise."""
 
@@ -189,10 +204,56 @@ class ServicesConfig(Section):
         description="a connection to any service that has not sent its whole first request (HTTP or WebSocket "
         "handshake) this long after it opened is closed: a half-open handshake holds nothing for good",
     )
+    robot: RobotName = Field(
+        DEFAULT_ROBOT,
+        description="the name of the robot at this section's bridge* and sim* endpoints: the first robot, the one a "
+        "client that names none in its hello talks to",
+    )
+    robots: dict[RobotName, RobotEndpoints] = Field(
+        default_factory=dict,
+        description="more robots, name → their bridge and sim endpoints: each its own bridge and sim process pair "
+        "(`mira up` starts every robot's, `mira bridge|sim --robot NAME` one), all sharing CORTEX, ROSCO and "
+        "behavior; a client names its robot in `hello`",
+    )
+
+    @model_validator(mode="after")
+    def _robots_apart(self) -> Self:
+        if self.robot in self.robots:
+            raise ValueError(f"services.robots: {self.robot!r} is services.robot, the robot at this section's ports")
+        bound: dict[tuple[bool, str, int], str] = {}
+        for name, endpoint in self.all_endpoints().items():
+            socket = (name.endswith("_udp"), endpoint.host, endpoint.port)
+            if socket in bound:
+                raise ValueError(f"services: {name} and {bound[socket]} both bind {endpoint.host}:{endpoint.port}")
+            bound[socket] = name
+        return self
 
     def endpoints(self) -> dict[str, Endpoint]:
+        """The shared services' endpoints and the first robot's (this section's own fields)."""
         fields = ((name, getattr(self, name)) for name in type(self).model_fields)
         return {name: value for name, value in fields if isinstance(value, Endpoint)}
+
+    def all_endpoints(self) -> dict[str, Endpoint]:
+        """`endpoints()` and every further robot's, as `robots.NAME.FIELD`."""
+        more = {
+            f"robots.{name}.{field}": getattr(robot, field)
+            for name, robot in self.robots.items()
+            for field in ROBOT_FIELDS
+        }
+        return {**self.endpoints(), **more}
+
+    def fleet(self) -> dict[str, RobotEndpoints]:
+        """Every robot by name, the first (`robot`, at this section's own endpoints) first."""
+        first = RobotEndpoints(**{field: getattr(self, field) for field in ROBOT_FIELDS})
+        return {self.robot: first, **self.robots}
+
+    def for_robot(self, name: str) -> Self:
+        """This section as robot `name`'s bridge and sim read it: `name`'s endpoints become its own (the first
+        robot's join `robots`). KeyError for a robot not configured."""
+        fleet = self.fleet()
+        own = fleet.pop(name)
+        update = {field: getattr(own, field) for field in ROBOT_FIELDS}
+        return self.model_copy(update={**update, "robot": name, "robots": fleet})
 
 
 class UdpConfig(Section):

@@ -42,6 +42,9 @@ SessionMs = Annotated[
     float, Field(ge=0, le=MAX_SESSION_MS, allow_inf_nan=False, description="Position in a session's input audio, ms")
 ]
 Count = Annotated[int, Field(ge=0, le=MAX_COUNT)]
+RobotName = Annotated[
+    str, Field(min_length=1, max_length=64, description="A robot's configured name (services.robot, services.robots)")
+]
 SampleRateHz = Annotated[int, Field(ge=MIN_SAMPLE_RATE_HZ, le=MAX_SAMPLE_RATE_HZ, description="Audio rate, Hz")]
 RateHz = Annotated[float, Field(gt=0, le=MAX_RATE_HZ, allow_inf_nan=False)]
 

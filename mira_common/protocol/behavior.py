@@ -6,7 +6,7 @@ from typing import Annotated, Literal
 
 from pydantic import Field, TypeAdapter
 
-from mira_common.protocol.base import MAX_AUDIO_MS, ErrorMessage, Message, ResponseScoped
+from mira_common.protocol.base import MAX_AUDIO_MS, ErrorMessage, Message, ResponseScoped, RobotName
 
 # --- CORTEX → behavior ------------------------------------------------------------------------
 
@@ -14,6 +14,7 @@ from mira_common.protocol.base import MAX_AUDIO_MS, ErrorMessage, Message, Respo
 class BehaviorPlay(ResponseScoped):
     type: Literal["behavior_play"] = "behavior_play"
     cue: str
+    robot: RobotName | None = Field(None, description="The robot the clip plays on (its bridge); default the first")
 
 
 class BehaviorStop(ResponseScoped):

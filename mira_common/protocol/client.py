@@ -17,6 +17,7 @@ from mira_common.protocol.base import (
     ErrorMessage,
     Message,
     ResponseScoped,
+    RobotName,
     SampleRateHz,
     SessionMs,
     SessionScoped,
@@ -50,6 +51,9 @@ class Hello(Message):
         le=2000,
         description="How long after it arrives the client plays a response's first audio: the audio clock (and with "
         "it the robot's co-speech motion) starts there. Default: CORTEX's `dialogue.playout_delay_ms`.",
+    )
+    robot: RobotName | None = Field(
+        None, description="The robot this session moves, by its configured name. Default: the first robot."
     )
 
 
@@ -88,6 +92,7 @@ class SessionStarted(SessionScoped):
     type: Literal["session"] = "session"
     protocol: Literal[1] = 1
     output_audio: AudioSpec = AudioSpec()
+    robot: RobotName = Field(description="The robot this session moves")
 
 
 class VadState(StrEnum):

@@ -12,7 +12,15 @@ from typing import Annotated, Literal
 
 from pydantic import Field, TypeAdapter
 
-from mira_common.protocol.base import MAX_AUDIO_MS, Count, ErrorMessage, MonotonicNs, ResponseScoped, SampleRateHz
+from mira_common.protocol.base import (
+    MAX_AUDIO_MS,
+    Count,
+    ErrorMessage,
+    MonotonicNs,
+    ResponseScoped,
+    RobotName,
+    SampleRateHz,
+)
 
 # --- CORTEX → ROSCO ---------------------------------------------------------------------------
 
@@ -20,6 +28,7 @@ from mira_common.protocol.base import MAX_AUDIO_MS, Count, ErrorMessage, Monoton
 class CoSpeechOpen(ResponseScoped):
     type: Literal["cospeech_open"] = "cospeech_open"
     sample_rate_hz: SampleRateHz = Field(description="Rate of the audio frames to follow (resampled to 16 kHz)")
+    robot: RobotName | None = Field(None, description="The robot the motion goes to (its bridge); default the first")
 
 
 class CoSpeechClock(ResponseScoped):

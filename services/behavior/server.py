@@ -36,13 +36,18 @@ class BehaviorService:
         self.config = config
         robot = load_robot()
         # An invalid clip refuses the whole service at start, with the clip and the reason.
-        self.core = BehaviorCore(check_library(config.behavior, robot).require_valid(), config.behavior)
+        library = check_library(config.behavior, robot).require_valid()
+        self.core = BehaviorCore(library, config.behavior, tuple(config.services.fleet()))
         self.events = Counter("mira_behavior_events", "behavior decisions by kind", ["kind"], registry=registry)
-        self.motion = MotionSender(
-            UdpCodec(config.udp.key_bytes, robot.nq),
-            config.services.bridge_motion_udp,
-            on_reject=lambda reason: self.events.labels(kind=f"unsendable_{reason}").inc(),
-        )
+        codec = UdpCodec(config.udp.key_bytes, robot.nq)
+        self.motion = {  # each robot's bridge, by name: where a clip's frames go is configuration only
+            name: MotionSender(
+                codec,
+                endpoints.bridge_motion_udp,
+                on_reject=lambda reason: self.events.labels(kind=f"unsendable_{reason}").inc(),
+            )
+            for name, endpoints in config.services.fleet().items()
+        }
         self.connections = Connections(
             config.behavior.outbox_messages,
             config.udp.key_bytes,
@@ -56,7 +61,7 @@ class BehaviorService:
         """Each message for CORTEX goes to the one connection the core named (a clip's owner, or a refused sender)."""
         for command in commands:
             if isinstance(command, ToBridge):
-                self.motion.send(command.packet)
+                self.motion[command.robot].send(command.packet)
                 self.events.labels(kind=f"datagram_{command.packet.kind.name.lower()}").inc()
             elif isinstance(command, ToCortex):
                 if isinstance(command.message, ErrorMessage):
@@ -66,7 +71,8 @@ class BehaviorService:
                     self.events.labels(kind="event_owner_gone").inc()
 
     async def start(self) -> None:
-        await self.motion.open()
+        for sender in self.motion.values():
+            await sender.open()
         # Restarted: the playback lives in the core; the clip playing at a crash is ended as failed first.
         self.supervisor.spawn(
             "behavior-clock",
@@ -78,7 +84,8 @@ class BehaviorService:
 
     async def stop(self) -> None:
         await self.supervisor.stop()
-        self.motion.close()
+        for sender in self.motion.values():
+            sender.close()
 
     async def _clock(self) -> None:
         while True:
@@ -94,7 +101,9 @@ class BehaviorService:
             return
         now, owner = time.monotonic_ns(), self.connections.peer_id(outbox)
         if isinstance(message, BehaviorPlay):
-            self.execute(self.core.play(message.cue, message.session_id, message.response_id, now, owner))
+            self.execute(
+                self.core.play(message.cue, message.session_id, message.response_id, now, owner, message.robot)
+            )
         elif isinstance(message, BehaviorStop):
             self.execute(self.core.stop(message.session_id, message.response_id, now, owner))
         elif isinstance(message, BehaviorList):
@@ -110,7 +119,7 @@ def build_app(config: MiraConfig) -> FastAPI:
     app = create_app(
         "behavior",
         registry,
-        health=lambda: {"playing": None if service.core.playing is None else service.core.playing.clip.name},
+        health=lambda: {"playing": {robot: p.clip.name for robot, p in service.core.playing.items()}},
         on_start=service.start,
         on_stop=service.stop,
         supervisor=service.supervisor,

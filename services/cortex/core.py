@@ -172,8 +172,10 @@ class InteractionController:
         client_reports_playback: bool = False,
         router: ToolRouter | None = None,
         playout_delay_ms: float | None = None,
+        robot: str | None = None,
     ) -> None:
         self.session_id = session_id
+        self.robot = robot  # the robot this session moves, by name: ROSCO and behavior send its motion there
         self.config = config
         self.tools = tools  # JSON schemas offered to the dialogue model
         self.router = router  # keyword tool routing, for a model that cannot call tools
@@ -831,10 +833,15 @@ class InteractionController:
         if route is CueRoute.ROSCO:
             kind, start = (
                 MotionKind.SPEAK,
-                ToRosco(self._scoped(CoSpeechOpen, response_id, sample_rate_hz=self.config.audio.sample_rate_hz)),
+                ToRosco(
+                    self._scoped(
+                        CoSpeechOpen, response_id, sample_rate_hz=self.config.audio.sample_rate_hz, robot=self.robot
+                    )
+                ),
             )
         else:
-            kind, start = MotionKind.BEHAVIOR, ToBehavior(self._scoped(BehaviorPlay, response_id, cue=decision.cue))
+            play = self._scoped(BehaviorPlay, response_id, cue=decision.cue, robot=self.robot)
+            kind, start = MotionKind.BEHAVIOR, ToBehavior(play)
         return [
             self._client(CueEvent, response_id, cue=decision.cue, route=route.value, fallback=decision.fallback),
             self._trace(

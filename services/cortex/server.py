@@ -23,6 +23,7 @@ from prometheus_client import CollectorRegistry, Gauge
 from prometheus_client import Counter as PromCounter
 
 from mira_common.config import MiraConfig
+from mira_common.fleet import resolve_robot
 from mira_common.outbox import Closing, Outbox, send_until_closed
 from mira_common.protocol import ProtocolError, encode, parse
 from mira_common.protocol.audio_frame import decode_audio_frame
@@ -43,6 +44,7 @@ THREE_BUILD = WEB_ROOT / "node_modules" / "three" / "build"  # npm install (make
 TOO_MANY_BAD_TOKENS = Closing(1008, "too many bad hello tokens")  # 1008: policy violation
 NO_HELLO = Closing(1008, "no hello in time")
 BUSY = Closing(1013, "busy: too many sessions")  # 1013: try again later
+UNKNOWN_ROBOT = Closing(1008, "unknown robot")
 
 
 class CortexService:
@@ -122,6 +124,12 @@ class CortexService:
                 return
             if hello is None:
                 return
+            robot = resolve_robot(tuple(self.config.services.fleet()), hello.robot)
+            if isinstance(robot, Rejection):  # checked after the token: a guesser learns no robot names
+                self._refuse(channel, robot.reason, robot.detail)
+                log.warning("refused a session: %s", robot)
+                channel.finish(UNKNOWN_ROBOT)
+                return
             if self.components is None:
                 channel.offer(encode(ErrorMessage(code="not_ready", message=self.health().get("error", ""))))
                 return
@@ -141,6 +149,7 @@ class CortexService:
                 hello.capabilities,
                 hello.input_audio,
                 hello.playout_delay_ms,
+                robot,
                 self.tracer,
                 counters,
                 self.task_metrics,
@@ -148,7 +157,9 @@ class CortexService:
             self.sessions[session_id] = session
             self.active.set(len(self.sessions))
             session.start()
-            log.info("session %s: client %r, capabilities %s", session_id, hello.client, hello.capabilities)
+            log.info(
+                "session %s: client %r, robot %s, capabilities %s", session_id, hello.client, robot, hello.capabilities
+            )
             await self._receive(websocket, session)
         except (WebSocketDisconnect, SessionEnded):
             pass
@@ -244,10 +255,17 @@ def mount_web_client(app: FastAPI, config: MiraConfig) -> None:
         return model
 
     @app.websocket("/v1/robot/state")
-    async def robot_state(websocket: WebSocket) -> None:
-        """The simulator's state stream, relayed: the page needs only CORTEX's address."""
+    async def robot_state(websocket: WebSocket, robot: str | None = None) -> None:
+        """A robot's simulator state stream (`?robot=NAME`, default the first), relayed: the page needs only
+        CORTEX's address."""
         await websocket.accept()
-        url = f"{config.services.sim.ws_url}/v1/state"
+        fleet = config.services.fleet()
+        name = resolve_robot(tuple(fleet), robot)
+        if isinstance(name, Rejection):
+            log.info("robot state relay refused: %s", name)
+            await websocket.close(code=1008, reason=name.reason)
+            return
+        url = f"{fleet[name].sim.ws_url}/v1/state"
         try:
             async with websockets.connect(url) as sim:
                 async for message in sim:

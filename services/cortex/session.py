@@ -113,11 +113,13 @@ class Session:
         capabilities: tuple[str, ...],
         input_audio: AudioSpec,
         playout_delay_ms: float | None,
+        robot: str,
         tracer: TraceWriter,
         counters: Counter[str],
         task_metrics: TaskMetrics,
     ) -> None:
         self.session_id = session_id
+        self.robot = robot  # a configured robot's name (the server resolved the hello's)
         self.config = config
         self.components = components
         self.client = client
@@ -131,6 +133,7 @@ class Session:
             client_reports_playback="playback_progress" in capabilities,
             router=components.router,
             playout_delay_ms=playout_delay_ms,
+            robot=robot,
         )
         self.echo = EchoGuard(config.echo, config.audio.sample_rate_hz)
         self.echo_fallback = (  # a client that cancels no echo itself: CORTEX does, against the frames it sent
@@ -166,7 +169,7 @@ class Session:
             for name, endpoint, path in (
                 ("rosco", config.services.rosco, "/v1/cospeech"),
                 ("behavior", config.services.behavior, "/v1/behavior"),
-                ("bridge", config.services.bridge, "/v1/control"),
+                ("bridge", config.services.fleet()[robot].bridge, "/v1/control"),  # the session's robot's own
             )
         }
 
@@ -175,7 +178,11 @@ class Session:
     def start(self) -> None:
         tts_rate = self.components.synthesizer.sample_rate_hz
         self.client.offer(
-            encode(SessionStarted(session_id=self.session_id, output_audio=AudioSpec(sample_rate_hz=tts_rate)))
+            encode(
+                SessionStarted(
+                    session_id=self.session_id, output_audio=AudioSpec(sample_rate_hz=tts_rate), robot=self.robot
+                )
+            )
         )
         self.execute(self.controller.open())
         for name, link in self.links.items():  # a link's own loop reconnects; a crash of it is restarted

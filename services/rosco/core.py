@@ -22,17 +22,21 @@ shell, batched over every session that is due (`due` → sample → `on_windows`
   END datagram closes the stream. `cospeech_abort` (or a dropped connection) ends the response at once:
   results of denoising still in flight for it are discarded, so no datagram of the response leaves
   after the abort.
+- Each response moves the robot its open names (`robot`; none: the first of `robots`), resolved against the
+  configured names: its datagrams go to that robot's bridge (the shell's, by name). An unknown name refuses
+  the open (`unknown_robot`, counted).
 """
 
 from __future__ import annotations
 
 from collections import Counter
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 import torch
 
+from mira_common.fleet import DEFAULT_ROBOT, resolve_robot
 from mira_common.protocol.audio_frame import AudioFrame
 from mira_common.protocol.base import ErrorMessage, session_id_bytes
 from mira_common.protocol.rosco import (
@@ -45,6 +49,7 @@ from mira_common.protocol.rosco import (
     MotionCommitted,
     ToRosco,
 )
+from mira_common.rejection import Rejection
 from mira_common.tracing import EventName, Trace
 from mira_common.udp import Packet, PacketKind, PacketSequencer
 from models.rosco.features import StreamingFeatureExtractor
@@ -56,6 +61,7 @@ Key = tuple[str, int]  # (session_id, response_id)
 @dataclass(frozen=True)
 class ToBridge:
     packet: Packet
+    robot: str  # whose bridge: a configured name, never an address
 
 
 @dataclass(frozen=True)
@@ -81,6 +87,7 @@ class CoSpeechSession:
     response_id: int
     horizon: RecedingHorizon
     features: StreamingFeatureExtractor
+    robot: str
     audio_start_ns: int | None = None
     in_flight: bool = False
     sent_frames: bool = False
@@ -98,6 +105,7 @@ class RoscoCore:
         deadline_margin_s: float,
         max_clock_ahead_s: float,
         max_clock_behind_s: float,
+        robots: Sequence[str] = (DEFAULT_ROBOT,),
     ) -> None:
         self.new_horizon = new_horizon
         self.new_features = new_features
@@ -107,6 +115,7 @@ class RoscoCore:
         self.deadline_margin_ns = int(deadline_margin_s * 1e9)
         self.max_clock_ahead_ns = round(max_clock_ahead_s * 1e9)
         self.max_clock_behind_ns = round(max_clock_behind_s * 1e9)
+        self.robots = tuple(robots)
         self.sessions: dict[Key, CoSpeechSession] = {}
         self.active: dict[int, Key] = {}  # connection → its current response (binary frames carry only response_id)
         self.counters: Counter[str] = Counter()
@@ -177,7 +186,12 @@ class RoscoCore:
         if key in self.sessions:
             self.counters["duplicate_open"] += 1
             return commands
-        self.sessions[key] = CoSpeechSession(connection, key[0], key[1], self.new_horizon(*key), self.new_features())
+        robot = resolve_robot(self.robots, message.robot)
+        if isinstance(robot, Rejection):
+            self.counters["unknown_robot"] += 1
+            return [*commands, ToCortex(connection, self._error(robot.reason, robot.detail, key))]
+        horizon, features = self.new_horizon(*key), self.new_features()
+        self.sessions[key] = CoSpeechSession(connection, key[0], key[1], horizon, features, robot)
         self.active[connection] = key
         return [*commands, ToCortex(connection, CoSpeechOpened(session_id=key[0], response_id=key[1]))]
 
@@ -244,9 +258,8 @@ class RoscoCore:
             commands.append(Trace(EventName.DEADLINE_MISSED, now_ns, key[0], key[1], {"step": commit.step}))
         for offset, q in enumerate(np.asarray(commit.q, dtype=np.float32)):
             play_ns = self.play_ns(session, commit.first_frame + offset)
-            commands.append(
-                ToBridge(self._sequencer.packet(PacketKind.FRAME, sid, session.response_id, now_ns, play_ns, q))
-            )
+            packet = self._sequencer.packet(PacketKind.FRAME, sid, session.response_id, now_ns, play_ns, q)
+            commands.append(ToBridge(packet, session.robot))
         if not session.sent_frames and len(commit.q):
             session.sent_frames = True
             commands.append(Trace(EventName.FIRST_MOTION_UDP, now_ns, key[0], key[1]))
@@ -266,7 +279,8 @@ class RoscoCore:
             )
         )
         if commit.settling:
-            commands.append(ToBridge(self._sequencer.packet(PacketKind.END, sid, session.response_id, now_ns)))
+            end = self._sequencer.packet(PacketKind.END, sid, session.response_id, now_ns)
+            commands.append(ToBridge(end, session.robot))
             commands += self._close(key, "completed", now_ns)
         return commands
 

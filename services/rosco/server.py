@@ -54,11 +54,15 @@ class RoscoService:
         self.config = config
         self.model: RoscoModel | None = None
         self.core: RoscoCore | None = None
-        self.motion = MotionSender(
-            UdpCodec(config.udp.key_bytes, load_robot().nq),
-            config.services.bridge_motion_udp,
-            on_reject=lambda reason: self.events.labels(kind=f"unsendable_{reason}").inc(),
-        )
+        codec = UdpCodec(config.udp.key_bytes, load_robot().nq)
+        self.motion = {  # each robot's bridge, by name: where a response's frames go is configuration only
+            name: MotionSender(
+                codec,
+                robot.bridge_motion_udp,
+                on_reject=lambda reason: self.events.labels(kind=f"unsendable_{reason}").inc(),
+            )
+            for name, robot in config.services.fleet().items()
+        }
         self.tracer = TraceWriter(Path(config.tracing.runs_dir), "rosco", config.tracing.enabled)
         self.events = Counter("mira_rosco_events", "ROSCO decisions by kind", ["kind"], registry=registry)
         self.outboxes: dict[int, Outbox] = {}
@@ -85,8 +89,10 @@ class RoscoService:
             rosco.deadline_margin_s,
             rosco.max_clock_ahead_s,
             rosco.max_clock_behind_s,
+            tuple(self.motion),
         )
-        await self.motion.open()
+        for sender in self.motion.values():
+            await sender.open()
         # Restarted: the scheduler keeps no state of its own (the sessions live in the core). The sessions open
         # at the crash are closed as failed first (CORTEX hears `cospeech_closed`), whatever state it left them
         # in, so the one that caused it cannot crash every run; later responses move as usual. Crashes in a
@@ -97,7 +103,8 @@ class RoscoService:
     async def stop(self) -> None:
         await self.supervisor.stop()
         self._pool.shutdown(wait=False, cancel_futures=True)
-        self.motion.close()
+        for sender in self.motion.values():
+            sender.close()
         self.tracer.close()
 
     def _scheduler_crashed(self, error: BaseException) -> None:
@@ -124,7 +131,7 @@ class RoscoService:
     def execute(self, commands: list[Command]) -> None:
         for command in commands:
             if isinstance(command, ToBridge):
-                self.motion.send(command.packet)
+                self.motion[command.robot].send(command.packet)
                 self.events.labels(kind=f"datagram_{command.packet.kind.name.lower()}").inc()
             elif isinstance(command, ToCortex):
                 if isinstance(command.message, ErrorMessage):

@@ -92,7 +92,7 @@ def test_unknown_cue_is_an_error_message(robot: RobotDescription) -> None:
     core = BehaviorCore(library(robot), BehaviorConfig())
     [error] = messages(core.play("moonwalk", SESSION, 1, 0))
     assert isinstance(error, ErrorMessage) and error.code == "unknown_cue" and "nod" in error.message
-    assert core.playing is None
+    assert not core.playing
 
 
 def test_listen_holds_its_attentive_pose_until_stopped_then_returns(robot: RobotDescription) -> None:
@@ -126,7 +126,7 @@ def test_after_a_clock_crash_the_playing_clip_ends_as_failed(robot: RobotDescrip
     core.on_tick(100 * MS)
     failed = core.fail(150 * MS)
     assert [m.status for m in messages(failed) if isinstance(m, BehaviorFinished)] == ["failed"]
-    assert packets(failed)[0].kind is PacketKind.END and core.playing is None
+    assert packets(failed)[0].kind is PacketKind.END and not core.playing
     assert packets(core.play("wave", SESSION, 2, 200 * MS) + core.on_tick(300 * MS))  # the next clip plays
 
 
@@ -135,7 +135,7 @@ def test_only_the_connection_that_asked_for_a_clip_may_stop_it(robot: RobotDescr
     core.play("nod", SESSION, 1, 0, owner=1)
     refused = messages(core.stop(SESSION, 1, 10 * MS, owner=2))
     assert [m.code for m in refused if isinstance(m, ErrorMessage)] == ["not_owner"]
-    assert core.playing is not None and core.counters["stop_not_owner"] == 1  # it plays on
+    assert core.playing and core.counters["stop_not_owner"] == 1  # it plays on
     assert [m.status for m in messages(core.stop(SESSION, 1, 20 * MS, owner=1))] == ["stopped"]
 
 
@@ -148,7 +148,7 @@ def test_another_connection_cannot_replace_a_sessions_clip_and_each_hears_only_i
     [refused] = core.play("wave", SESSION, 2, 10 * MS, owner=2)
     assert refused.connection == 2 and isinstance(refused.message, ErrorMessage)
     assert refused.message.code == "not_owner" and refused.message.response_id == 2
-    assert core.playing is not None and core.playing.response_id == 1 and core.counters["play_not_owner"] == 1
+    assert core.playing["s1"].response_id == 1 and core.counters["play_not_owner"] == 1
     own = core.play("wave", SESSION, 2, 20 * MS, owner=1)  # the owner's newer response replaces its own clip
     assert [(c.connection, type(c.message)) for c in own if isinstance(c, ToCortex)] == [
         (1, BehaviorFinished),
@@ -163,8 +163,29 @@ def test_another_connection_cannot_replace_a_sessions_clip_and_each_hears_only_i
 def test_a_clip_stops_when_its_owners_connection_closes(robot: RobotDescription) -> None:
     core = BehaviorCore(library(robot), BehaviorConfig(hold_families=("nod",)))
     core.play("nod", SESSION, 1, 0, owner=1)  # held until stopped: nobody would release it
-    assert core.disconnect(2, 10 * MS) == [] and core.playing is not None  # another connection's close: nothing
+    assert core.disconnect(2, 10 * MS) == [] and core.playing  # another connection's close: nothing
     closed = core.disconnect(1, 20 * MS)
-    assert [p.kind for p in packets(closed)] == [PacketKind.END] and core.playing is None
+    assert [p.kind for p in packets(closed)] == [PacketKind.END] and not core.playing
     assert [m.status for m in messages(closed)] == ["stopped"] and core.counters["stopped_owner_gone"] == 1
     assert packets(core.play("wave", SESSION, 2, 30 * MS, owner=3) + core.on_tick(200 * MS))  # a new peer plays
+
+
+def test_each_robot_plays_its_own_clip_to_its_own_bridge(robot: RobotDescription) -> None:
+    core = BehaviorCore(library(robot), BehaviorConfig(lead_s=0.0), robots=("a", "b"))
+    other = new_session_id()
+    core.play("wave", SESSION, 1, 0, owner=1, robot="b")
+    core.play("nod", other, 1, 0, owner=2)  # no robot named: the first one
+    assert set(core.playing) == {"a", "b"}  # neither play replaced the other robot's clip
+    sent = [c for c in core.on_tick(200 * MS) if isinstance(c, ToBridge)]
+    by_robot = {c.robot: {p.session_id for p in packets([c])} for c in sent}
+    assert by_robot == {"a": {bytes.fromhex(other)}, "b": {bytes.fromhex(SESSION)}}
+    [finished] = messages(core.stop(SESSION, 1, 300 * MS, owner=1))
+    assert isinstance(finished, BehaviorFinished) and set(core.playing) == {"a"}
+
+
+def test_a_play_for_an_unknown_robot_is_refused_and_counted(robot: RobotDescription) -> None:
+    core = BehaviorCore(library(robot), BehaviorConfig(), robots=("a",))
+    [refused] = core.play("wave", SESSION, 1, 0, owner=3, robot="elsewhere")
+    assert isinstance(refused, ToCortex) and refused.connection == 3
+    assert isinstance(refused.message, ErrorMessage) and refused.message.code == "unknown_robot"
+    assert not core.playing and core.counters["unknown_robot"] == 1 and core.on_tick(MS) == []

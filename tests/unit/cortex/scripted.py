@@ -138,6 +138,7 @@ class Harness:
     report_interval_s: float = 0.1
     keyword_tools: bool = False  # keyword tool routing, as for the embedded model
     declared_playout_ms: float | None = None  # the playout delay the client's hello declares (None: not declared)
+    robot: str | None = None  # the robot the session moves (None: the first)
     now: float = 0.0
     log: list[tuple[float, Command]] = field(default_factory=list)
 
@@ -152,6 +153,7 @@ class Harness:
             client_reports_playback=self.reports_playback,
             router=router,
             playout_delay_ms=self.declared_playout_ms,
+            robot=self.robot,
         )
         self._queue: list[tuple[float, int, Event, tuple[str, int] | None]] = []
         self._order = itertools.count()

@@ -292,6 +292,15 @@ def test_resume_option_aborts_on_interrupt_and_reply() -> None:
 # --- routing, fallbacks and failures ----------------------------------------------------------------
 
 
+@pytest.mark.parametrize("reply", ["<motion:speak> Here is the plan.", "<motion:wave> Hello there!"])
+def test_the_motion_service_hears_which_robot_the_session_moves(reply: str) -> None:
+    harness = Harness(model=ScriptedModel([chunked(reply, 3)]), robot="r2")
+    harness.type(0.0, "Tell me the plan.")
+    harness.run(6.0)
+    starts = [m for _, m in harness.commands(CoSpeechOpen, 1) + harness.commands(BehaviorPlay, 1)]
+    assert [m.robot for m in starts] == ["r2"]  # a name only: its address is ROSCO's and behavior's configuration
+
+
 @pytest.mark.parametrize(
     ("reply", "cue", "fallback", "route"),
     [

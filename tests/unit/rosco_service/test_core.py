@@ -22,7 +22,7 @@ FPS = 30.0
 config = load_config()
 
 
-def new_core() -> RoscoCore:
+def new_core(robots: tuple[str, ...] = ("s1",)) -> RoscoCore:
     def horizon(session_id: str, response_id: int) -> RecedingHorizon:
         return RecedingHorizon(
             sampler, decode, config.rhpc, CONFIG.motion_dim, CONFIG.audio_dim, np.zeros(NQ), response_id
@@ -37,6 +37,7 @@ def new_core() -> RoscoCore:
         deadline_margin_s=0.05,
         max_clock_ahead_s=config.rosco.max_clock_ahead_s,
         max_clock_behind_s=config.rosco.max_clock_behind_s,
+        robots=robots,
     )
 
 
@@ -170,3 +171,17 @@ def test_after_a_scheduler_crash_every_open_session_is_closed_as_failed_and_new_
     assert core.sessions == {} and core.counters["sessions_failed_by_crash"] == 1
     open_session(core, 2, 200_000_000)
     assert frames(stream(core, 2, seconds=1.0, until_s=3.0))  # the next response moves
+
+
+def test_a_response_moves_the_robot_its_open_names_and_an_unknown_robot_is_refused() -> None:
+    core = new_core(robots=("a", "b"))
+    ids = {"session_id": SESSION, "response_id": 1}
+    [refused] = core.on_control(CoSpeechOpen(**ids, sample_rate_hz=RATE, robot="c"), 1, 0)
+    assert isinstance(refused, ToCortex) and isinstance(refused.message, ErrorMessage)
+    assert refused.message.code == "unknown_robot" and not core.sessions and core.counters["unknown_robot"] == 1
+    core.on_control(CoSpeechOpen(**ids, sample_rate_hz=RATE, robot="b"), 1, 0)
+    core.on_control(CoSpeechClock(**ids, audio_start_ns=200_000_000), 1, 0)
+    sent = [c for c in stream(core, 1, seconds=1.0, until_s=3.0) if isinstance(c, ToBridge)]
+    assert sent and {c.robot for c in sent} == {"b"}
+    core.on_control(CoSpeechOpen(session_id=SESSION, response_id=2, sample_rate_hz=RATE), 1, 0)
+    assert core.sessions[(SESSION, 2)].robot == "a"  # none named: the first robot
