@@ -241,7 +241,7 @@ def probe_endpoint(name: str, section: str, url: str, model: str, key: SecretStr
 
 def check_ports(config: MiraConfig) -> list[CheckResult]:
     results = []
-    for name, endpoint in config.services.endpoints().items():
+    for name, endpoint in config.services.all_endpoints().items():  # every robot's bridge and sim ports too
         kind = socket.SOCK_DGRAM if name.endswith("_udp") else socket.SOCK_STREAM
         with socket.socket(socket.AF_INET, kind) as sock:
             try:
@@ -252,7 +252,8 @@ def check_ports(config: MiraConfig) -> list[CheckResult]:
                         f"port {name}",
                         Status.WARN,
                         f"{endpoint.host}:{endpoint.port} busy ({exc.strerror}); is the stack already up?",
-                        f"stop the other process or set MIRA_SERVICES__{name.upper()}__PORT",
+                        "stop the other process or set "
+                        + (f"services.{name}.port" if "." in name else f"MIRA_SERVICES__{name.upper()}__PORT"),
                     )
                 )
                 continue

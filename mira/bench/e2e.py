@@ -236,16 +236,15 @@ async def _bench(config: MiraConfig, sessions: int, robots: int) -> dict[str, An
 
 def format_bench(report: dict[str, Any]) -> str:
     """One robot: the table. Several: each robot's own table, under how its sessions' turns behaved."""
-    head = f"{report['sessions']} session(s), LLM {report['llm']}"
 
     def behaved(run: dict[str, Any]) -> list[str]:
         return [f"turns behaving as scripted {run['turns_behaving']}", *(f"  ✗ {f}" for f in run["misbehaving"])]
 
-    robots = report["robots"]
+    robots, llm = report["robots"], f"LLM {report['llm']}"
     if len(robots) == 1:
         first, *failures = behaved(report)
-        return "\n".join([f"{head}; {first}", *failures, report["table"]])
-    lines = [f"{head} per robot; {len(robots)} robots at once, a client each"]
+        return "\n".join([f"{report['sessions']} session(s), {llm}; {first}", *failures, report["table"]])
+    lines = [f"{len(robots)} robots at once, a client each, {report['sessions']} session(s) per robot, {llm}"]
     for name, run in robots.items():
         first, *failures = behaved(run)
         lines += ["", f"robot {name}: {first}", *failures, run["table"]]

@@ -34,7 +34,11 @@ def test_by_default_there_is_one_robot_at_the_services_own_endpoints() -> None:
     services = load_config().services
     [(name, robot)] = services.fleet().items()
     assert name == services.robot == "s1"
-    assert (robot.bridge, robot.bridge_motion_udp, robot.sim) == (services.bridge, services.bridge_motion_udp, services.sim)
+    assert (robot.bridge, robot.bridge_motion_udp, robot.sim) == (
+        services.bridge,
+        services.bridge_motion_udp,
+        services.sim,
+    )
     assert services.all_endpoints() == services.endpoints()
 
 
