@@ -28,7 +28,7 @@ import httpx
 from mira_common.config import Endpoint, LauncherConfig, MiraConfig, RestartConfig
 
 SERVICE_ORDER = ("sim", "bridge", "behavior", "rosco", "cortex")
-ROBOT_SERVICES = ("sim", "bridge")  # one process of each per robot, started with `--robot NAME`
+ROBOT_SERVICES = ("sim", "bridge")  # one process of each per robot (`--robot NAME` when there are several)
 COLORS = ("\033[36m", "\033[33m", "\033[35m", "\033[32m", "\033[34m")
 RESET = "\033[0m"
 
@@ -70,9 +70,9 @@ def service_processes(
         if name not in ROBOT_SERVICES:
             processes.append(process(name, endpoints[name], (name,)))
             continue
-        for robot, own in fleet.items():
-            label = name if len(fleet) == 1 else f"{name}-{robot}"
-            processes.append(process(label, getattr(own, name), (name, "--robot", robot)))
+        for robot, own in fleet.items():  # one robot: `mira sim`, `mira bridge` as they always were
+            label, argv = (name, (name,)) if len(fleet) == 1 else (f"{name}-{robot}", (name, "--robot", robot))
+            processes.append(process(label, getattr(own, name), argv))
     return processes
 
 

@@ -101,7 +101,7 @@ def test_mira_up_starts_a_sim_and_a_bridge_per_robot_each_on_its_own_ports() -> 
     assert processes[1].argv[-3:] == ("sim", "--robot", "r2")
     assert processes[3].health_url == "http://127.0.0.1:9100/healthz"
     single = service_processes(load_config(), ["sim", "bridge"])
-    assert [p.name for p in single] == ["sim", "bridge"]  # one robot: the names `mira up` always had
+    assert [(p.name, p.argv[-1]) for p in single] == [("sim", "sim"), ("bridge", "bridge")]  # as they always were
 
 
 def test_the_cli_refuses_robots_that_are_not_configured(capsys: pytest.CaptureFixture[str]) -> None:
