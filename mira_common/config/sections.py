@@ -222,10 +222,10 @@ class ServicesConfig(Section):
             raise ValueError(f"services.robots: {self.robot!r} is services.robot, the robot at this section's ports")
         bound: dict[tuple[bool, str, int], str] = {}
         for name, endpoint in self.all_endpoints().items():
-            socket = (name.endswith("_udp"), endpoint.host, endpoint.port)
-            if socket in bound:
-                raise ValueError(f"services: {name} and {bound[socket]} both bind {endpoint.host}:{endpoint.port}")
-            bound[socket] = name
+            address = (name.endswith("_udp"), endpoint.host, endpoint.port)  # a TCP and a UDP port may share a number
+            if address in bound:
+                raise ValueError(f"services: {name} and {bound[address]} both bind {endpoint.host}:{endpoint.port}")
+            bound[address] = name
         return self
 
     def endpoints(self) -> dict[str, Endpoint]:

@@ -97,6 +97,7 @@ class CortexService:
             "workers": self.components.workers() if self.components is not None else {},
             "sessions": [
                 {
+                    "robot": s.robot,
                     "controller": dict(s.controller.counters),
                     "listener": dict(s.listener.counters),
                     "session": dict(s.counters),

@@ -111,3 +111,4 @@ async def test_each_robot_moves_only_with_its_own_session(
         assert sims[robot]["counters"].get("frame_accepted", 0) > 30, (robot, sims[robot])
     assert refused["code"] == "unknown_robot" and "configured: s1, r2" in refused["message"]
     assert cortex["service"].get("refused_unknown_robot") == 1, cortex["service"]
+    assert sorted(s["robot"] for s in cortex["sessions"]) == ["r2", "s1"]
