@@ -22,7 +22,7 @@ from mira.bench.sessions import wait_reply
 from mira.client import CortexClient
 from mira.fake_llm import FakeOpenAI, ScriptedReply
 from mira.launcher import running_stack
-from mira_common.config import load_config
+from mira.remote_backends import config_with
 from tests.integration.conftest import Deployment, free_ports
 
 QUESTION, GREETING = "Tell me about the moon.", "Hello!"
@@ -56,9 +56,7 @@ def stats(endpoint_url: str) -> dict[str, Any]:
     return httpx.get(f"{endpoint_url}/stats", timeout=2.0).json()
 
 
-async def test_each_robot_moves_only_with_its_own_session(
-    deployment: Deployment, fake: FakeOpenAI, monkeypatch: pytest.MonkeyPatch
-) -> None:
+async def test_each_robot_moves_only_with_its_own_session(deployment: Deployment, fake: FakeOpenAI) -> None:
     second = dict(zip(ROBOT_FIELDS, free_ports(list(ROBOT_FIELDS.values())), strict=True))
     env = {
         **deployment.env,
@@ -69,13 +67,11 @@ async def test_each_robot_moves_only_with_its_own_session(
         "MIRA_LLM__URL": fake.base_url,
         "MIRA_LLM__MODEL": "fake-model",
     }
-    for name, value in env.items():
-        monkeypatch.setenv(name, value)
-    config = load_config()
+    config = config_with(env)  # what the services load (this process's own configuration stays as it was)
     fleet = config.services.fleet()
     assert list(fleet) == ["s1", "r2"]
     url = f"{config.services.cortex.ws_url}/v1/session"
-    async with running_stack(config, ["sim", "bridge", "behavior", "rosco", "cortex"]) as launcher:
+    async with running_stack(config, ["sim", "bridge", "behavior", "rosco", "cortex"], env) as launcher:
         assert {"sim-s1", "sim-r2", "bridge-s1", "bridge-r2"} <= set(launcher.children)
         with websockets.sync.client.connect(url) as unknown:
             unknown.send(json.dumps({"type": "hello", "robot": "r3"}))

@@ -9,7 +9,7 @@ from pydantic import ValidationError
 
 from mira.cli import main
 from mira.launcher import service_processes
-from mira_common.config import load_config
+from mira_common.config import get_config, load_config
 from mira_common.fleet import resolve_robot
 from mira_common.protocol import ProtocolError, parse
 from mira_common.protocol.client import CLIENT_MESSAGE, Hello
@@ -28,6 +28,7 @@ def _clean_env(monkeypatch: pytest.MonkeyPatch) -> None:
     for name in list(os.environ):
         if name.startswith("MIRA_"):
             monkeypatch.delenv(name)
+    get_config.cache_clear()  # the CLI reads the process-wide configuration
 
 
 def test_by_default_there_is_one_robot_at_the_services_own_endpoints() -> None:
