@@ -110,3 +110,12 @@ def test_the_cli_refuses_robots_that_are_not_configured(capsys: pytest.CaptureFi
     assert "1 robot(s) configured" in capsys.readouterr().err
     assert main(["sim", "--robot", "r9"]) == 2
     assert "no robot 'r9'; configured: s1" in capsys.readouterr().err
+
+
+def test_the_shipped_fleet_file_adds_seven_robots_on_ports_of_their_own(monkeypatch: pytest.MonkeyPatch) -> None:
+    """configs/fleet.yaml is what `mira bench e2e --robots 8` runs on: eight robots, no port shared with the stack."""
+    monkeypatch.setenv("MIRA_CONFIG", "configs/fleet.yaml")
+    services = load_config().services
+    assert list(services.fleet()) == ["s1", *(f"r{i}" for i in range(2, 9))]
+    ports = [(name.endswith("_udp"), endpoint.port) for name, endpoint in services.all_endpoints().items()]
+    assert len(ports) == len(set(ports))
