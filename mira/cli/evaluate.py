@@ -1,4 +1,5 @@
-"""`mira eval motion` (the paper's Table 2 for any clips), `mira eval rosco` (GT, ROSCO and baselines),
+"""`mira eval motion` (the paper's Table 2 for any clips), `mira eval corpus` (a corpus's motion statistics
+beside a reference's, e.g. the retargeted BEAT take), `mira eval rosco` (GT, ROSCO and baselines),
 `mira eval dialogue` (typed conversations with the real CORTEX, each turn checked) and `mira eval turn`
 (end of turn: a fixed silence against the end-of-turn model on labelled pauses)."""
 
@@ -26,6 +27,33 @@ def cmd_eval_motion(args: argparse.Namespace) -> int:
         print(f"mira eval motion: {error}", file=sys.stderr)
         return 2
     emit(table.format(), table.as_dict(), args.json)
+    return 0
+
+
+def cmd_eval_corpus(args: argparse.Namespace) -> int:
+    from mira_common.config import get_config
+    from models.data.motion_file import load_clips
+    from models.rosco.metrics.corpus import comparison, format_comparison, motion_statistics
+    from models.rosco.metrics.evaluation import audio_check
+
+    try:
+        sets = {"corpus": load_clips(Path(args.data))[: args.clips], "reference": load_clips(Path(args.reference))}
+        stats = {name: motion_statistics(clips) for name, clips in sets.items()}
+    except (FileNotFoundError, ValueError) as error:
+        print(f"mira eval corpus: {error}", file=sys.stderr)
+        return 2
+    report: dict = {"data_path": args.data, "reference_path": args.reference}
+    report.update({name: s.as_dict() for name, s in stats.items()})
+    report["comparison"] = comparison(stats["corpus"], stats["reference"])
+    lines = [format_comparison(stats["corpus"], stats["reference"]), ""]
+    for name, clips in sets.items():
+        row, margins = audio_check(clips, get_config().rhpc.commit_frames)
+        report[f"{name}_audio"] = {"row": row.as_dict(), "margins": {k: m.as_dict() for k, m in margins.items()}}
+        lines.append(
+            f"{name}: self-collision {100.0 * row.collision_self:.2f} % of {row.frames} frames; matched − shuffled "
+            f"audio: BC {margins['bc'].format()}; BeatAlign {margins['beat_align'].format()}"
+        )
+    emit("\n".join(lines), report, args.json)
     return 0
 
 
@@ -154,6 +182,15 @@ def register(sub: argparse._SubParsersAction) -> None:
     motion.add_argument("--ref", help="reference clips for FID-G")
     add_json_flag(motion)
     motion.set_defaults(func=cmd_eval_motion)
+
+    corpus = evaluate.add_parser(
+        "corpus", help="a corpus's speed, acceleration, gesture space and holds vs a reference"
+    )
+    corpus.add_argument("--data", required=True, help="a corpus folder (every clip under it) or a clip")
+    corpus.add_argument("--reference", required=True, help="reference clips, e.g. runs/data/beat (retargeted BEAT)")
+    corpus.add_argument("--clips", type=int, help="only the first N corpus clips (default: all)")
+    add_json_flag(corpus)
+    corpus.set_defaults(func=cmd_eval_corpus)
 
     rosco = evaluate.add_parser("rosco", help="Table 2 for GT, ROSCO and baselines on held-out data")
     rosco.add_argument("--data", default="runs/data/synth-1h", help="training corpus folder (test/ is scored)")

@@ -33,7 +33,7 @@ from mira_common.robot import load_robot
 from models.data.gestures.generator import ProceduralGestureGenerator
 from models.data.motion_file import MotionClip
 from models.rosco.inference import RoscoModel
-from models.rosco.metrics.evaluation import evaluate_clips
+from models.rosco.metrics.evaluation import audio_margins, evaluate_clips, shuffled_audio, with_shuffled_audio
 from models.rosco.metrics.table import MetricsRow, PairedMargin, format_rows
 from models.rosco.offline import stream_wav
 
@@ -48,13 +48,6 @@ def _fit(q: np.ndarray, frames: int) -> np.ndarray:
 def _like(clip: MotionClip, q: np.ndarray, source: str) -> MotionClip:
     audio = clip.load_audio()
     return MotionClip(_fit(q, len(clip.q)), clip.fps, clip.joint_names, source, audio=audio)
-
-
-def shuffled_audio(audios: list[np.ndarray], index: int) -> np.ndarray:
-    """Another clip's speech, cut or looped to this clip's length; a lone clip gets itself rotated by half."""
-    own = audios[index]
-    other = audios[(index + 1) % len(audios)] if len(audios) > 1 else np.roll(own, len(own) // 2)
-    return np.resize(other, len(own)).astype(own.dtype)
 
 
 def methods(
@@ -74,10 +67,7 @@ def methods(
     rows: dict[str, list[MotionClip]] = {
         "Ground Truth (GT)": clips,
         # The metric check: can BC / BeatAlign tell GT's own audio from another's on this data at all?
-        "GT, shuffled audio": [
-            MotionClip(c.q, c.fps, c.joint_names, "gt-shuffled", audio=partner)
-            for c, partner in zip(clips, partners, strict=True)
-        ],
+        "GT, shuffled audio": with_shuffled_audio(clips),
         "ROSCO": [_like(c, q, "rosco") for c, q in zip(clips, rosco, strict=True)],
         "ROSCO, shuffled audio": [
             _like(c, stream_wav(config, model, partner, seed), "rosco-shuffled")
@@ -112,12 +102,7 @@ def paired_margins(rows: list[MetricsRow]) -> dict[str, dict[str, PairedMargin]]
     """Matched minus shuffled audio, per clip, for BC and BeatAlign."""
     by_method = {row.method: row for row in rows}
     return {
-        name: {
-            "bc": PairedMargin.of(by_method[matched].bc_per_clip, by_method[shuffled].bc_per_clip),
-            "beat_align": PairedMargin.of(
-                by_method[matched].beat_align_per_clip, by_method[shuffled].beat_align_per_clip
-            ),
-        }
+        name: audio_margins(by_method[matched], by_method[shuffled])
         for name, (matched, shuffled) in SHUFFLE_PAIRS.items()
     }
 

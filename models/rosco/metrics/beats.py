@@ -46,7 +46,7 @@ def _checked(positions: np.ndarray) -> np.ndarray:
     return positions
 
 
-def _speeds(positions: np.ndarray, fps: float) -> np.ndarray:
+def frame_speeds(positions: np.ndarray, fps: float) -> np.ndarray:
     """Frame-to-frame speed (T-1, J) in m/s; sample t sits at (t + 0.5) / fps."""
     return np.linalg.norm(np.diff(_checked(positions), axis=0), axis=2) * fps
 
@@ -128,7 +128,7 @@ def beat_align(positions: np.ndarray, fps: float, onset_times: np.ndarray) -> fl
 
 def _diagnostic_beats(positions: np.ndarray, fps: float) -> np.ndarray:
     """Speed-sample indices of the unsmoothed joint-mean speed's minima, >= 0.25 s apart (the deeper one wins)."""
-    speed = _speeds(positions, fps).mean(axis=1)
+    speed = frame_speeds(positions, fps).mean(axis=1)
     beats, _ = find_peaks(-speed, distance=max(1, math.ceil(DIAGNOSTIC_BEAT_GAP_S * fps - 1e-9)))
     return beats
 
@@ -158,7 +158,7 @@ def hold_share(positions: np.ndarray, fps: float) -> float:
 
     A hold is flat, so it has hardly any speed minima; motion that never holds has beats all along.
     """
-    speed = _speeds(positions, fps).mean(axis=1)
+    speed = frame_speeds(positions, fps).mean(axis=1)
     if speed.mean() < STILL_SPEED_M_S:
         return math.nan
     return float(np.mean(speed < HOLD_SPEED_SHARE * speed.mean()))
@@ -173,7 +173,7 @@ def onset_speed_dip(positions: np.ndarray, fps: float, onset_times: np.ndarray) 
     lags −3…−1 are "before", +1…+2 "after". NaN when no onset has all its samples inside the clip,
     or the clip does not move.
     """
-    speed = _speeds(positions, fps).mean(axis=1)
+    speed = frame_speeds(positions, fps).mean(axis=1)
     if speed.mean() < STILL_SPEED_M_S:
         return math.nan
     speed = speed / speed.mean()

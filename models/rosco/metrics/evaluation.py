@@ -23,7 +23,7 @@ from models.rosco.metrics.fid import clip_statistics, frechet_distance, resample
 from models.rosco.metrics.onsets import audio_onsets
 from models.rosco.metrics.replay import robot_positions
 from models.rosco.metrics.safety import chunk_boundary_smoothness, collision_frames, finite_mean, mean_acceleration
-from models.rosco.metrics.table import MetricsRow, MetricsTable
+from models.rosco.metrics.table import MetricsRow, MetricsTable, PairedMargin
 
 
 @dataclass(frozen=True)
@@ -130,3 +130,35 @@ def evaluate_clips(
     ref = [_evaluate_clip(clip, commit_frames) for clip in ref_clips]
     fid_g = frechet_distance(_features(pred, ref), _features(ref, pred))
     return MetricsTable(prediction=_row(method, pred, fid_g), reference=_row("Ground Truth (GT)", ref, math.nan))
+
+
+def shuffled_audio(audios: list[np.ndarray], index: int) -> np.ndarray:
+    """Another clip's speech, cut or looped to this clip's length; a lone clip gets itself rotated by half."""
+    own = audios[index]
+    other = audios[(index + 1) % len(audios)] if len(audios) > 1 else np.roll(own, len(own) // 2)
+    return np.resize(other, len(own)).astype(own.dtype)
+
+
+def with_shuffled_audio(clips: Sequence[MotionClip]) -> list[MotionClip]:
+    """The clips' own motion, each with another clip's speech (`shuffled_audio`): the metric check's partner."""
+    audios = [clip.load_audio() for clip in clips]
+    return [
+        MotionClip(clip.q, clip.fps, clip.joint_names, "gt-shuffled", audio=shuffled_audio(audios, i))
+        for i, clip in enumerate(clips)
+    ]
+
+
+def audio_margins(matched: MetricsRow, shuffled: MetricsRow) -> dict[str, PairedMargin]:
+    """Matched minus shuffled audio, per clip, for BC and BeatAlign."""
+    return {
+        "bc": PairedMargin.of(matched.bc_per_clip, shuffled.bc_per_clip),
+        "beat_align": PairedMargin.of(matched.beat_align_per_clip, shuffled.beat_align_per_clip),
+    }
+
+
+def audio_check(clips: Sequence[MotionClip], commit_frames: int = 15) -> tuple[MetricsRow, dict[str, PairedMargin]]:
+    """The clips' Table 2 row on their own audio, and BC / BeatAlign matched minus shuffled audio: does their
+    motion follow its own speech? (`mira eval rosco`'s metric check, without a model.)"""
+    matched = evaluate_clips(clips, None, commit_frames, method="matched audio").prediction
+    shuffled = evaluate_clips(with_shuffled_audio(clips), None, commit_frames, method="shuffled audio").prediction
+    return matched, audio_margins(matched, shuffled)

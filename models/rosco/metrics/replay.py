@@ -66,9 +66,17 @@ def as_q(q: np.ndarray) -> np.ndarray:
     return q
 
 
-def robot_positions(q: np.ndarray) -> np.ndarray:
-    """FK positions (T, tracked bodies, 3) in the chassis frame: what every metric is computed from."""
+def robot_positions(q: np.ndarray, frame_body: str = ROOT_BODY) -> np.ndarray:
+    """FK positions (T, tracked bodies, 3) in the chassis frame: what every metric is computed from.
+
+    `frame_body`: express them in that (moving) body's frame instead, e.g. the torso's for gesture space.
+    """
     robot = replay_robot()
+    frame_id = (
+        robot.root if frame_body == ROOT_BODY else mujoco.mj_name2id(robot.model, mujoco.mjtObj.mjOBJ_BODY, frame_body)
+    )
+    if frame_id < 0:
+        raise ValueError(f"body {frame_body!r} is not in the robot model")
     data = mujoco.MjData(robot.model)
     q = as_q(q)
     out = np.empty((len(q), len(robot.bodies), 3))
@@ -76,6 +84,6 @@ def robot_positions(q: np.ndarray) -> np.ndarray:
         data.qpos[:] = frame
         # mj_kinematics gives the same body positions as mj_forward without the dynamics stages.
         mujoco.mj_kinematics(robot.model, data)
-        rotation = data.xmat[robot.root].reshape(3, 3)
-        out[t] = (data.xpos[robot.bodies] - data.xpos[robot.root]) @ rotation
+        rotation = data.xmat[frame_id].reshape(3, 3)
+        out[t] = (data.xpos[robot.bodies] - data.xpos[frame_id]) @ rotation
     return out

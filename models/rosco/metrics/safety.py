@@ -57,12 +57,16 @@ def collision_rate(q: np.ndarray) -> dict[str, float]:
     return {"self": float(self_hit.mean()), "environment": float(env_hit.mean()), "frames": len(self_hit)}
 
 
+def frame_accelerations(positions: np.ndarray, fps: float) -> np.ndarray:
+    """‖p[t+1] − 2 p[t] + p[t−1]‖ · fps² (m/s²) per frame and body, (T-2, J); sample t sits at frame t + 1."""
+    return np.linalg.norm(np.diff(np.asarray(positions, dtype=np.float64), 2, axis=0), axis=2) * fps**2
+
+
 def mean_acceleration(positions: np.ndarray, fps: float) -> float:
-    """Mean over frames and bodies of ‖p[t+1] − 2 p[t] + p[t−1]‖ · fps² (m/s²); NaN below three frames."""
-    positions = np.asarray(positions, dtype=np.float64)
+    """Mean over frames and bodies of `frame_accelerations` (m/s²); NaN below three frames."""
     if len(positions) < 3:
         return math.nan
-    return float(np.linalg.norm(np.diff(positions, 2, axis=0), axis=2).mean() * fps**2)
+    return float(frame_accelerations(positions, fps).mean())
 
 
 def chunk_boundary_smoothness(q: np.ndarray, fps: float, commit_frames: int = 15, offset: int = 0) -> dict[str, float]:

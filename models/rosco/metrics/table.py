@@ -4,16 +4,19 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, is_dataclass
 from typing import Any
 
 import numpy as np
 
 
-def _json_ready(record: Any) -> dict[str, Any]:
-    """A dataclass's fields as JSON-ready values: NaN (undefined) becomes null, in dicts and tuples too."""
+def json_ready(record: Any) -> dict[str, Any]:
+    """A dataclass's fields as JSON-ready values: NaN (undefined) becomes null, in dicts, tuples and nested
+    dataclasses too."""
 
     def clean(value: Any) -> Any:
+        if is_dataclass(value):
+            return json_ready(value)
         if isinstance(value, dict):
             return {key: clean(item) for key, item in value.items()}
         if isinstance(value, tuple):
@@ -45,7 +48,7 @@ class MetricsRow:
     beat_align_per_clip: tuple[float, ...] = ()
 
     def as_dict(self) -> dict[str, Any]:
-        return _json_ready(self)
+        return json_ready(self)
 
 
 @dataclass(frozen=True)
@@ -73,7 +76,7 @@ class PairedMargin:
         return f"{self.mean:+.4f}{spread} (ahead on {self.ahead}/{self.clips} clips)"
 
     def as_dict(self) -> dict[str, Any]:
-        return _json_ready(self)
+        return json_ready(self)
 
 
 def format_rows(rows: Sequence[MetricsRow]) -> str:

@@ -17,9 +17,9 @@ from models.data.gestures.safety import MIN_CLEARANCE_M
 from models.data.gestures.timing import ONSET_DIP_DEPTH, ONSET_DIP_S, onset_clock
 from models.data.motion_file import AUDIO_RATE_HZ, FORMAT, MotionClip, load_clips
 from models.data.synth import EspeakEngine, Voice, speak_clip
-from models.rosco.evaluate import shuffled_audio
 from models.rosco.features import ONSET, AudioFeatureConfig, extract_features
 from models.rosco.metrics.beats import beat_align, beat_consistency
+from models.rosco.metrics.evaluation import shuffled_audio
 from models.rosco.metrics.onsets import audio_onsets
 from models.rosco.metrics.replay import robot_positions
 
