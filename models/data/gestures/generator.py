@@ -13,14 +13,17 @@ from collections.abc import Sequence
 from dataclasses import replace
 
 import numpy as np
+from scipy.ndimage import uniform_filter1d
 from scipy.signal import argrelextrema
 
+from mira_common.blend import min_jerk
 from mira_common.robot import RobotDescription
 from models.data.gestures.prosody import PEAK_LEAD_S, Prosody, analyse_prosody
 from models.data.gestures.safety import SafetyBounds, repair_until_safe
 from models.data.gestures.shapes import ARM_MIRROR, LATERAL, GestureShape, mirrored, parametric_shapes
 from models.data.gestures.strokes import LOOP_MIN_BEATS, MIN_AMPLITUDE, GestureTrack, Stroke, Unit
-from models.data.gestures.trajectory import Knots, Loop
+from models.data.gestures.style import DRIFT_AXES, READY_OFFSET, GestureStyle
+from models.data.gestures.trajectory import Drift, Knots, Loop
 from models.data.motion_file import MotionClip
 from models.rosco.features import AudioFeatureConfig
 
@@ -28,13 +31,13 @@ LONG_PAUSE_S = 0.7  # a pause at least this long ends a gesture unit (full rest 
 UNIT_GAP_S = 1.6  # beats further apart than this belong to different gesture units
 UNIT_BEATS = (4, 10)  # a unit holds at most this many beats (drawn per unit, upper bound exclusive)
 STROKE_S = (0.27, 0.4)  # stroke duration: >= 8 frames, so the preparation stop is outside BC's ±7-frame window
-HOLD_S = (0.3, 0.45)  # post-stroke hold
 PREP_S = (0.35, 0.6)  # rest -> preparation pose
 RETRACT_S = (0.45, 0.8)  # hold -> rest
 BOUNCE = 8.0  # beat acceleration × stroke duration² / stroke length: how V-shaped the speed is at the beat
 MAX_BULGE_RAD = 0.15  # how far that acceleration may push the next segment off its straight line
 LOOP_SHARE = 0.5  # of units with >= LOOP_MIN_BEATS beats, the share that roll (one loop per beat) instead
 LOOP_RADIUS = 0.35  # circle radius / the shape's prep-to-strike distance (joint space)
+DRIFT_SMOOTHING_S = 0.5  # the drift's envelope: the speech mask averaged twice over this (a smooth ramp)
 
 _MODES = {"left": (True, False), "right": (False, True), "both": (True, True)}
 _RELAX = np.array([-0.05, 0.0, 0.0, 0.3, 0.0, 0.0, 0.0])  # left-arm offset of a relaxed rest (elbow a bit bent)
@@ -45,6 +48,7 @@ class ProceduralGestureGenerator:
 
     `shapes_from`: retargeted clips (e.g. BEAT) whose short segments around arm speed minima become extra
     joint-space shapes, chosen half of the time — real motion seeds the corpus without being shipped with it.
+    `style`: how lively the motion is (beat density, holds, amplitude, rest pose, drift).
     """
 
     def __init__(
@@ -53,10 +57,12 @@ class ProceduralGestureGenerator:
         seed: int = 0,
         shapes_from: Sequence[MotionClip] = (),
         config: AudioFeatureConfig | None = None,
+        style: GestureStyle | None = None,
     ) -> None:
         self.robot = robot
         self.seed = seed
         self.config = config or AudioFeatureConfig()
+        self.style = style or GestureStyle()
         self._safety = SafetyBounds(robot)
         self._left = np.asarray(robot.groups["left_arm"])
         self._right = np.asarray(robot.groups["right_arm"])
@@ -82,15 +88,16 @@ class ProceduralGestureGenerator:
         """Like `generate`, with the beats, shapes and safety margins that produced the motion."""
         config = self.config if fps == self.config.fps else replace(self.config, fps=fps)
         rng = np.random.default_rng([self.seed, 0 if seed is None else seed + 1])
-        min_gap_s = float(rng.uniform(0.55, 0.8))
+        min_gap_s = float(rng.uniform(*self.style.beat_gap_s))
         prosody = analyse_prosody(np.asarray(audio_16k, dtype=np.float32), config, min_gap_s)
         times = np.arange(prosody.frames) / fps
         units = self._plan_units(prosody, rng, min_gap_s)
         sway = self._sway_knots(prosody, rng)
+        drifts = self._drifts(prosody, rng)
         clock = prosody.motion_clock(times)
 
         def render(units: list[Unit], calm: float) -> np.ndarray:
-            return self._render(units, sway, clock, calm)
+            return self._render(units, sway, drifts, clock, calm)
 
         q, rounds, clearance = repair_until_safe(units, render, clock, self._safety, fps, clearance_cap_m)
         kept = [stroke for unit in units for stroke in unit.strokes]
@@ -117,7 +124,8 @@ class ProceduralGestureGenerator:
         # Beats are planned on the motion clock, so a stroke still ends on its peak once the clock is warped.
         beat_s = prosody.motion_clock(peaks / fps - PEAK_LEAD_S)
         earliest = STROKE_S[1] * 1.6 + PREP_S[0]
-        latest = end_s - HOLD_S[1] - RETRACT_S[1]
+        hold_s = self.style.hold_s
+        latest = end_s - hold_s[1] - RETRACT_S[1]
         strength = prosody.salience[peaks] * (0.5 + prosody.loudness[peaks])
         accepted: list[int] = []
         for i in np.argsort(-strength, kind="stable").tolist():
@@ -140,7 +148,7 @@ class ProceduralGestureGenerator:
         # Units: split where beats are far apart or a long pause lies between them (and there is time to rest).
         groups: list[list[int]] = [[accepted[0]]]
         long_pauses = [(a, b) for a, b in prosody.pauses if b - a >= LONG_PAUSE_S]
-        rest_needs = HOLD_S[1] + RETRACT_S[0] + PREP_S[0] + STROKE_S[1] * 1.6
+        rest_needs = hold_s[1] + RETRACT_S[0] + PREP_S[0] + STROKE_S[1] * 1.6
         # A long run of beats is cut into units of a few beats (people change hands and gestures): once a unit is
         # full, beats are skipped until there is time to rest in between.
         limit = int(rng.integers(*UNIT_BEATS))
@@ -190,7 +198,7 @@ class ProceduralGestureGenerator:
                 shape = primary
             # Fallbacks when this shape cannot be made safe: the smallest-motion ones (baton beats) come first.
             others = sorted((other for other in pool if other is not shape), key=lambda other: -other.weight)
-            amplitude = amplitude_of[i] * float(rng.uniform(0.85, 1.1))
+            amplitude = amplitude_of[i] * float(rng.uniform(0.85, 1.1)) * self.style.amplitude_gain
             stroke_s = float(rng.uniform(*STROKE_S)) * shape.stroke_scale
             if n > 0:
                 # The next preparation must start >= 8 frames after the previous beat (see STROKE_S).
@@ -200,11 +208,11 @@ class ProceduralGestureGenerator:
             strokes.append(
                 Stroke(
                     beat_s=float(beat_s[i]),
-                    amplitude=float(min(amplitude, 1.0)),
+                    amplitude=float(min(amplitude, self.style.amplitude_gain)),
                     shape=shape,
                     alternatives=others[:2],
                     stroke_s=stroke_s,
-                    hold_s=float(rng.uniform(*HOLD_S)),
+                    hold_s=float(rng.uniform(*self.style.hold_s)),
                     sweep_sign=sign,
                     rebound=float(rng.uniform(0.25, 0.4)),
                     relax_hold=0.0,
@@ -242,6 +250,33 @@ class ProceduralGestureGenerator:
             knots.add(end_s, np.zeros(2))
         return knots
 
+    def _drifts(self, prosody: Prosody, rng: np.random.Generator) -> list[Drift]:
+        """Each arm's drift (`GestureStyle.drift_rad`), while there is speech; none when the style has none."""
+        if self.style.drift_rad == 0.0:
+            return []
+        size = max(1, round(DRIFT_SMOOTHING_S * prosody.fps))
+        # Full in speech, `pause_drift` in its pauses, none before the first word and after the last.
+        spoken = np.flatnonzero(prosody.speech)
+        level = np.zeros(prosody.frames)
+        if len(spoken):
+            level[spoken[0] : spoken[-1] + 1] = self.style.pause_drift
+        level[prosody.speech] = 1.0
+        envelope = uniform_filter1d(uniform_filter1d(level, size, mode="constant"), size, mode="constant")
+        # Faded in and out over the clip's first and last `size` frames, so that it starts and ends at home.
+        frame = np.arange(prosody.frames)
+        envelope *= min_jerk(np.clip(np.minimum(frame, prosody.frames - 1 - frame) / size, 0.0, 1.0))
+        u, v = self.style.drift_rad * DRIFT_AXES
+        return [
+            Drift(
+                u=u if arm == 0 else u * ARM_MIRROR,
+                v=v if arm == 0 else v * ARM_MIRROR,
+                frequency_hz=float(rng.uniform(*self.style.drift_hz)),
+                phase=float(rng.uniform(0.0, 2.0 * np.pi)),
+                envelope=envelope,
+            )
+            for arm in (0, 1)
+        ]
+
     # ------------------------------------------------------------------ trajectory
 
     def _pose(self, shape: GestureShape, rows: np.ndarray, amplitude: float, arm: int) -> np.ndarray:
@@ -268,8 +303,9 @@ class ProceduralGestureGenerator:
         return magnitude * direction
 
     def _rest(self, relax: float, arm: int) -> np.ndarray:
-        offset = _RELAX if arm == 0 else _RELAX * ARM_MIRROR
-        return self._home_arms[arm] + relax * offset
+        """The rest after a unit: the style's ready pose (or home), a bit relaxed."""
+        offset = self.style.ready * READY_OFFSET + relax * _RELAX
+        return self._home_arms[arm] + (offset if arm == 0 else offset * ARM_MIRROR)
 
     def _loop(self, unit: Unit, gains: list[float], arm: int) -> Loop:
         """One arm's circles in a rolling unit: up toward the first shape's preparation pose and back down, with
@@ -390,7 +426,9 @@ class ProceduralGestureGenerator:
                 knots.add(end_s, np.zeros(1))
         return arm_knots, sweep_knots, pitch, yaw, loops
 
-    def _render(self, units: list[Unit], sway: Knots, times: np.ndarray, calm: float) -> np.ndarray:
+    def _render(
+        self, units: list[Unit], sway: Knots, drifts: list[Drift], times: np.ndarray, calm: float
+    ) -> np.ndarray:
         end_s = float(times[-1]) if len(times) else 0.0
         q = np.tile(self.robot.home, (len(times), 1))
         if len(times) < 2:
@@ -400,6 +438,8 @@ class ProceduralGestureGenerator:
             q[:, index] = arm_knots[arm].render(times) + sweep_knots[arm].render(times)
         for loop in loops:
             q[:, self._arms[loop.arm]] += loop.render(times)
+        for arm, drift in enumerate(drifts):
+            q[:, self._arms[arm]] += calm * drift.render(times)
         q[:, self._head[0]] += calm * yaw.render(times)[:, 0]
         q[:, self._head[1]] += calm * pitch.render(times)[:, 0]
         torso = calm * sway.render(times)

@@ -64,8 +64,9 @@ def repair_until_safe(
     fps: float,
     cap: float,
 ) -> tuple[np.ndarray, int, float]:
-    """Render (`render(units, calm)`, at `clock`: each frame's motion-clock time), then shrink / reshape / drop
-    the strokes over faulty frames until every frame is safe; `units` is edited in place."""
+    """Render (`render(units, calm)`, at `clock`: each frame's motion-clock time; `calm` scales the torso, head and
+    drift), then shrink / reshape / drop the strokes over faulty frames until every frame is safe; `units` is
+    edited in place."""
     calm = 1.0
     q = render(units, calm)
     clearance = np.full(len(q), np.inf)
@@ -85,7 +86,7 @@ def repair_until_safe(
                     _weaken(unit, stroke)
         units[:] = [unit for unit in units if unit.strokes]
         if not touched:
-            calm *= 0.5  # the fault lies outside every stroke: it is the torso or the head
+            calm *= 0.5  # the fault lies outside every stroke: it is the torso, the head or the arms' drift
         if rounds == MAX_REPAIR_ROUNDS:
             units.clear()  # last resort: home, with no sway
             calm = 0.0

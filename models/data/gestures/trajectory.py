@@ -101,3 +101,23 @@ class Knots:
             phase = 2.0 * np.pi * rise[rows]
             out[inside[rows]] += np.sin(0.5 * phase) * arc + (1.0 - np.cos(phase)) * loop_u + np.sin(phase) * loop_w
         return out
+
+
+@dataclass(frozen=True)
+class Drift:
+    """A slow circling of one arm while there is speech, so that the hands rarely stop between strokes.
+
+    Offset(t) = e(t) · (cos(2π f t + φ) · u + sin(2π f t + φ) · v), with u ⟂ v of equal size: a circle in joint
+    space at a constant rate, so the drift alone never slows down and adds no speed minimum (beat) of its own;
+    e (per frame, in [0, 1]) follows the speech, so it is slower in pauses and zero at the clip's ends.
+    """
+
+    u: np.ndarray  # (7,) joint offsets
+    v: np.ndarray  # (7,) orthogonal to u, as large
+    frequency_hz: float
+    phase: float
+    envelope: np.ndarray  # (T,) one per rendered frame
+
+    def render(self, times: np.ndarray) -> np.ndarray:
+        angle = 2.0 * np.pi * self.frequency_hz * times + self.phase
+        return self.envelope[:, None] * (np.cos(angle)[:, None] * self.u + np.sin(angle)[:, None] * self.v)

@@ -14,6 +14,8 @@ from mira_common.robot import RobotDescription
 from models.data import text
 from models.data.gestures.generator import ProceduralGestureGenerator
 from models.data.gestures.safety import MIN_CLEARANCE_M
+from models.data.gestures.shapes import ARM_MIRROR
+from models.data.gestures.style import READY_OFFSET
 from models.data.gestures.timing import ONSET_DIP_DEPTH, ONSET_DIP_S, onset_clock
 from models.data.motion_file import AUDIO_RATE_HZ, FORMAT, MotionClip, load_clips
 from models.data.synth import EspeakEngine, Voice, speak_clip
@@ -172,9 +174,10 @@ def test_strokes_land_on_prosodic_peaks(generator: ProceduralGestureGenerator, r
         beat_count += len(beats)
         aligned += beat_precision(beats, onsets) * len(beats)
         shifted += np.mean([beat_precision(beats, onsets + shift) for shift in (-0.5, 0.5)]) * len(beats)
-    # Pooled over every beat of the four clips: ~0.43 aligned against ~0.21 shifted (chance).
+    # Pooled over every beat of the four clips: ~0.43 aligned against ~0.29 shifted (chance; the arms' drift adds
+    # speed minima between the strokes, which land anywhere).
     assert beat_count >= 8
-    assert aligned / beat_count > 1.3 * shifted / beat_count + 0.05, (beat_count, aligned, shifted)
+    assert aligned / beat_count > 1.3 * shifted / beat_count + 0.02, (beat_count, aligned, shifted)
 
 
 def test_corpus_motion_scores_higher_on_its_own_speech(generator: ProceduralGestureGenerator) -> None:
@@ -268,13 +271,18 @@ def bursts_at(onsets: np.ndarray, levels: np.ndarray, duration_s: float, seed: i
 
 
 def test_rests_in_a_long_pause(generator: ProceduralGestureGenerator, robot: RobotDescription) -> None:
-    """Two bursts of "speech" 3 s apart: in the middle of the silence both arms are still, near home."""
+    """Two bursts of "speech" 3 s apart: in the middle of the silence both arms only drift, far slower than while
+    gesturing, around the ready rest in front of the chest."""
     onsets = np.concatenate([0.8 + 0.8 * np.arange(4), 6.8 + 0.8 * np.arange(4)])
     q = generator.generate(bursts_at(onsets, np.full(len(onsets), 0.3), 10.0), seed=4)
-    middle = q[round(4.9 * FPS) : round(5.4 * FPS)]
     arms = [*robot.groups["left_arm"], *robot.groups["right_arm"]]
-    assert np.abs(np.diff(middle[:, arms], axis=0)).max() * FPS < 0.02
-    assert np.abs(middle[:, arms] - robot.home[arms]).max() <= 0.3 + 1e-6  # the relaxed rest bends the elbow
+    speed = np.abs(np.diff(q[:, arms], axis=0)).max(axis=1) * FPS
+    middle = slice(round(4.9 * FPS), round(5.4 * FPS))
+    assert speed[middle].max() < 0.5 * speed[: round(4.0 * FPS)].max()
+    style = generator.style
+    ready = np.concatenate([READY_OFFSET, READY_OFFSET * ARM_MIRROR])
+    offset = q[middle][:, arms] - robot.home[arms] - style.ready * ready
+    assert np.abs(offset).max() <= 0.3 + style.drift_rad + 1e-6  # the relaxed rest bends the elbow; the drift
 
 
 def test_louder_beats_get_bigger_gestures(generator: ProceduralGestureGenerator) -> None:

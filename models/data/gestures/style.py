@@ -1,0 +1,54 @@
+"""How lively the procedural gestures are: beat density, holds, amplitude, the rest pose and a continuous drift.
+
+The defaults are set against the retargeted BEAT take (`mira eval corpus --data CORPUS --reference
+runs/data/beat`, docs/rosco.md): a person's hands rarely stop while they speak (BEAT holds 5 % of the time), move
+about 0.6 m/s on average, and stay in front of the chest between gestures instead of dropping to the hips.
+`GestureStyle(beat_gap_s=(0.55, 0.8), hold_s=(0.3, 0.45), amplitude_gain=1.0, ready=0.0, drift_rad=0.0)` is the
+calmer generator this replaced (its corpus: wrists 0.23 m/s, holds 0.31).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+# Left-arm offset from home of the ready pose (mirrored for the right): shoulder forward, elbow up, palm a bit up;
+# the wrists then sit 0.40 m forward and 0.18 m above the hip-pitch axis, in front of the chest, 3.9 cm clear.
+READY_OFFSET = np.array([-0.25, -0.1, 0.0, 0.8, 0.3, 0.0, 0.0])
+# The drift's circle (left arm, mirrored for the right), unit size before × drift_rad: up and forward (shoulder
+# and elbow) against out (abduction, upper-arm rotation) with the wrist yaw, which the authored shapes never move.
+DRIFT_AXES = np.array([[0.7, 0.0, 0.0, 0.7, 0.0, 0.0, 0.0], [0.0, 0.35, 0.65, 0.0, 0.0, 0.0, 0.65]])
+DRIFT_AXES = DRIFT_AXES / np.linalg.norm(DRIFT_AXES, axis=1, keepdims=True)
+
+
+def _range(name: str, value: tuple[float, float], low: float, high: float) -> None:
+    if not low <= value[0] <= value[1] <= high:
+        raise ValueError(f"{name} must be an interval within [{low}, {high}], got {value}")
+
+
+@dataclass(frozen=True)
+class GestureStyle:
+    """The generator's liveliness tunables, validated; see the module docstring for the defaults' source."""
+
+    beat_gap_s: tuple[float, float] = (0.42, 0.6)  # least spacing of a clip's beats, drawn per clip
+    hold_s: tuple[float, float] = (0.05, 0.12)  # post-stroke hold (the rebound's end)
+    amplitude_gain: float = 1.6  # every stroke's amplitude × this: the authored shapes are a person's smallest
+    ready: float = 1.0  # the rest between units: 0 home (hands at the hips) .. 1 the ready pose (READY_OFFSET)
+    drift_rad: float = 0.2  # radius (joint space) of the arms' continuous circling while there is speech
+    drift_hz: tuple[float, float] = (0.4, 0.8)  # its rate (turns per second), drawn per clip and arm
+    pause_drift: float = 0.7  # the drift in pauses, relative to speech's (people keep moving while they think)
+
+    def __post_init__(self) -> None:
+        # A beat gap below 0.3 s leaves no room for a stroke (>= 0.27 s) and its rebound before the next one.
+        _range("beat_gap_s", self.beat_gap_s, 0.3, 3.0)
+        _range("hold_s", self.hold_s, 0.0, 2.0)
+        _range("drift_hz", self.drift_hz, 0.05, 2.0)
+        if not 0.5 <= self.amplitude_gain <= 2.0:
+            raise ValueError(f"amplitude_gain must be in [0.5, 2], got {self.amplitude_gain}")
+        if not 0.0 <= self.ready <= 1.0:
+            raise ValueError(f"ready must be in [0, 1], got {self.ready}")
+        if not 0.0 <= self.pause_drift <= 1.0:
+            raise ValueError(f"pause_drift must be in [0, 1], got {self.pause_drift}")
+        if not 0.0 <= self.drift_rad <= 0.3:
+            raise ValueError(f"drift_rad must be in [0, 0.3], got {self.drift_rad}")
