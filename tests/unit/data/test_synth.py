@@ -316,3 +316,21 @@ def test_shapes_from_clips_seed_the_library(robot: RobotDescription, checker: Se
     assert used
     with pytest.raises(ValueError, match="joints differ"):
         ProceduralGestureGenerator(robot, shapes_from=[MotionClip(q=source[:, :2], fps=FPS, joint_names=("a", "b"))])
+
+
+def test_the_default_style_is_livelier_than_the_calm_one(robot: RobotDescription) -> None:
+    """Same audio and seed: the default style moves the wrists faster and holds less than the style it replaced,
+    and is still deterministic."""
+    from models.data.gestures.style import GestureStyle
+    from models.rosco.metrics.corpus import motion_statistics
+
+    audio, _ = noise_bursts(np.random.default_rng(5))
+    calm = GestureStyle(beat_gap_s=(0.55, 0.8), hold_s=(0.3, 0.45), amplitude_gain=1.0, ready=0.0, drift_rad=0.0)
+    stats = {}
+    for name, style in (("calm", calm), ("default", GestureStyle())):
+        generator = ProceduralGestureGenerator(robot, seed=3, style=style)
+        q = generator.generate(audio, seed=1)
+        np.testing.assert_array_equal(generator.generate(audio, seed=1), q)
+        stats[name] = motion_statistics([MotionClip(q, FPS, robot.joint_names, name)])
+    assert stats["default"].wrist_speed.mean > 1.3 * stats["calm"].wrist_speed.mean
+    assert stats["default"].hold_share < stats["calm"].hold_share
