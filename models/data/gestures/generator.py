@@ -93,8 +93,9 @@ class ProceduralGestureGenerator:
         times = np.arange(prosody.frames) / fps
         units = self._plan_units(prosody, rng, min_gap_s)
         sway = self._sway_knots(prosody, rng)
-        drifts = self._drifts(prosody, rng)
         clock = prosody.motion_clock(times)
+        beats = np.array([stroke.beat_s for unit in units for stroke in unit.strokes])
+        drifts = self._drifts(prosody, rng, clock, beats)
 
         def render(units: list[Unit], calm: float) -> np.ndarray:
             return self._render(units, sway, drifts, clock, calm)
@@ -250,8 +251,13 @@ class ProceduralGestureGenerator:
             knots.add(end_s, np.zeros(2))
         return knots
 
-    def _drifts(self, prosody: Prosody, rng: np.random.Generator) -> list[Drift]:
-        """Each arm's drift (`GestureStyle.drift_rad`), while there is speech; none when the style has none."""
+    def _drifts(self, prosody: Prosody, rng: np.random.Generator, clock: np.ndarray, beats: np.ndarray) -> list[Drift]:
+        """Each arm's drift (`GestureStyle.drift_rad`), while there is speech; none when the style has none.
+
+        The drift slows at every planned beat (`GestureStyle.beat_drift`, over `beat_slowdown_s`): a drift at
+        constant speed would hide the stroke's speed minimum at its beat and add minima wherever its velocity
+        cancels a stroke's; slowed there, the hands' slowest moments stay on the speech's beats (not stopped:
+        BC's motion beats are minima of a moving hand, above 0.3 × its mean speed)."""
         if self.style.drift_rad == 0.0:
             return []
         size = max(1, round(DRIFT_SMOOTHING_S * prosody.fps))
@@ -265,6 +271,10 @@ class ProceduralGestureGenerator:
         # Faded in and out over the clip's first and last `size` frames, so that it starts and ends at home.
         frame = np.arange(prosody.frames)
         envelope *= min_jerk(np.clip(np.minimum(frame, prosody.frames - 1 - frame) / size, 0.0, 1.0))
+        if len(beats):
+            nearest = np.abs(clock[:, None] - beats[None, :]).min(axis=1)  # motion-clock seconds to the closest beat
+            slowdown = 1.0 - min_jerk(np.clip(nearest / self.style.beat_slowdown_s, 0.0, 1.0))
+            envelope *= 1.0 - (1.0 - self.style.beat_drift) * slowdown
         u, v = self.style.drift_rad * DRIFT_AXES
         return [
             Drift(

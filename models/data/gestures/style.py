@@ -38,6 +38,8 @@ class GestureStyle:
     drift_rad: float = 0.2  # radius (joint space) of the arms' continuous circling while there is speech
     drift_hz: tuple[float, float] = (0.4, 0.8)  # its rate (turns per second), drawn per clip and arm
     pause_drift: float = 0.7  # the drift in pauses, relative to speech's (people keep moving while they think)
+    beat_drift: float = 0.3  # the drift at a beat, relative to between beats: the beats stay the slowest moments
+    beat_slowdown_s: float = 0.15  # … slowed over this much on either side of each beat
 
     def __post_init__(self) -> None:
         # A beat gap below 0.3 s leaves no room for a stroke (>= 0.27 s) and its rebound before the next one.
@@ -50,5 +52,9 @@ class GestureStyle:
             raise ValueError(f"ready must be in [0, 1], got {self.ready}")
         if not 0.0 <= self.pause_drift <= 1.0:
             raise ValueError(f"pause_drift must be in [0, 1], got {self.pause_drift}")
+        if not 0.0 <= self.beat_drift <= 1.0:
+            raise ValueError(f"beat_drift must be in [0, 1], got {self.beat_drift}")
+        if not 0.02 <= self.beat_slowdown_s <= 0.3:
+            raise ValueError(f"beat_slowdown_s must be in [0.02, 0.3], got {self.beat_slowdown_s}")
         if not 0.0 <= self.drift_rad <= 0.3:
             raise ValueError(f"drift_rad must be in [0, 0.3], got {self.drift_rad}")

@@ -15,7 +15,7 @@ from models.data import text
 from models.data.gestures.generator import ProceduralGestureGenerator
 from models.data.gestures.safety import MIN_CLEARANCE_M
 from models.data.gestures.shapes import ARM_MIRROR
-from models.data.gestures.style import READY_OFFSET
+from models.data.gestures.style import READY_OFFSET, GestureStyle
 from models.data.gestures.timing import ONSET_DIP_DEPTH, ONSET_DIP_S, onset_clock
 from models.data.motion_file import AUDIO_RATE_HZ, FORMAT, MotionClip, load_clips
 from models.data.synth import EspeakEngine, Voice, speak_clip
@@ -44,6 +44,14 @@ def corpora(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path]:
 @pytest.fixture(scope="module")
 def generator(robot: RobotDescription) -> ProceduralGestureGenerator:
     return ProceduralGestureGenerator(robot, seed=7)
+
+
+@pytest.fixture(scope="module")
+def strokes_only(robot: RobotDescription) -> ProceduralGestureGenerator:
+    """The default style without the arms' drift: what the stroke planner alone puts on the audio's beats (the
+    drift is blind to the audio by design; its cost to the corpus is `test_corpus_motion_scores_higher_on_its_own_speech`'s
+    margin, with the drift on)."""
+    return ProceduralGestureGenerator(robot, seed=7, style=GestureStyle(drift_rad=0.0))
 
 
 def assert_safe(q: np.ndarray, robot: RobotDescription, checker: SelfCollisionChecker) -> None:
@@ -159,7 +167,7 @@ def test_a_nonempty_output_folder_is_refused(tmp_path: Path) -> None:
     assert sorted(p.name for p in tmp_path.iterdir()) == ["keep.txt"]
 
 
-def test_strokes_land_on_prosodic_peaks(generator: ProceduralGestureGenerator, robot: RobotDescription) -> None:
+def test_strokes_land_on_prosodic_peaks(strokes_only: ProceduralGestureGenerator, robot: RobotDescription) -> None:
     """BC's motion beats on the hands sit on strong audio onsets, far closer than with the audio shifted 0.5 s."""
     engine = EspeakEngine()
     beat_count, aligned, shifted = 0, 0.0, 0.0
@@ -169,15 +177,14 @@ def test_strokes_land_on_prosodic_peaks(generator: ProceduralGestureGenerator, r
             "espeak", ("en-us", "en-gb+m3", "en-us+f2", "en-gb-scotland")[seed], 150 + 15 * seed, 40 + 8 * seed
         )
         audio, _, _ = speak_clip(rng, {"espeak": engine}, voice, max_speech_s=15.0)
-        beats = motion_beats(generator.generate(audio, seed=seed), robot)
+        beats = motion_beats(strokes_only.generate(audio, seed=seed), robot)
         onsets = strong_onsets(audio)
         beat_count += len(beats)
         aligned += beat_precision(beats, onsets) * len(beats)
         shifted += np.mean([beat_precision(beats, onsets + shift) for shift in (-0.5, 0.5)]) * len(beats)
-    # Pooled over every beat of the four clips: ~0.43 aligned against ~0.29 shifted (chance; the arms' drift adds
-    # speed minima between the strokes, which land anywhere).
+    # Pooled over every beat of the four clips: ~0.43 aligned against ~0.21 shifted (chance).
     assert beat_count >= 8
-    assert aligned / beat_count > 1.3 * shifted / beat_count + 0.02, (beat_count, aligned, shifted)
+    assert aligned / beat_count > 1.3 * shifted / beat_count + 0.05, (beat_count, aligned, shifted)
 
 
 def test_corpus_motion_scores_higher_on_its_own_speech(generator: ProceduralGestureGenerator) -> None:
@@ -245,7 +252,11 @@ def click_track() -> tuple[np.ndarray, np.ndarray]:
 
 @pytest.mark.parametrize("kind", ["noise_bursts", "click_track"])
 def test_generator_follows_any_audio(
-    kind: str, generator: ProceduralGestureGenerator, robot: RobotDescription, checker: SelfCollisionChecker
+    kind: str,
+    generator: ProceduralGestureGenerator,
+    strokes_only: ProceduralGestureGenerator,
+    robot: RobotDescription,
+    checker: SelfCollisionChecker,
 ) -> None:
     audio, onsets = noise_bursts(np.random.default_rng(5)) if kind == "noise_bursts" else click_track()
     track = generator.plan(audio, seed=1)
@@ -254,7 +265,7 @@ def test_generator_follows_any_audio(
     assert len(track.beats_s) >= 3
     # every planned beat is on an onset of the sound (within 2 frames)
     assert np.abs(track.beats_s[:, None] - onsets[None, :]).min(axis=1).max() <= 2.0 / FPS
-    beats = motion_beats(track.q, robot)
+    beats = motion_beats(strokes_only.generate(audio, seed=1), robot)
     assert beat_precision(beats, onsets) > 1.3 * max(beat_precision(beats, onsets + shift) for shift in (-0.5, 0.5))
     np.testing.assert_array_equal(generator.generate(audio, seed=1), track.q)  # deterministic
     assert not np.array_equal(generator.generate(audio, seed=2), track.q)
@@ -321,7 +332,6 @@ def test_shapes_from_clips_seed_the_library(robot: RobotDescription, checker: Se
 def test_the_default_style_is_livelier_than_the_calm_one(robot: RobotDescription) -> None:
     """Same audio and seed: the default style moves the wrists faster and holds less than the style it replaced,
     and is still deterministic."""
-    from models.data.gestures.style import GestureStyle
     from models.rosco.metrics.corpus import motion_statistics
 
     audio, _ = noise_bursts(np.random.default_rng(5))
