@@ -36,7 +36,7 @@ class GestureStyle:
     amplitude_gain: float = 1.6  # every stroke's amplitude × this: the authored shapes are a person's smallest
     ready: float = 1.0  # the rest between units: 0 home (hands at the hips) .. 1 the ready pose (READY_OFFSET)
     drift_rad: float = 0.2  # radius (joint space) of the arms' continuous circling while there is speech
-    drift_hz: tuple[float, float] = (0.4, 0.8)  # its rate (turns per second), drawn per clip and arm
+    drift_hz: tuple[float, float] = (0.5, 0.9)  # its rate (turns per second), drawn per clip and arm
     pause_drift: float = 0.7  # the drift in pauses, relative to speech's (people keep moving while they think)
     beat_drift: float = 0.3  # the drift at a beat, relative to between beats: the beats stay the slowest moments
     beat_slowdown_s: float = 0.15  # … slowed over this much on either side of each beat
