@@ -17,8 +17,9 @@ import numpy as np
 # the wrists then sit 0.40 m forward and 0.18 m above the hip-pitch axis, in front of the chest, 3.9 cm clear.
 READY_OFFSET = np.array([-0.25, -0.1, 0.0, 0.8, 0.3, 0.0, 0.0])
 # The drift's circle (left arm, mirrored for the right), unit size before × drift_rad: up and forward (shoulder
-# and elbow) against out (abduction, upper-arm rotation) with the wrist yaw, which the authored shapes never move.
-DRIFT_AXES = np.array([[0.7, 0.0, 0.0, 0.7, 0.0, 0.0, 0.0], [0.0, 0.35, 0.65, 0.0, 0.0, 0.0, 0.65]])
+# and elbow) against out (abduction, upper-arm rotation). Not the last wrist joint: it moves no wrist centre, and
+# the checkpoints' normalization has it still (σ at its 0.01 floor), so a fine-tune from them could not learn it.
+DRIFT_AXES = np.array([[0.7, 0.0, 0.0, 0.7, 0.0, 0.0, 0.0], [0.0, 0.35, 0.65, 0.0, 0.0, 0.0, 0.0]])
 DRIFT_AXES = DRIFT_AXES / np.linalg.norm(DRIFT_AXES, axis=1, keepdims=True)
 
 
