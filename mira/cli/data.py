@@ -6,6 +6,8 @@ import argparse
 import sys
 from pathlib import Path
 
+from models.data.gestures.style import STYLES
+
 
 def cmd_data_retarget(args: argparse.Namespace) -> int:
     """One take to DIR/<take>.npz, a summary table, and optionally the preview."""
@@ -48,7 +50,7 @@ def cmd_data_synth(args: argparse.Namespace) -> int:
     from models.data.synth import build_corpus
 
     try:
-        summary = build_corpus(Path(args.out), hours=float(args.hours), seed=int(args.seed))
+        summary = build_corpus(Path(args.out), hours=float(args.hours), seed=int(args.seed), style=STYLES[args.style])
     except (FileExistsError, ValueError, SynthesizerError) as error:
         print(f"mira data synth: {error}", file=sys.stderr)
         return 2
@@ -112,6 +114,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     synth.add_argument("--hours", type=float, required=True)
     synth.add_argument("--seed", type=int, default=0)
     synth.add_argument("--out", required=True, help="output folder of mira-motion/1 clips")
+    synth.add_argument(
+        "--style",
+        choices=tuple(STYLES),
+        default="calm",
+        help="the gestures' liveliness (models/data/gestures/style.py): calm, what the shipped checkpoint learned; "
+        "lively, set against the retargeted BEAT take",
+    )
     synth.set_defaults(func=cmd_data_synth)
 
     train = sub.add_parser("train", help="training").add_subparsers(dest="train_command", required=True)

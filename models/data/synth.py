@@ -40,6 +40,7 @@ from mira_common.robot import load_robot
 from mira_common.voices import SynthesizerError, load_piper_voice, piper_voice_files
 from models.data import text
 from models.data.gestures.generator import ProceduralGestureGenerator
+from models.data.gestures.style import GestureStyle
 from models.data.motion_file import AUDIO_RATE_HZ, MotionClip
 
 FPS = 30.0
@@ -249,11 +250,12 @@ def build_corpus(
     seed: int,
     engines: Sequence[str] = ("espeak", "piper"),
     shapes_from: Sequence[MotionClip] = (),
+    style: GestureStyle | None = None,
 ) -> CorpusSummary:
     """Write clips into `out_dir`/{train,val,test} until their audio adds up to `hours` (and ≥ MIN_CLIPS clips).
 
     `out_dir` must be new or empty, so a corpus is never mixed with another. `shapes_from` (retargeted clips,
-    e.g. BEAT) seeds the gesture library with real strokes.
+    e.g. BEAT) seeds the gesture library with real strokes; `style`: the gestures' liveliness (default calm).
     """
     if not hours > 0.0:
         raise ValueError(f"hours must be positive, got {hours}")
@@ -263,7 +265,7 @@ def build_corpus(
     started = time.perf_counter()
     robot = load_robot()
     live = available_engines(engines)
-    generator = ProceduralGestureGenerator(robot, seed=seed, shapes_from=shapes_from)
+    generator = ProceduralGestureGenerator(robot, seed=seed, shapes_from=shapes_from, style=style)
     total_s = hours * 3600.0
     max_speech_s = min(SPEECH_S[1], total_s / MIN_CLIPS)
     clips, frames = Counter[str](), Counter[str]()

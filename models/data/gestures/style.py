@@ -1,10 +1,11 @@
 """How lively the procedural gestures are: beat density, holds, amplitude, the rest pose and a continuous drift.
 
-The defaults are set against the retargeted BEAT take (`mira eval corpus --data CORPUS --reference
-runs/data/beat`, docs/rosco.md): a person's hands rarely stop while they speak (BEAT holds 5 % of the time), move
-about 0.6 m/s on average, and stay in front of the chest between gestures instead of dropping to the hips.
-`GestureStyle(beat_gap_s=(0.55, 0.8), hold_s=(0.3, 0.45), amplitude_gain=1.0, ready=0.0, drift_rad=0.0)` is the
-calmer generator this replaced (its corpus: wrists 0.23 m/s, holds 0.31).
+Two named styles (`mira data synth --style`). `calm`, the dataclass defaults, is the generator the shipped ROSCO
+checkpoint was trained on (its corpus: wrists 0.23 m/s, holds 0.29). `lively` is set against the retargeted BEAT
+take (`mira eval corpus --data CORPUS --reference runs/data/beat`, docs/rosco.md): a person's hands rarely stop
+while they speak (BEAT holds 5 % of the time), move about 0.6 m/s on average, and stay in front of the chest
+between gestures instead of dropping to the hips. A model fine-tuned on it has not kept its margins yet
+(docs/rosco.md), so it is not the default.
 """
 
 from __future__ import annotations
@@ -32,11 +33,11 @@ def _range(name: str, value: tuple[float, float], low: float, high: float) -> No
 class GestureStyle:
     """The generator's liveliness tunables, validated; see the module docstring for the defaults' source."""
 
-    beat_gap_s: tuple[float, float] = (0.42, 0.6)  # least spacing of a clip's beats, drawn per clip
-    hold_s: tuple[float, float] = (0.05, 0.12)  # post-stroke hold (the rebound's end)
-    amplitude_gain: float = 1.6  # every stroke's amplitude × this: the authored shapes are a person's smallest
-    ready: float = 1.0  # the rest between units: 0 home (hands at the hips) .. 1 the ready pose (READY_OFFSET)
-    drift_rad: float = 0.2  # radius (joint space) of the arms' continuous circling while there is speech
+    beat_gap_s: tuple[float, float] = (0.55, 0.8)  # least spacing of a clip's beats, drawn per clip
+    hold_s: tuple[float, float] = (0.3, 0.45)  # post-stroke hold (the rebound's end)
+    amplitude_gain: float = 1.0  # every stroke's amplitude × this (lively: the authored shapes are a person's smallest)
+    ready: float = 0.0  # the rest between units: 0 home (hands at the hips) .. 1 the ready pose (READY_OFFSET)
+    drift_rad: float = 0.0  # radius (joint space) of the arms' continuous circling while there is speech
     drift_hz: tuple[float, float] = (0.5, 0.9)  # its rate (turns per second), drawn per clip and arm
     pause_drift: float = 0.7  # the drift in pauses, relative to speech's (people keep moving while they think)
     beat_drift: float = 0.3  # the drift at a beat, relative to between beats: the beats stay the slowest moments
@@ -59,3 +60,9 @@ class GestureStyle:
             raise ValueError(f"beat_slowdown_s must be in [0.02, 0.3], got {self.beat_slowdown_s}")
         if not 0.0 <= self.drift_rad <= 0.3:
             raise ValueError(f"drift_rad must be in [0, 0.3], got {self.drift_rad}")
+
+
+STYLES = {
+    "calm": GestureStyle(),
+    "lively": GestureStyle(beat_gap_s=(0.42, 0.6), hold_s=(0.05, 0.12), amplitude_gain=1.6, ready=1.0, drift_rad=0.2),
+}

@@ -15,7 +15,7 @@ from models.data import text
 from models.data.gestures.generator import ProceduralGestureGenerator
 from models.data.gestures.safety import MIN_CLEARANCE_M
 from models.data.gestures.shapes import ARM_MIRROR
-from models.data.gestures.style import READY_OFFSET, GestureStyle
+from models.data.gestures.style import READY_OFFSET, STYLES
 from models.data.gestures.timing import ONSET_DIP_DEPTH, ONSET_DIP_S, onset_clock
 from models.data.motion_file import AUDIO_RATE_HZ, FORMAT, MotionClip, load_clips
 from models.data.synth import EspeakEngine, Voice, speak_clip
@@ -47,11 +47,8 @@ def generator(robot: RobotDescription) -> ProceduralGestureGenerator:
 
 
 @pytest.fixture(scope="module")
-def strokes_only(robot: RobotDescription) -> ProceduralGestureGenerator:
-    """The default style without the arms' drift: what the stroke planner alone puts on the audio's beats (the
-    drift is blind to the audio by design; its cost to the corpus is `test_corpus_motion_scores_higher_on_its_own_speech`'s
-    margin, with the drift on)."""
-    return ProceduralGestureGenerator(robot, seed=7, style=GestureStyle(drift_rad=0.0))
+def lively(robot: RobotDescription) -> ProceduralGestureGenerator:
+    return ProceduralGestureGenerator(robot, seed=7, style=STYLES["lively"])
 
 
 def assert_safe(q: np.ndarray, robot: RobotDescription, checker: SelfCollisionChecker) -> None:
@@ -167,7 +164,7 @@ def test_a_nonempty_output_folder_is_refused(tmp_path: Path) -> None:
     assert sorted(p.name for p in tmp_path.iterdir()) == ["keep.txt"]
 
 
-def test_strokes_land_on_prosodic_peaks(strokes_only: ProceduralGestureGenerator, robot: RobotDescription) -> None:
+def test_strokes_land_on_prosodic_peaks(generator: ProceduralGestureGenerator, robot: RobotDescription) -> None:
     """BC's motion beats on the hands sit on strong audio onsets, far closer than with the audio shifted 0.5 s."""
     engine = EspeakEngine()
     beat_count, aligned, shifted = 0, 0.0, 0.0
@@ -177,7 +174,7 @@ def test_strokes_land_on_prosodic_peaks(strokes_only: ProceduralGestureGenerator
             "espeak", ("en-us", "en-gb+m3", "en-us+f2", "en-gb-scotland")[seed], 150 + 15 * seed, 40 + 8 * seed
         )
         audio, _, _ = speak_clip(rng, {"espeak": engine}, voice, max_speech_s=15.0)
-        beats = motion_beats(strokes_only.generate(audio, seed=seed), robot)
+        beats = motion_beats(generator.generate(audio, seed=seed), robot)
         onsets = strong_onsets(audio)
         beat_count += len(beats)
         aligned += beat_precision(beats, onsets) * len(beats)
@@ -187,9 +184,12 @@ def test_strokes_land_on_prosodic_peaks(strokes_only: ProceduralGestureGenerator
     assert aligned / beat_count > 1.3 * shifted / beat_count + 0.05, (beat_count, aligned, shifted)
 
 
-def test_corpus_motion_scores_higher_on_its_own_speech(generator: ProceduralGestureGenerator) -> None:
+@pytest.mark.parametrize("style", ["calm", "lively"])
+def test_corpus_motion_scores_higher_on_its_own_speech(style: str, robot: RobotDescription) -> None:
     """The metric check of `mira eval rosco`, on fresh clips: BC and BeatAlign of the corpus's motion drop when it is
-    scored against another clip's speech. Without this margin in the data, no model trained on it can show one."""
+    scored against another clip's speech. Without this margin in the data, no model trained on it can show one.
+    Both styles: the lively one's drift is blind to the audio, and must not take the margin away."""
+    generator = ProceduralGestureGenerator(robot, seed=7, style=STYLES[style])
     engine = EspeakEngine()
     audios, positions = [], []
     for seed in range(6):
@@ -252,11 +252,7 @@ def click_track() -> tuple[np.ndarray, np.ndarray]:
 
 @pytest.mark.parametrize("kind", ["noise_bursts", "click_track"])
 def test_generator_follows_any_audio(
-    kind: str,
-    generator: ProceduralGestureGenerator,
-    strokes_only: ProceduralGestureGenerator,
-    robot: RobotDescription,
-    checker: SelfCollisionChecker,
+    kind: str, generator: ProceduralGestureGenerator, robot: RobotDescription, checker: SelfCollisionChecker
 ) -> None:
     audio, onsets = noise_bursts(np.random.default_rng(5)) if kind == "noise_bursts" else click_track()
     track = generator.plan(audio, seed=1)
@@ -265,7 +261,7 @@ def test_generator_follows_any_audio(
     assert len(track.beats_s) >= 3
     # every planned beat is on an onset of the sound (within 2 frames)
     assert np.abs(track.beats_s[:, None] - onsets[None, :]).min(axis=1).max() <= 2.0 / FPS
-    beats = motion_beats(strokes_only.generate(audio, seed=1), robot)
+    beats = motion_beats(track.q, robot)
     assert beat_precision(beats, onsets) > 1.3 * max(beat_precision(beats, onsets + shift) for shift in (-0.5, 0.5))
     np.testing.assert_array_equal(generator.generate(audio, seed=1), track.q)  # deterministic
     assert not np.array_equal(generator.generate(audio, seed=2), track.q)
@@ -282,18 +278,13 @@ def bursts_at(onsets: np.ndarray, levels: np.ndarray, duration_s: float, seed: i
 
 
 def test_rests_in_a_long_pause(generator: ProceduralGestureGenerator, robot: RobotDescription) -> None:
-    """Two bursts of "speech" 3 s apart: in the middle of the silence both arms only drift, far slower than while
-    gesturing, around the ready rest in front of the chest."""
+    """Two bursts of "speech" 3 s apart: in the middle of the silence both arms are still, near home."""
     onsets = np.concatenate([0.8 + 0.8 * np.arange(4), 6.8 + 0.8 * np.arange(4)])
     q = generator.generate(bursts_at(onsets, np.full(len(onsets), 0.3), 10.0), seed=4)
+    middle = q[round(4.9 * FPS) : round(5.4 * FPS)]
     arms = [*robot.groups["left_arm"], *robot.groups["right_arm"]]
-    speed = np.abs(np.diff(q[:, arms], axis=0)).max(axis=1) * FPS
-    middle = slice(round(4.9 * FPS), round(5.4 * FPS))
-    assert speed[middle].max() < 0.5 * speed[: round(4.0 * FPS)].max()
-    style = generator.style
-    ready = np.concatenate([READY_OFFSET, READY_OFFSET * ARM_MIRROR])
-    offset = q[middle][:, arms] - robot.home[arms] - style.ready * ready
-    assert np.abs(offset).max() <= 0.3 + style.drift_rad + 1e-6  # the relaxed rest bends the elbow; the drift
+    assert np.abs(np.diff(middle[:, arms], axis=0)).max() * FPS < 0.02
+    assert np.abs(middle[:, arms] - robot.home[arms]).max() <= 0.3 + 1e-6  # the relaxed rest bends the elbow
 
 
 def test_louder_beats_get_bigger_gestures(generator: ProceduralGestureGenerator) -> None:
@@ -329,18 +320,43 @@ def test_shapes_from_clips_seed_the_library(robot: RobotDescription, checker: Se
         ProceduralGestureGenerator(robot, shapes_from=[MotionClip(q=source[:, :2], fps=FPS, joint_names=("a", "b"))])
 
 
-def test_the_default_style_is_livelier_than_the_calm_one(robot: RobotDescription) -> None:
-    """Same audio and seed: the default style moves the wrists faster and holds less than the style it replaced,
-    and is still deterministic."""
+def test_the_lively_style_is_safe_deterministic_and_strikes_on_the_onsets(
+    lively: ProceduralGestureGenerator, robot: RobotDescription, checker: SelfCollisionChecker
+) -> None:
+    audio, onsets = noise_bursts(np.random.default_rng(5))
+    track = lively.plan(audio, seed=1)
+    assert_safe(track.q, robot, checker)
+    assert len(track.beats_s) >= 3
+    assert np.abs(track.beats_s[:, None] - onsets[None, :]).min(axis=1).max() <= 2.0 / FPS
+    np.testing.assert_array_equal(lively.generate(audio, seed=1), track.q)
+
+
+def test_the_lively_style_moves_more_and_holds_less_than_the_calm_one(
+    generator: ProceduralGestureGenerator, lively: ProceduralGestureGenerator
+) -> None:
     from models.rosco.metrics.corpus import motion_statistics
 
     audio, _ = noise_bursts(np.random.default_rng(5))
-    calm = GestureStyle(beat_gap_s=(0.55, 0.8), hold_s=(0.3, 0.45), amplitude_gain=1.0, ready=0.0, drift_rad=0.0)
-    stats = {}
-    for name, style in (("calm", calm), ("default", GestureStyle())):
-        generator = ProceduralGestureGenerator(robot, seed=3, style=style)
-        q = generator.generate(audio, seed=1)
-        np.testing.assert_array_equal(generator.generate(audio, seed=1), q)
-        stats[name] = motion_statistics([MotionClip(q, FPS, robot.joint_names, name)])
-    assert stats["default"].wrist_speed.mean > 1.3 * stats["calm"].wrist_speed.mean
-    assert stats["default"].hold_share < stats["calm"].hold_share
+    calm, livelier = (
+        motion_statistics([MotionClip(g.generate(audio, seed=1), FPS, g.robot.joint_names, "clip")])
+        for g in (generator, lively)
+    )
+    assert livelier.wrist_speed.mean > 1.3 * calm.wrist_speed.mean
+    assert livelier.hold_share < calm.hold_share
+
+
+def test_the_lively_style_drifts_around_the_ready_pose_in_a_long_pause(
+    lively: ProceduralGestureGenerator, robot: RobotDescription
+) -> None:
+    """Two bursts of "speech" 3 s apart: in the middle of the silence both arms only drift, far slower than while
+    gesturing, around the ready rest in front of the chest."""
+    onsets = np.concatenate([0.8 + 0.8 * np.arange(4), 6.8 + 0.8 * np.arange(4)])
+    q = lively.generate(bursts_at(onsets, np.full(len(onsets), 0.3), 10.0), seed=4)
+    arms = [*robot.groups["left_arm"], *robot.groups["right_arm"]]
+    speed = np.abs(np.diff(q[:, arms], axis=0)).max(axis=1) * FPS
+    middle = slice(round(4.9 * FPS), round(5.4 * FPS))
+    assert speed[middle].max() < 0.5 * speed[: round(4.0 * FPS)].max()
+    style = lively.style
+    ready = np.concatenate([READY_OFFSET, READY_OFFSET * ARM_MIRROR])
+    offset = q[middle][:, arms] - robot.home[arms] - style.ready * ready
+    assert np.abs(offset).max() <= 0.3 + style.drift_rad + 1e-6  # the relaxed rest bends the elbow; the drift
