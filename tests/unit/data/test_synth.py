@@ -14,12 +14,14 @@ from mira_common.robot import RobotDescription
 from models.data import text
 from models.data.gestures.generator import ProceduralGestureGenerator
 from models.data.gestures.safety import MIN_CLEARANCE_M
+from models.data.gestures.shapes import ARM_MIRROR
+from models.data.gestures.style import READY_OFFSET, STYLES
 from models.data.gestures.timing import ONSET_DIP_DEPTH, ONSET_DIP_S, onset_clock
 from models.data.motion_file import AUDIO_RATE_HZ, FORMAT, MotionClip, load_clips
 from models.data.synth import EspeakEngine, Voice, speak_clip
-from models.rosco.evaluate import shuffled_audio
 from models.rosco.features import ONSET, AudioFeatureConfig, extract_features
 from models.rosco.metrics.beats import beat_align, beat_consistency
+from models.rosco.metrics.evaluation import shuffled_audio
 from models.rosco.metrics.onsets import audio_onsets
 from models.rosco.metrics.replay import robot_positions
 
@@ -42,6 +44,11 @@ def corpora(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path]:
 @pytest.fixture(scope="module")
 def generator(robot: RobotDescription) -> ProceduralGestureGenerator:
     return ProceduralGestureGenerator(robot, seed=7)
+
+
+@pytest.fixture(scope="module")
+def lively(robot: RobotDescription) -> ProceduralGestureGenerator:
+    return ProceduralGestureGenerator(robot, seed=7, style=STYLES["lively"])
 
 
 def assert_safe(q: np.ndarray, robot: RobotDescription, checker: SelfCollisionChecker) -> None:
@@ -177,9 +184,12 @@ def test_strokes_land_on_prosodic_peaks(generator: ProceduralGestureGenerator, r
     assert aligned / beat_count > 1.3 * shifted / beat_count + 0.05, (beat_count, aligned, shifted)
 
 
-def test_corpus_motion_scores_higher_on_its_own_speech(generator: ProceduralGestureGenerator) -> None:
+@pytest.mark.parametrize("style", ["calm", "lively"])
+def test_corpus_motion_scores_higher_on_its_own_speech(style: str, robot: RobotDescription) -> None:
     """The metric check of `mira eval rosco`, on fresh clips: BC and BeatAlign of the corpus's motion drop when it is
-    scored against another clip's speech. Without this margin in the data, no model trained on it can show one."""
+    scored against another clip's speech. Without this margin in the data, no model trained on it can show one.
+    Both styles: the lively one's drift is blind to the audio, and must not take the margin away."""
+    generator = ProceduralGestureGenerator(robot, seed=7, style=STYLES[style])
     engine = EspeakEngine()
     audios, positions = [], []
     for seed in range(6):
@@ -308,3 +318,45 @@ def test_shapes_from_clips_seed_the_library(robot: RobotDescription, checker: Se
     assert used
     with pytest.raises(ValueError, match="joints differ"):
         ProceduralGestureGenerator(robot, shapes_from=[MotionClip(q=source[:, :2], fps=FPS, joint_names=("a", "b"))])
+
+
+def test_the_lively_style_is_safe_deterministic_and_strikes_on_the_onsets(
+    lively: ProceduralGestureGenerator, robot: RobotDescription, checker: SelfCollisionChecker
+) -> None:
+    audio, onsets = noise_bursts(np.random.default_rng(5))
+    track = lively.plan(audio, seed=1)
+    assert_safe(track.q, robot, checker)
+    assert len(track.beats_s) >= 3
+    assert np.abs(track.beats_s[:, None] - onsets[None, :]).min(axis=1).max() <= 2.0 / FPS
+    np.testing.assert_array_equal(lively.generate(audio, seed=1), track.q)
+
+
+def test_the_lively_style_moves_more_and_holds_less_than_the_calm_one(
+    generator: ProceduralGestureGenerator, lively: ProceduralGestureGenerator
+) -> None:
+    from models.rosco.metrics.corpus import motion_statistics
+
+    audio, _ = noise_bursts(np.random.default_rng(5))
+    calm, livelier = (
+        motion_statistics([MotionClip(g.generate(audio, seed=1), FPS, g.robot.joint_names, "clip")])
+        for g in (generator, lively)
+    )
+    assert livelier.wrist_speed.mean > 1.3 * calm.wrist_speed.mean
+    assert livelier.hold_share < calm.hold_share
+
+
+def test_the_lively_style_drifts_around_the_ready_pose_in_a_long_pause(
+    lively: ProceduralGestureGenerator, robot: RobotDescription
+) -> None:
+    """Two bursts of "speech" 3 s apart: in the middle of the silence both arms only drift, far slower than while
+    gesturing, around the ready rest in front of the chest."""
+    onsets = np.concatenate([0.8 + 0.8 * np.arange(4), 6.8 + 0.8 * np.arange(4)])
+    q = lively.generate(bursts_at(onsets, np.full(len(onsets), 0.3), 10.0), seed=4)
+    arms = [*robot.groups["left_arm"], *robot.groups["right_arm"]]
+    speed = np.abs(np.diff(q[:, arms], axis=0)).max(axis=1) * FPS
+    middle = slice(round(4.9 * FPS), round(5.4 * FPS))
+    assert speed[middle].max() < 0.5 * speed[: round(4.0 * FPS)].max()
+    style = lively.style
+    ready = np.concatenate([READY_OFFSET, READY_OFFSET * ARM_MIRROR])
+    offset = q[middle][:, arms] - robot.home[arms] - style.ready * ready
+    assert np.abs(offset).max() <= 0.3 + style.drift_rad + 1e-6  # the relaxed rest bends the elbow; the drift
