@@ -48,9 +48,10 @@ def cmd_bench_rosco(args: argparse.Namespace) -> int:
         print(f"mira bench rosco: --loads takes idle and/or busy, got {args.loads!r}", file=sys.stderr)
         return 2
     checkpoint = Path(args.checkpoint) if args.checkpoint else None
-    steps = tuple(int(s) for s in args.steps.split(","))
+    config = get_config()
+    steps = tuple(int(s) for s in args.steps.split(",")) if args.steps else (config.rosco.sample_steps,)
     try:
-        report = run_bench(get_config(), args.repeats, steps, checkpoint, args.guidance_mode, loads)
+        report = run_bench(config, args.repeats, steps, checkpoint, args.guidance_mode, loads)
     except (FileNotFoundError, ValueError) as error:
         print(f"mira bench rosco: {error}", file=sys.stderr)
         return 2
@@ -172,7 +173,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
     rosco = bench.add_parser("rosco", help="T_gen and RTF per RHPC step for 1-8 concurrent streams")
     rosco.add_argument("--repeats", type=int, default=10)
-    rosco.add_argument("--steps", default="5,10", help="DDIM step counts to compare, comma-separated")
+    rosco.add_argument("--steps", help="DDIM step counts to compare, comma-separated (default: rosco.sample_steps)")
     rosco.add_argument("--checkpoint", help="default: rosco.checkpoint")
     rosco.add_argument(
         "--guidance-mode", choices=GUIDANCE_MODES, help="default: rosco.guidance_mode (see `mira eval rosco`)"

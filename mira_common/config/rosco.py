@@ -13,7 +13,9 @@ from mira_common.config.sections import Section
 class RoscoServiceConfig(Section):
     checkpoint: Path = Field(Path("models/checkpoints/rosco-s1"), description="checkpoint folder, relative to the repo")
     sampler: str = Field("ddim", pattern="^(ddim|ddpm)$")
-    sample_steps: int = Field(10, ge=1, description="DDIM steps per window (see `mira bench rosco`)")
+    sample_steps: int = Field(
+        3, ge=1, description="DDIM steps per window: 3 for the shipped distilled checkpoint (see `mira bench rosco`)"
+    )
     first_window_audio_s: float = Field(
         0.4,
         gt=0,
@@ -35,10 +37,10 @@ class RoscoServiceConfig(Section):
         " 0 = off (the paper), else one more model pass",
     )
     guidance_mode: Literal["passes", "distilled"] = Field(
-        "passes",
+        "distilled",
         description="passes: guidance from the model's passes combined (one each for audio, no audio, late audio); "
         "distilled: one pass of a guidance-distilled checkpoint given (guidance, timing_guidance) — "
-        "`mira train rosco --distil-from`; it needs that checkpoint",
+        "`mira train rosco --distil-from`; it needs that checkpoint (the shipped one is)",
     )
     timing_shift_frames: int = Field(8, ge=1, description="timing guidance: how late the contrasting audio is heard")
     timing_components: list[Literal["q", "dq", "p_local", "r6d"]] = Field(

@@ -46,7 +46,10 @@ class RoscoModel:
         if not settings.distilled:
             return
         if not self.config.guidance_embedding:
-            raise ValueError(f"guidance_mode 'distilled' needs a distilled checkpoint; {self.folder} is not one")
+            raise ValueError(
+                f"guidance_mode 'distilled' needs a distilled checkpoint; {self.folder} is not one (sample it "
+                "with rosco.guidance_mode: passes, or distil a student from it: mira train rosco --distil-from)"
+            )
         learned = self.config.distillation
         given = (settings.timing_shift_frames, tuple(settings.timing_components))
         if given != (learned.timing_shift_frames, learned.timing_components):

@@ -33,6 +33,9 @@ from models.rosco.train import LOG_FIELDS
 from tests.integration.conftest import Deployment, service_auth
 
 FPS = 30.0
+# The tiny checkpoint is a teacher: it samples with guidance from its passes, not the shipped student's one pass.
+TEACHER = {"MIRA_ROSCO__GUIDANCE_MODE": "passes"}
+PASSES = ["--guidance-mode", "passes"]
 
 
 @pytest.fixture(scope="module")
@@ -90,7 +93,7 @@ def test_streamed_audio_becomes_gap_free_paced_frames_and_abort_stops_them(
     deployment: Deployment, start_service, tiny_checkpoint: Path
 ) -> None:
     bridge = Bridge(deployment)
-    start_service("rosco", MIRA_ROSCO__CHECKPOINT=str(tiny_checkpoint))
+    start_service("rosco", MIRA_ROSCO__CHECKPOINT=str(tiny_checkpoint), **TEACHER)
     session = new_session_id()
     url = f"ws://127.0.0.1:{deployment.ports['rosco']}/v1/cospeech"
     with websockets.sync.client.connect(url, additional_headers=service_auth("rosco")) as ws:
@@ -111,7 +114,7 @@ def test_streamed_audio_becomes_gap_free_paced_frames_and_abort_stops_them(
 
         # The server's frames are the offline RHPC's for the same audio and seed (the server derives the
         # response's seed).
-        config = load_config(rosco={"checkpoint": tiny_checkpoint})
+        config = load_config(rosco={"checkpoint": tiny_checkpoint, "guidance_mode": "passes"})
         model = RoscoModel.from_config(config.rosco)
         seed = zlib.crc32(f"{config.rosco.seed}:{session}:1".encode())
         as_sent = AudioFrame.from_samples(speech(2.0), 16_000, 1, 0).samples()  # the 16-bit audio the server got
@@ -135,7 +138,7 @@ def test_a_clock_beyond_int64_no_longer_kills_the_scheduler_silently(
     """Probe (issue 32): an audio clock beyond int64 killed the scheduler task on struct.error; /healthz stayed 200
     and every later co-speech turn got 0 motion frames. Now such a clock is refused, and a crash would show."""
     bridge = Bridge(deployment)
-    rosco = start_service("rosco", MIRA_ROSCO__CHECKPOINT=str(tiny_checkpoint))
+    rosco = start_service("rosco", MIRA_ROSCO__CHECKPOINT=str(tiny_checkpoint), **TEACHER)
     session = new_session_id()
     url = f"ws://127.0.0.1:{deployment.ports['rosco']}/v1/cospeech"
     with websockets.sync.client.connect(url, additional_headers=service_auth("rosco")) as ws:
@@ -167,7 +170,7 @@ def test_a_response_answers_only_to_the_connection_that_opened_it(
     """Probe (issue 32): any local process could abort, re-clock or end another connection's co-speech response,
     or open the socket at all. Now a peer needs the credential, and a response takes commands only from its owner."""
     bridge = Bridge(deployment)
-    rosco = start_service("rosco", MIRA_ROSCO__CHECKPOINT=str(tiny_checkpoint))
+    rosco = start_service("rosco", MIRA_ROSCO__CHECKPOINT=str(tiny_checkpoint), **TEACHER)
     url = f"ws://127.0.0.1:{deployment.ports['rosco']}/v1/cospeech"
     session = new_session_id()
     ids = {"session_id": session, "response_id": 1}
@@ -196,7 +199,7 @@ def test_a_response_answers_only_to_the_connection_that_opened_it(
 
 def test_eval_rosco_scores_every_method_through_the_same_metrics(tiny_checkpoint: Path, capsys) -> None:
     data = tiny_checkpoint.parent / "data"
-    arguments = ["--data", str(data), "--checkpoint", str(tiny_checkpoint), "--clips", "1", "--steps", "2"]
+    arguments = ["--data", str(data), "--checkpoint", str(tiny_checkpoint), "--clips", "1", "--steps", "2", *PASSES]
     assert main(["eval", "rosco", *arguments, "--json"]) == 0
     report = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
     rows = {row["method"]: row for row in report["sets"]["held-out synthetic"]}
@@ -216,7 +219,17 @@ def test_eval_rosco_scores_every_method_through_the_same_metrics(tiny_checkpoint
 def test_eval_rosco_scores_another_folder_as_held_out_when_given_one(tiny_checkpoint: Path, capsys) -> None:
     data = tiny_checkpoint.parent / "data"
     other = data / "val"  # in use: a corpus of another seed, every clip of it unseen in training
-    arguments = ["--data", str(data), "--held-out", str(other), "--checkpoint", str(tiny_checkpoint), "--steps", "2"]
+    arguments = [
+        "--data",
+        str(data),
+        "--held-out",
+        str(other),
+        "--checkpoint",
+        str(tiny_checkpoint),
+        "--steps",
+        "2",
+        *PASSES,
+    ]
     sampling = ["--timing-guidance", "2", "--ablation", str(tiny_checkpoint)]  # the ablation samples alike
     assert main(["eval", "rosco", *arguments, "--clips", "1", *sampling, "--card", "--json"]) == 0
     report = json.loads(capsys.readouterr().out.strip().splitlines()[-1])

@@ -37,7 +37,7 @@ def show(capsys: pytest.CaptureFixture[str], *args: str) -> dict[str, Any]:
 
 def test_an_untouched_field_is_its_code_default(capsys: pytest.CaptureFixture[str]) -> None:
     fields = show(capsys)
-    assert fields["rosco.sample_steps"] == {"value": 10, "source": "default", "origin": None}
+    assert fields["rosco.sample_steps"] == {"value": 3, "source": "default", "origin": None}
     assert fields["interruption.threshold_ms"] == {"value": 450.0, "source": "default", "origin": None}
     assert fields["services.cortex.port"] == {"value": 8700, "source": "yaml", "origin": "configs/default.yaml"}
 
