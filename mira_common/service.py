@@ -17,7 +17,7 @@ from fastapi import FastAPI, Response
 from fastapi.responses import JSONResponse
 from prometheus_client import CONTENT_TYPE_LATEST, CollectorRegistry, Counter, generate_latest
 
-from mira_common.config import Endpoint, RestartConfig
+from mira_common.config import Endpoint, RestartConfig, ServicesConfig
 from mira_common.rejection import Rejection
 from mira_common.request_deadline import with_request_deadline
 from mira_common.udp import Packet, UdpCodec
@@ -142,6 +142,31 @@ class MotionSender:
         if self._tx is not None:
             self._tx.close()
             self._tx = None
+
+
+class FleetSender:
+    """A `MotionSender` to each configured robot's bridge, by name: where a response's frames go is the
+    receiver's configuration only (a message names a robot, never an address)."""
+
+    def __init__(self, services: ServicesConfig, codec: UdpCodec, on_reject: Callable[[str], None]) -> None:
+        self.senders = {
+            name: MotionSender(codec, robot.bridge_motion_udp, on_reject) for name, robot in services.fleet().items()
+        }
+
+    @property
+    def robots(self) -> tuple[str, ...]:
+        return tuple(self.senders)
+
+    async def open(self) -> None:
+        for sender in self.senders.values():
+            await sender.open()
+
+    def send(self, robot: str, packet: Packet) -> None:
+        self.senders[robot].send(packet)
+
+    def close(self) -> None:
+        for sender in self.senders.values():
+            sender.close()
 
 
 # --- supervised background tasks ---------------------------------------------------------------------

@@ -16,7 +16,7 @@ from mira_common.protocol.base import ErrorMessage
 from mira_common.protocol.behavior import TO_BEHAVIOR, BehaviorCatalog, BehaviorList, BehaviorPlay, BehaviorStop
 from mira_common.robot import load_robot
 from mira_common.service import (
-    MotionSender,
+    FleetSender,
     Supervisor,
     TaskMetrics,
     TaskPolicy,
@@ -40,14 +40,9 @@ class BehaviorService:
         self.core = BehaviorCore(library, config.behavior, tuple(config.services.fleet()))
         self.events = Counter("mira_behavior_events", "behavior decisions by kind", ["kind"], registry=registry)
         codec = UdpCodec(config.udp.key_bytes, robot.nq)
-        self.motion = {  # each robot's bridge, by name: where a clip's frames go is configuration only
-            name: MotionSender(
-                codec,
-                endpoints.bridge_motion_udp,
-                on_reject=lambda reason: self.events.labels(kind=f"unsendable_{reason}").inc(),
-            )
-            for name, endpoints in config.services.fleet().items()
-        }
+        self.motion = FleetSender(
+            config.services, codec, lambda reason: self.events.labels(kind=f"unsendable_{reason}").inc()
+        )
         self.connections = Connections(
             config.behavior.outbox_messages,
             config.udp.key_bytes,
@@ -61,7 +56,7 @@ class BehaviorService:
         """Each message for CORTEX goes to the one connection the core named (a clip's owner, or a refused sender)."""
         for command in commands:
             if isinstance(command, ToBridge):
-                self.motion[command.robot].send(command.packet)
+                self.motion.send(command.robot, command.packet)
                 self.events.labels(kind=f"datagram_{command.packet.kind.name.lower()}").inc()
             elif isinstance(command, ToCortex):
                 if isinstance(command.message, ErrorMessage):
@@ -71,8 +66,7 @@ class BehaviorService:
                     self.events.labels(kind="event_owner_gone").inc()
 
     async def start(self) -> None:
-        for sender in self.motion.values():
-            await sender.open()
+        await self.motion.open()
         # Restarted: the playback lives in the core; the clip playing at a crash is ended as failed first.
         self.supervisor.spawn(
             "behavior-clock",
@@ -84,8 +78,7 @@ class BehaviorService:
 
     async def stop(self) -> None:
         await self.supervisor.stop()
-        for sender in self.motion.values():
-            sender.close()
+        self.motion.close()
 
     async def _clock(self) -> None:
         while True:

@@ -30,7 +30,7 @@ from mira_common.protocol.rosco import TO_ROSCO
 from mira_common.rejection import Rejection
 from mira_common.robot import load_robot
 from mira_common.service import (
-    MotionSender,
+    FleetSender,
     Supervisor,
     TaskMetrics,
     TaskPolicy,
@@ -55,14 +55,9 @@ class RoscoService:
         self.model: RoscoModel | None = None
         self.core: RoscoCore | None = None
         codec = UdpCodec(config.udp.key_bytes, load_robot().nq)
-        self.motion = {  # each robot's bridge, by name: where a response's frames go is configuration only
-            name: MotionSender(
-                codec,
-                robot.bridge_motion_udp,
-                on_reject=lambda reason: self.events.labels(kind=f"unsendable_{reason}").inc(),
-            )
-            for name, robot in config.services.fleet().items()
-        }
+        self.motion = FleetSender(
+            config.services, codec, lambda reason: self.events.labels(kind=f"unsendable_{reason}").inc()
+        )
         self.tracer = TraceWriter(Path(config.tracing.runs_dir), "rosco", config.tracing.enabled)
         self.events = Counter("mira_rosco_events", "ROSCO decisions by kind", ["kind"], registry=registry)
         self.outboxes: dict[int, Outbox] = {}
@@ -89,10 +84,9 @@ class RoscoService:
             rosco.deadline_margin_s,
             rosco.max_clock_ahead_s,
             rosco.max_clock_behind_s,
-            tuple(self.motion),
+            self.motion.robots,
         )
-        for sender in self.motion.values():
-            await sender.open()
+        await self.motion.open()
         # Restarted: the scheduler keeps no state of its own (the sessions live in the core). The sessions open
         # at the crash are closed as failed first (CORTEX hears `cospeech_closed`), whatever state it left them
         # in, so the one that caused it cannot crash every run; later responses move as usual. Crashes in a
@@ -103,8 +97,7 @@ class RoscoService:
     async def stop(self) -> None:
         await self.supervisor.stop()
         self._pool.shutdown(wait=False, cancel_futures=True)
-        for sender in self.motion.values():
-            sender.close()
+        self.motion.close()
         self.tracer.close()
 
     def _scheduler_crashed(self, error: BaseException) -> None:
@@ -131,7 +124,7 @@ class RoscoService:
     def execute(self, commands: list[Command]) -> None:
         for command in commands:
             if isinstance(command, ToBridge):
-                self.motion[command.robot].send(command.packet)
+                self.motion.send(command.robot, command.packet)
                 self.events.labels(kind=f"datagram_{command.packet.kind.name.lower()}").inc()
             elif isinstance(command, ToCortex):
                 if isinstance(command.message, ErrorMessage):
