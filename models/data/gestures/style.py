@@ -24,9 +24,19 @@ DRIFT_AXES = np.array([[0.7, 0.0, 0.0, 0.7, 0.0, 0.0, 0.0], [0.0, 0.35, 0.65, 0.
 DRIFT_AXES = DRIFT_AXES / np.linalg.norm(DRIFT_AXES, axis=1, keepdims=True)
 
 
-def _range(name: str, value: tuple[float, float], low: float, high: float) -> None:
-    if not low <= value[0] <= value[1] <= high:
-        raise ValueError(f"{name} must be an interval within [{low}, {high}], got {value}")
+# Each field's allowed range; an interval field's (low, high) must both lie in it, in order. A beat gap below 0.3 s
+# leaves no room for a stroke (>= 0.27 s) and its rebound before the next one.
+_BOUNDS = {
+    "beat_gap_s": (0.3, 3.0),
+    "hold_s": (0.0, 2.0),
+    "amplitude_gain": (0.5, 2.0),
+    "ready": (0.0, 1.0),
+    "drift_rad": (0.0, 0.3),
+    "drift_hz": (0.05, 2.0),
+    "pause_drift": (0.0, 1.0),
+    "beat_drift": (0.0, 1.0),
+    "beat_slowdown_s": (0.02, 0.3),
+}
 
 
 @dataclass(frozen=True)
@@ -44,22 +54,11 @@ class GestureStyle:
     beat_slowdown_s: float = 0.15  # … slowed over this much on either side of each beat
 
     def __post_init__(self) -> None:
-        # A beat gap below 0.3 s leaves no room for a stroke (>= 0.27 s) and its rebound before the next one.
-        _range("beat_gap_s", self.beat_gap_s, 0.3, 3.0)
-        _range("hold_s", self.hold_s, 0.0, 2.0)
-        _range("drift_hz", self.drift_hz, 0.05, 2.0)
-        if not 0.5 <= self.amplitude_gain <= 2.0:
-            raise ValueError(f"amplitude_gain must be in [0.5, 2], got {self.amplitude_gain}")
-        if not 0.0 <= self.ready <= 1.0:
-            raise ValueError(f"ready must be in [0, 1], got {self.ready}")
-        if not 0.0 <= self.pause_drift <= 1.0:
-            raise ValueError(f"pause_drift must be in [0, 1], got {self.pause_drift}")
-        if not 0.0 <= self.beat_drift <= 1.0:
-            raise ValueError(f"beat_drift must be in [0, 1], got {self.beat_drift}")
-        if not 0.02 <= self.beat_slowdown_s <= 0.3:
-            raise ValueError(f"beat_slowdown_s must be in [0.02, 0.3], got {self.beat_slowdown_s}")
-        if not 0.0 <= self.drift_rad <= 0.3:
-            raise ValueError(f"drift_rad must be in [0, 0.3], got {self.drift_rad}")
+        for name, (low, high) in _BOUNDS.items():
+            value = getattr(self, name)
+            values = value if isinstance(value, tuple) else (value,)
+            if not low <= values[0] <= values[-1] <= high:
+                raise ValueError(f"{name} must be within [{low}, {high}] (an interval in order), got {value}")
 
 
 STYLES = {
