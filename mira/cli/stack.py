@@ -50,13 +50,13 @@ def cmd_up(args: argparse.Namespace) -> int:
 def robot_config(args: argparse.Namespace) -> MiraConfig | None:
     """The configuration, as `--robot NAME`'s bridge or sim reads it (its own endpoints); None: no such robot."""
     from mira_common.config import get_config
+    from mira_common.fleet import resolve_robot
+    from mira_common.rejection import Rejection
 
     config = get_config()
-    robot = getattr(args, "robot", None)
-    if robot is None:
-        return config
-    if robot not in (fleet := config.services.fleet()):
-        print(f"mira {args.command}: no robot {robot!r}; configured: {', '.join(fleet)}", file=sys.stderr)
+    robot = resolve_robot(tuple(config.services.fleet()), getattr(args, "robot", None))
+    if isinstance(robot, Rejection):
+        print(f"mira {args.command}: {robot.detail}", file=sys.stderr)
         return None
     return config.for_robot(robot)
 
